@@ -21,6 +21,18 @@ bool endsWith(const std::string& s, const char* suffix)
 
 std::vector<char> readGzip(const std::string& path)
 {
+    {
+        // zlib reads a file without the gzip magic as plain data; a .gz that is not gzip is
+        // almost always a mistake (a renamed or half-downloaded file), so it is an error.
+        std::FILE* f = std::fopen(path.c_str(), "rb");
+        if (!f) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
+        unsigned char magic[2] = {0, 0};
+        const std::size_t got = std::fread(magic, 1, 2, f);
+        std::fclose(f);
+        if (got != 2 || magic[0] != 0x1f || magic[1] != 0x8b)
+            throw InputError(path, 0,
+                             "not a gzip file: expected the gzip signature 1f 8b at byte 0");
+    }
     gzFile in = gzopen(path.c_str(), "rb");
     if (!in) throw InputError(path, 0, "cannot open file");
     gzbuffer(in, 1 << 20);
@@ -30,7 +42,9 @@ std::vector<char> readGzip(const std::string& path)
     for (;;)
     {
         if (size == data.size()) data.resize(data.size() * 2);
-        const int got = gzread(in, data.data() + size, static_cast<unsigned>(std::min<std::size_t>(data.size() - size, 1u << 30)));
+        const int got =
+            gzread(in, data.data() + size,
+                   static_cast<unsigned>(std::min<std::size_t>(data.size() - size, 1u << 30)));
         if (got < 0)
         {
             gzclose(in);
@@ -39,7 +53,10 @@ std::vector<char> readGzip(const std::string& path)
         if (got == 0) break;
         size += static_cast<std::size_t>(got);
     }
-    gzclose(in);
+    // A stream cut short reads without error up to the cut; gzclose reports it.
+    if (gzclose(in) != Z_OK)
+        throw InputError(
+            path, 0, "truncated or corrupt gzip data (after " + std::to_string(size) + " bytes)");
     data.resize(size);
     return data;
 }
@@ -51,7 +68,9 @@ std::vector<char> readFileBytes(const std::string& path)
     if (endsWith(path, ".gz")) return readGzip(path);
     const int fd = ::open(path.c_str(), O_RDONLY);
     if (fd < 0) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-    struct stat st{};
+    struct stat st
+    {
+    };
     if (fstat(fd, &st) != 0 || S_ISDIR(st.st_mode))
     {
         ::close(fd);

@@ -5,6 +5,7 @@
 #include "core/Error.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -19,7 +20,7 @@ std::vector<char> readFileBytes(const std::string& path);
 
 class TextCursor
 {
-public:
+  public:
     TextCursor(std::string fileName, const char* begin, const char* end)
         : file_(std::move(fileName)), begin_(begin), pos_(begin), end_(end)
     {
@@ -27,7 +28,11 @@ public:
 
     const std::string& file() const { return file_; }
     long line() const { return line_; }
-    bool atEnd() { skipSpace(); return pos_ >= end_; }
+    bool atEnd()
+    {
+        skipSpace();
+        return pos_ >= end_;
+    }
     std::size_t offset() const { return static_cast<std::size_t>(pos_ - begin_); }
 
     [[noreturn]] void fail(const std::string& what) const { throw InputError(file_, line_, what); }
@@ -38,8 +43,10 @@ public:
         while (pos_ < end_)
         {
             const char c = *pos_;
-            if (c == '\n') ++line_;
-            else if (c != ' ' && c != '\t' && c != '\r' && c != '\f' && c != '\v') break;
+            if (c == '\n')
+                ++line_;
+            else if (c != ' ' && c != '\t' && c != '\r' && c != '\f' && c != '\v')
+                break;
             ++pos_;
         }
     }
@@ -60,7 +67,11 @@ public:
         const char* start = pos_;
         while (pos_ < end_ && *pos_ != '\n') ++pos_;
         std::string_view s(start, static_cast<std::size_t>(pos_ - start));
-        if (pos_ < end_) { ++pos_; ++line_; }
+        if (pos_ < end_)
+        {
+            ++pos_;
+            ++line_;
+        }
         while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.remove_suffix(1);
         return s;
     }
@@ -85,23 +96,38 @@ public:
         auto [ptr, ec] = std::from_chars(start, end_, value);
         if (ec != std::errc() || (ptr < end_ && !isSpace(*ptr) && !isDelimiter(*ptr)))
             fail(std::string("expected ") + what + describeFound());
+        // nan and inf parse, but no mesh coordinate or length can be either.
+        if (!std::isfinite(value))
+            fail(std::string("expected ") + what + " (a finite number)" + describeFound());
         pos_ = ptr;
         return value;
+    }
+    // Fails unless `count` items of at least `minBytes` bytes each fit in the rest of the file:
+    // a count read from a header is checked before anything is allocated for it, so a corrupt
+    // header is an error instead of an out-of-memory kill.
+    void checkCount(std::uint64_t count, std::size_t minBytes, const char* what) const
+    {
+        const auto left = static_cast<std::uint64_t>(end_ - pos_);
+        if (count > left / minBytes)
+            fail("the file declares " + std::to_string(count) + " " + what + ", but only " +
+                 std::to_string(left) + " bytes follow (at least " + std::to_string(minBytes) +
+                 " per item): truncated or corrupt file");
     }
     // Requires the next token to be `word`.
     void expect(std::string_view word, const char* context = nullptr)
     {
         const std::string_view t = token();
         if (t != word)
-            fail("expected '" + std::string(word) + "'" + (context ? std::string(" ") + context : "") +
-                 (t.empty() ? ", found end of file" : ", found '" + std::string(t.substr(0, 40)) + "'"));
+            fail("expected '" + std::string(word) + "'" +
+                 (context ? std::string(" ") + context : "") +
+                 (t.empty() ? ", found end of file"
+                            : ", found '" + std::string(t.substr(0, 40)) + "'"));
     }
     // Requires the next non-space character to be c.
     void expectChar(char c)
     {
         skipSpaceAndComments();
-        if (pos_ >= end_ || *pos_ != c)
-            fail(std::string("expected '") + c + "'" + describeFound());
+        if (pos_ >= end_ || *pos_ != c) fail(std::string("expected '") + c + "'" + describeFound());
         ++pos_;
     }
     bool peekChar(char c)
@@ -145,13 +171,23 @@ public:
     // Moves forward to `p` (inside the buffer), counting the newlines skipped.
     void seek(const char* p)
     {
-        while (pos_ < p) { if (*pos_ == '\n') ++line_; ++pos_; }
+        while (pos_ < p)
+        {
+            if (*pos_ == '\n') ++line_;
+            ++pos_;
+        }
     }
 
-    static bool isSpace(char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-    static bool isDelimiter(char c) { return c == '(' || c == ')' || c == ';' || c == '{' || c == '}' || c == '"'; }
+    static bool isSpace(char c)
+    {
+        return c == ' ' || c == '\n' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+    }
+    static bool isDelimiter(char c)
+    {
+        return c == '(' || c == ')' || c == ';' || c == '{' || c == '}' || c == '"';
+    }
 
-private:
+  private:
     std::string describeFound() const
     {
         if (pos_ >= end_) return ", found end of file";

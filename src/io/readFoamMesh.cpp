@@ -1,5 +1,7 @@
 #include "io/foamMesh.hpp"
 
+#include <cmath>
+
 #include "core/TextCursor.hpp"
 
 #include <algorithm>
@@ -17,7 +19,7 @@ namespace
 // One OpenFOAM file in memory with its parsed FoamFile header.
 class FoamFile
 {
-public:
+  public:
     explicit FoamFile(const std::string& path)
         : bytes_(readFileBytes(path)), in_(path, bytes_.data(), bytes_.data() + bytes_.size())
     {
@@ -35,20 +37,24 @@ public:
             const std::string key(wordToken());
             std::string value;
             in_.skipSpace();
-            while (in_.peek() != ';' && in_.peek() != '\0' && in_.peek() != '\n') value.push_back(in_.peek()), in_.advance();
+            while (in_.peek() != ';' && in_.peek() != '\0' && in_.peek() != '\n')
+                value.push_back(in_.peek()), in_.advance();
             if (in_.peek() != ';') in_.fail("expected ';' after FoamFile entry '" + key + "'");
             in_.advance();
             while (!value.empty() && value.back() == ' ') value.pop_back();
-            if (value.size() >= 2 && value.front() == '"') value = value.substr(1, value.size() - 2);
+            if (value.size() >= 2 && value.front() == '"')
+                value = value.substr(1, value.size() - 2);
             header_[key] = value;
         }
         const std::string format = header_["format"];
-        if (format != "ascii" && format != "binary") in_.fail("expected format ascii or binary in the FoamFile header");
+        if (format != "ascii" && format != "binary")
+            in_.fail("expected format ascii or binary in the FoamFile header");
         binary_ = format == "binary";
         const std::string arch = header_.count("arch") ? header_["arch"] : "";
         if (arch.find("label=64") != std::string::npos) labelBytes_ = 8;
         if (arch.find("scalar=32") != std::string::npos) scalarBytes_ = 4;
-        if (arch.find("MSB") != std::string::npos) in_.fail("big-endian (MSB) binary files are not supported");
+        if (arch.find("MSB") != std::string::npos)
+            in_.fail("big-endian (MSB) binary files are not supported");
     }
 
     TextCursor& in() { return in_; }
@@ -63,7 +69,9 @@ public:
     {
         in_.skipSpaceAndComments();
         const char* start = in_.position();
-        while (in_.peek() != '\0' && !TextCursor::isSpace(in_.peek()) && !TextCursor::isDelimiter(in_.peek())) in_.advance();
+        while (in_.peek() != '\0' && !TextCursor::isSpace(in_.peek()) &&
+               !TextCursor::isDelimiter(in_.peek()))
+            in_.advance();
         return {start, static_cast<std::size_t>(in_.position() - start)};
     }
 
@@ -79,9 +87,14 @@ public:
     std::vector<label> labelList(const char* what)
     {
         const long n = listSize(what);
-        std::vector<label> result(n);
         in_.skipSpaceAndComments();
-        if (in_.peek() == '{')
+        const bool uniform = in_.peek() == '{';
+        if (uniform && n > labelMax)
+            in_.fail(std::string("list of ") + what + " too long for 32-bit labels");
+        if (!uniform)
+            in_.checkCount(static_cast<std::uint64_t>(n), binary_ ? labelBytes_ : 2, what);
+        std::vector<label> result(n);
+        if (uniform)
         {
             in_.advance();
             const long v = in_.integer<long>(what);
@@ -94,7 +107,10 @@ public:
         if (binary_)
         {
             const char* p = in_.binary(static_cast<std::size_t>(n) * labelBytes_, what);
-            if (labelBytes_ == 4) std::memcpy(result.data(), p, n * 4);
+            if (labelBytes_ == 4)
+            {
+                if (n > 0) std::memcpy(result.data(), p, n * 4); // data() may be null when empty
+            }
             else
                 for (long i = 0; i < n; ++i)
                 {
@@ -112,8 +128,9 @@ public:
     std::vector<Vec3> vectorList(const char* what)
     {
         const long n = listSize(what);
-        std::vector<Vec3> result(n);
         in_.skipSpaceAndComments();
+        in_.checkCount(static_cast<std::uint64_t>(n), binary_ ? 3 * scalarBytes_ : 8, what);
+        std::vector<Vec3> result(n);
         if (binary_ && n == 0 && in_.peek() != '(') return result;
         in_.expectChar('(');
         if (binary_)
@@ -134,6 +151,10 @@ public:
                         std::memcpy(&v, p + (3 * i + k) * 4, 4);
                         result[i][k] = v;
                     }
+                    if (!std::isfinite(result[i][k]))
+                        in_.fail(std::string("expected ") + what +
+                                 " (finite numbers), found a non-finite value in entry " +
+                                 std::to_string(i) + " of the binary list");
                 }
         }
         else
@@ -149,7 +170,7 @@ public:
         return result;
     }
 
-private:
+  private:
     std::vector<char> bytes_;
     TextCursor in_;
     std::map<std::string, std::string> header_;
@@ -163,7 +184,9 @@ std::string findFile(const fs::path& dir, const std::string& name, bool required
     // OpenFOAM's rule: the plain file wins over its .gz twin.
     if (fs::exists(dir / name)) return (dir / name).string();
     if (fs::exists(dir / (name + ".gz"))) return (dir / (name + ".gz")).string();
-    if (required) throw InputError((dir / name).string(), 0, "missing polyMesh file (expected " + name + " or " + name + ".gz)");
+    if (required)
+        throw InputError((dir / name).string(), 0,
+                         "missing polyMesh file (expected " + name + " or " + name + ".gz)");
     return "";
 }
 
@@ -178,14 +201,18 @@ labelCompactList readFaces(const std::string& path)
         faces.offsets = file.labelList("face offsets");
         faces.values = file.labelList("face vertices");
         if (faces.offsets.empty()) faces.offsets.push_back(0);
-        if (faces.offsets.front() != 0 || static_cast<std::size_t>(faces.offsets.back()) != faces.values.size())
+        if (faces.offsets.front() != 0 ||
+            static_cast<std::size_t>(faces.offsets.back()) != faces.values.size())
             in.fail("inconsistent faceCompactList: offsets do not match the vertex list");
         for (std::size_t i = 1; i < faces.offsets.size(); ++i)
-            if (faces.offsets[i] < faces.offsets[i - 1]) in.fail("decreasing offsets in faceCompactList");
+            if (faces.offsets[i] < faces.offsets[i - 1])
+                in.fail("decreasing offsets in faceCompactList");
         return faces;
     }
-    if (cls != "faceList") in.fail("expected class faceList or faceCompactList, found '" + cls + "'");
+    if (cls != "faceList")
+        in.fail("expected class faceList or faceCompactList, found '" + cls + "'");
     const long n = file.listSize("number of faces");
+    in.checkCount(static_cast<std::uint64_t>(n), 3, "faces");
     faces.offsets.reserve(n + 1);
     faces.values.reserve(static_cast<std::size_t>(n) * 4);
     in.expectChar('(');
@@ -254,15 +281,31 @@ std::vector<Patch> readBoundary(const std::string& path)
             }
             const std::string key(file.wordToken());
             if (key.empty()) in.fail("expected a patch entry or '}'");
-            if (key == "nFaces") { p.size = in.integer<label>("nFaces"); in.expectChar(';'); haveSize = true; }
-            else if (key == "startFace") { p.start = in.integer<label>("startFace"); in.expectChar(';'); haveStart = true; }
+            if (key == "nFaces")
+            {
+                p.size = in.integer<label>("nFaces");
+                in.expectChar(';');
+                haveSize = true;
+            }
+            else if (key == "startFace")
+            {
+                p.start = in.integer<label>("startFace");
+                in.expectChar(';');
+                haveStart = true;
+            }
             else
             {
                 auto tokens = valueTokens(file);
-                if (key == "type" && !tokens.empty()) { p.type = tokens[0]; haveType = true; }
+                if (key == "type" && !tokens.empty())
+                {
+                    p.type = tokens[0];
+                    haveType = true;
+                }
                 if (key == "inGroups")
                     for (const auto& t : tokens)
-                        if (t != "(" && t != ")" && t.find("List<") != 0 && !(t[0] >= '0' && t[0] <= '9')) p.inGroups.push_back(t);
+                        if (t != "(" && t != ")" && t.find("List<") != 0 &&
+                            !(t[0] >= '0' && t[0] <= '9'))
+                            p.inGroups.push_back(t);
             }
         }
         if (!haveType || !haveSize || !haveStart)
@@ -300,10 +343,13 @@ std::vector<Zone> readZones(const std::string& path, const char* labelsKey)
                 if (in.peek() == 'L') file.wordToken(); // List<label> / List<bool>
                 std::vector<label> values = file.labelList(key.c_str());
                 in.expectChar(';');
-                if (key == labelsKey) z.labels = std::move(values);
-                else z.flipMap.assign(values.begin(), values.end());
+                if (key == labelsKey)
+                    z.labels = std::move(values);
+                else
+                    z.flipMap.assign(values.begin(), values.end());
             }
-            else valueTokens(file);
+            else
+                valueTokens(file);
         }
         zones.push_back(std::move(z));
     }
@@ -317,7 +363,8 @@ std::string foamMeshDirectory(const std::string& path)
 {
     const fs::path p(path);
     for (const fs::path& dir : {p / "constant" / "polyMesh", p})
-        if (fs::is_directory(dir) && (fs::exists(dir / "faces") || fs::exists(dir / "faces.gz"))) return dir.string();
+        if (fs::is_directory(dir) && (fs::exists(dir / "faces") || fs::exists(dir / "faces.gz")))
+            return dir.string();
     return "";
 }
 
@@ -325,7 +372,8 @@ PolyMesh readFoamMesh(const std::string& path)
 {
     const std::string dirName = foamMeshDirectory(path);
     if (dirName.empty())
-        throw InputError(path, 0, "not an OpenFOAM case: expected constant/polyMesh/faces (or faces.gz)");
+        throw InputError(path, 0,
+                         "not an OpenFOAM case: expected constant/polyMesh/faces (or faces.gz)");
     const fs::path dir(dirName);
     PolyMesh mesh;
     {
@@ -342,11 +390,14 @@ PolyMesh readFoamMesh(const std::string& path)
         mesh.neighbour = file.labelList("neighbour");
     }
     mesh.patches = readBoundary(findFile(dir, "boundary", true));
-    if (auto z = findFile(dir, "cellZones", false); !z.empty()) mesh.cellZones = readZones(z, "cellLabels");
-    if (auto z = findFile(dir, "faceZones", false); !z.empty()) mesh.faceZones = readZones(z, "faceLabels");
+    if (auto z = findFile(dir, "cellZones", false); !z.empty())
+        mesh.cellZones = readZones(z, "cellLabels");
+    if (auto z = findFile(dir, "faceZones", false); !z.empty())
+        mesh.faceZones = readZones(z, "faceLabels");
 
     // Old-style neighbour lists have one entry per face, -1 on the boundary.
-    while (!mesh.neighbour.empty() && mesh.neighbour.back() == -1 && mesh.neighbour.size() == mesh.owner.size())
+    while (!mesh.neighbour.empty() && mesh.neighbour.back() == -1 &&
+           mesh.neighbour.size() == mesh.owner.size())
     {
         const auto firstBoundary = std::find(mesh.neighbour.begin(), mesh.neighbour.end(), -1);
         mesh.neighbour.erase(firstBoundary, mesh.neighbour.end());
@@ -355,16 +406,30 @@ PolyMesh readFoamMesh(const std::string& path)
     const std::string facesFile = (dir / "faces").string();
     if (static_cast<label>(mesh.owner.size()) != mesh.nFaces())
         throw InputError((dir / "owner").string(), 0,
-                         "expected " + std::to_string(mesh.nFaces()) + " owners (one per face), found " + std::to_string(mesh.owner.size()));
+                         "expected " + std::to_string(mesh.nFaces()) +
+                             " owners (one per face), found " + std::to_string(mesh.owner.size()));
     if (mesh.neighbour.size() > mesh.owner.size())
         throw InputError((dir / "neighbour").string(), 0, "more neighbours than faces");
     for (label v : mesh.faces.values)
         if (v < 0 || v >= mesh.nPoints())
-            throw InputError(facesFile, 0, "face vertex " + std::to_string(v) + " out of range (nPoints " + std::to_string(mesh.nPoints()) + ")");
-    for (label c : mesh.owner)
-        if (c < 0) throw InputError((dir / "owner").string(), 0, "negative owner cell");
-    for (label c : mesh.neighbour)
-        if (c < 0) throw InputError((dir / "neighbour").string(), 0, "negative neighbour cell");
+            throw InputError(facesFile, 0,
+                             "face vertex " + std::to_string(v) + " out of range (nPoints " +
+                                 std::to_string(mesh.nPoints()) + ")");
+    // A cell has at least 4 faces and each face at most 2 cells, so a valid cell label is
+    // below nFaces; a larger one is corrupt (and would make every per-cell array huge).
+    for (std::size_t f = 0; f < mesh.owner.size(); ++f)
+        if (mesh.owner[f] < 0 || mesh.owner[f] >= mesh.nFaces())
+            throw InputError((dir / "owner").string(), 0,
+                             "owner of face " + std::to_string(f) + " is cell " +
+                                 std::to_string(mesh.owner[f]) + ": expected a cell label in 0.." +
+                                 std::to_string(mesh.nFaces() - 1));
+    for (std::size_t f = 0; f < mesh.neighbour.size(); ++f)
+        if (mesh.neighbour[f] < 0 || mesh.neighbour[f] >= mesh.nFaces())
+            throw InputError((dir / "neighbour").string(), 0,
+                             "neighbour of face " + std::to_string(f) + " is cell " +
+                                 std::to_string(mesh.neighbour[f]) +
+                                 ": expected a cell label in 0.." +
+                                 std::to_string(mesh.nFaces() - 1));
     return mesh;
 }
 

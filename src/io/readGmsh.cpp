@@ -3,9 +3,11 @@
 #include "core/TextCursor.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <omp.h>
 #include <optional>
+#include <unordered_map>
 
 namespace pd
 {
@@ -27,40 +29,70 @@ ElementType elementType(int type)
 {
     switch (type)
     {
-    case 15: return {1, 0, 1, false, {}};
-    case 1: return {2, 1, 2, false, {}};
-    case 8: return {3, 1, 2, true, {}};
-    case 26: return {4, 1, 2, true, {}};
-    case 27: return {5, 1, 2, true, {}};
-    case 28: return {6, 1, 2, true, {}};
-    case 2: return {3, 2, 3, false, {}};
-    case 9: return {6, 2, 3, true, {}};
-    case 20: return {9, 2, 3, true, {}};
-    case 21: return {10, 2, 3, true, {}};
-    case 22: return {12, 2, 3, true, {}};
-    case 23: return {15, 2, 3, true, {}};
-    case 3: return {4, 2, 4, false, {}};
-    case 16: return {8, 2, 4, true, {}};
-    case 10: return {9, 2, 4, true, {}};
-    case 4: return {4, 3, 4, false, CellShape::tet};
-    case 11: return {10, 3, 4, true, CellShape::tet};
-    case 29: return {20, 3, 4, true, CellShape::tet};
-    case 30: return {35, 3, 4, true, CellShape::tet};
-    case 31: return {56, 3, 4, true, CellShape::tet};
-    case 5: return {8, 3, 8, false, CellShape::hex};
-    case 17: return {20, 3, 8, true, CellShape::hex};
-    case 12: return {27, 3, 8, true, CellShape::hex};
-    case 92: return {64, 3, 8, true, CellShape::hex};
-    case 6: return {6, 3, 6, false, CellShape::prism};
-    case 18: return {15, 3, 6, true, CellShape::prism};
-    case 13: return {18, 3, 6, true, CellShape::prism};
-    case 7: return {5, 3, 5, false, CellShape::pyramid};
-    case 19: return {13, 3, 5, true, CellShape::pyramid};
-    case 14: return {14, 3, 5, true, CellShape::pyramid};
-    default: return {};
+    case 15:
+        return {1, 0, 1, false, {}};
+    case 1:
+        return {2, 1, 2, false, {}};
+    case 8:
+        return {3, 1, 2, true, {}};
+    case 26:
+        return {4, 1, 2, true, {}};
+    case 27:
+        return {5, 1, 2, true, {}};
+    case 28:
+        return {6, 1, 2, true, {}};
+    case 2:
+        return {3, 2, 3, false, {}};
+    case 9:
+        return {6, 2, 3, true, {}};
+    case 20:
+        return {9, 2, 3, true, {}};
+    case 21:
+        return {10, 2, 3, true, {}};
+    case 22:
+        return {12, 2, 3, true, {}};
+    case 23:
+        return {15, 2, 3, true, {}};
+    case 3:
+        return {4, 2, 4, false, {}};
+    case 16:
+        return {8, 2, 4, true, {}};
+    case 10:
+        return {9, 2, 4, true, {}};
+    case 4:
+        return {4, 3, 4, false, CellShape::tet};
+    case 11:
+        return {10, 3, 4, true, CellShape::tet};
+    case 29:
+        return {20, 3, 4, true, CellShape::tet};
+    case 30:
+        return {35, 3, 4, true, CellShape::tet};
+    case 31:
+        return {56, 3, 4, true, CellShape::tet};
+    case 5:
+        return {8, 3, 8, false, CellShape::hex};
+    case 17:
+        return {20, 3, 8, true, CellShape::hex};
+    case 12:
+        return {27, 3, 8, true, CellShape::hex};
+    case 92:
+        return {64, 3, 8, true, CellShape::hex};
+    case 6:
+        return {6, 3, 6, false, CellShape::prism};
+    case 18:
+        return {15, 3, 6, true, CellShape::prism};
+    case 13:
+        return {18, 3, 6, true, CellShape::prism};
+    case 7:
+        return {5, 3, 5, false, CellShape::pyramid};
+    case 19:
+        return {13, 3, 5, true, CellShape::pyramid};
+    case 14:
+        return {14, 3, 5, true, CellShape::pyramid};
+    default:
+        return {};
     }
 }
-
 
 // The fast path for the big line-structured sections of ASCII files ($Nodes and $Elements of
 // msh 2.2): the section is cut at line boundaries into one chunk per thread and each chunk is
@@ -70,7 +102,7 @@ ElementType elementType(int type)
 // needs no error messages and accepts exactly what the serial parser accepts for such files.
 class LineScanner
 {
-public:
+  public:
     LineScanner(const char* begin, const char* end) : p_(begin), end_(end) {}
     bool atEnd() const { return p_ >= end_; }
     const char* position() const { return p_; }
@@ -80,7 +112,8 @@ public:
         skipBlanks();
         const char* start = p_;
         std::uint64_t v = 0;
-        while (p_ < end_ && static_cast<unsigned>(*p_ - '0') < 10 && p_ - start < 18) v = 10 * v + static_cast<unsigned>(*p_++ - '0');
+        while (p_ < end_ && static_cast<unsigned>(*p_ - '0') < 10 && p_ - start < 18)
+            v = 10 * v + static_cast<unsigned>(*p_++ - '0');
         value = v;
         return p_ > start && fieldEnds();
     }
@@ -102,12 +135,15 @@ public:
         return true;
     }
 
-private:
+  private:
     void skipBlanks()
     {
         while (p_ < end_ && (*p_ == ' ' || *p_ == '\t')) ++p_;
     }
-    bool fieldEnds() const { return p_ >= end_ || *p_ == ' ' || *p_ == '\t' || *p_ == '\r' || *p_ == '\n'; }
+    bool fieldEnds() const
+    {
+        return p_ >= end_ || *p_ == ' ' || *p_ == '\t' || *p_ == '\r' || *p_ == '\n';
+    }
 
     const char* p_;
     const char* end_;
@@ -120,7 +156,8 @@ std::vector<const char*> splitLines(const char* begin, const char* end, int part
     const std::size_t length = static_cast<std::size_t>(end - begin);
     for (int k = 1; k < parts; ++k)
     {
-        const char* c = begin + length * static_cast<std::size_t>(k) / static_cast<std::size_t>(parts);
+        const char* c =
+            begin + length * static_cast<std::size_t>(k) / static_cast<std::size_t>(parts);
         c = std::max(c, cuts.back());
         const void* nl = std::memchr(c, '\n', static_cast<std::size_t>(end - c));
         c = nl ? static_cast<const char*>(nl) + 1 : end;
@@ -136,11 +173,53 @@ int chunkCount(std::size_t bytes)
     return bytes < (std::size_t{1} << 22) ? 1 : std::max(1, omp_get_max_threads());
 }
 
+// Node tag -> node index: a dense table while the tags are reasonably compact (the usual
+// case: one load per lookup), a hash map above that, so that a few nodes with huge tags (msh
+// allows gaps) cannot make the table huge.
+class NodeTagMap
+{
+  public:
+    void reset(std::size_t expectedNodes, std::size_t maxTag)
+    {
+        sparse_.clear();
+        limit_ = 8 * expectedNodes + (std::size_t{1} << 20);
+        dense_.assign(std::min(maxTag, limit_ - 1) + 1, NO_INDEX);
+    }
+    label find(std::uint64_t tag) const
+    {
+        if (tag < dense_.size()) return dense_[tag];
+        if (tag < limit_ || sparse_.empty()) return NO_INDEX;
+        const auto it = sparse_.find(tag);
+        return it == sparse_.end() ? NO_INDEX : it->second;
+    }
+    // False if the tag is already there.
+    bool insert(std::uint64_t tag, label index)
+    {
+        if (tag >= limit_) return sparse_.emplace(tag, index).second;
+        if (tag >= dense_.size())
+            dense_.resize(
+                std::min<std::size_t>(std::max<std::size_t>(tag + 1, 2 * dense_.size()), limit_),
+                NO_INDEX);
+        if (dense_[tag] != NO_INDEX) return false;
+        dense_[tag] = index;
+        return true;
+    }
+    // The dense table, complete when nothing went to the hash map (the fast element parser).
+    const std::vector<label>& dense() const { return dense_; }
+    bool denseOnly() const { return sparse_.empty(); }
+
+  private:
+    std::vector<label> dense_;
+    std::unordered_map<std::uint64_t, label> sparse_;
+    std::size_t limit_ = std::size_t{1} << 20;
+};
+
 class GmshReader
 {
-public:
+  public:
     GmshReader(const std::string& path, std::vector<char>&& bytes, GmshInfo& info)
-        : path_(path), bytes_(std::move(bytes)), in_(path, bytes_.data(), bytes_.data() + bytes_.size()), info_(info)
+        : path_(path), bytes_(std::move(bytes)),
+          in_(path, bytes_.data(), bytes_.data() + bytes_.size()), info_(info)
     {
     }
 
@@ -153,7 +232,8 @@ public:
             const std::string_view section = in_.token();
             if (section.empty()) break;
             if (section.front() != '$' || section.starts_with("$End"))
-                in_.fail("expected a section header such as $Nodes, found '" + std::string(section.substr(0, 40)) + "'");
+                in_.fail("expected a section header such as $Nodes, found '" +
+                         std::string(section.substr(0, 40)) + "'");
             // Section headers end their line; binary data starts right after the newline.
             in_.skipLine();
             if (section == "$MeshFormat")
@@ -162,21 +242,33 @@ public:
                 haveFormat = true;
             }
             else if (!haveFormat)
-                throw InputError(path_, line, "expected $MeshFormat as the first section, found '" + std::string(section) + "'");
-            else if (section == "$PhysicalNames") readPhysicalNames();
-            else if (section == "$Entities") readEntities();
+                throw InputError(path_, line,
+                                 "expected $MeshFormat as the first section, found '" +
+                                     std::string(section) + "'");
+            else if (section == "$PhysicalNames")
+                readPhysicalNames();
+            else if (section == "$Entities")
+                readEntities();
             else if (section == "$Nodes")
             {
-                if (info_.version < 4) readNodes2(); else readNodes4();
+                if (info_.version < 4)
+                    readNodes2();
+                else
+                    readNodes4();
                 haveNodes = true;
             }
             else if (section == "$Elements")
             {
-                if (!haveNodes) throw InputError(path_, line, "$Elements before $Nodes: expected $Nodes first");
-                if (info_.version < 4) readElements2(); else readElements4();
+                if (!haveNodes)
+                    throw InputError(path_, line, "$Elements before $Nodes: expected $Nodes first");
+                if (info_.version < 4)
+                    readElements2();
+                else
+                    readElements4();
                 haveElements = true;
             }
-            else skipSection(std::string(section.substr(1)), line);
+            else
+                skipSection(std::string(section.substr(1)), line);
         }
         if (!haveFormat) in_.fail("expected $MeshFormat, the file is empty or not a Gmsh mesh");
         if (!haveNodes) in_.fail("expected a $Nodes section, found end of file");
@@ -184,15 +276,20 @@ public:
         return finish();
     }
 
-private:
+  private:
     // ---- sections shared by both versions ----
     void readFormat()
     {
         const std::string_view v = in_.token();
-        if (v == "2.2" || v == "2.1" || v == "2") info_.version = 2.2;
-        else if (v == "4.1") info_.version = 4.1;
-        else if (v == "4" || v == "4.0") in_.fail("msh format 4.0 is not supported: expected 2.2 or 4.1 (re-save with Gmsh >= 4.1)");
-        else in_.fail("expected msh version 2.2 or 4.1, found '" + std::string(v) + "'");
+        if (v == "2.2" || v == "2.1" || v == "2")
+            info_.version = 2.2;
+        else if (v == "4.1")
+            info_.version = 4.1;
+        else if (v == "4" || v == "4.0")
+            in_.fail(
+                "msh format 4.0 is not supported: expected 2.2 or 4.1 (re-save with Gmsh >= 4.1)");
+        else
+            in_.fail("expected msh version 2.2 or 4.1, found '" + std::string(v) + "'");
         const int fileType = in_.integer<int>("file type (0 = ASCII, 1 = binary)");
         const int dataSize = in_.integer<int>("data size");
         if (fileType != 0 && fileType != 1) in_.fail("expected file type 0 or 1");
@@ -211,6 +308,8 @@ private:
     void readPhysicalNames()
     {
         const long n = in_.integer<long>("number of physical names");
+        if (n < 0) in_.fail("expected a non-negative number of physical names");
+        in_.checkCount(static_cast<std::uint64_t>(n), 6, "physical names");
         for (long i = 0; i < n; ++i)
         {
             const int dim = in_.integer<int>("physical dimension");
@@ -219,7 +318,8 @@ private:
             std::string_view rest = in_.restOfLine();
             const auto q0 = rest.find('"');
             const auto q1 = rest.rfind('"');
-            if (q0 == std::string_view::npos || q1 == q0) in_.fail("expected a quoted physical name");
+            if (q0 == std::string_view::npos || q1 == q0)
+                in_.fail("expected a quoted physical name");
             physicalNames_[{dim, tag}] = std::string(rest.substr(q0 + 1, q1 - q0 - 1));
         }
         in_.expect("$EndPhysicalNames");
@@ -240,10 +340,15 @@ private:
     // ---- nodes ----
     void addNode(std::size_t tag, const Vec3& x)
     {
-        if (tag == 0 || tag > 2'000'000'000) in_.fail("node tag " + std::to_string(tag) + " out of range");
-        if (tag >= tagToNode_.size()) tagToNode_.resize(std::max<std::size_t>(tag + 1, tagToNode_.size() * 2), NO_INDEX);
-        if (tagToNode_[tag] != NO_INDEX) in_.fail("node " + std::to_string(tag) + " defined twice");
-        tagToNode_[tag] = static_cast<label>(points_.size());
+        if (tag == 0 || tag > 2'000'000'000)
+            in_.fail("node tag " + std::to_string(tag) + " out of range");
+        if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+            in_.fail("node " + std::to_string(tag) +
+                     " has a coordinate that is not a finite number");
+        if (points_.size() >= static_cast<std::size_t>(labelMax))
+            in_.fail("too many nodes for 32-bit labels");
+        if (!tagToNode_.insert(tag, static_cast<label>(points_.size())))
+            in_.fail("node " + std::to_string(tag) + " defined twice");
         points_.push_back(x);
     }
 
@@ -251,12 +356,14 @@ private:
     {
         const long n = in_.integer<long>("number of nodes");
         if (n < 0) in_.fail("expected a non-negative number of nodes");
+        in_.checkCount(static_cast<std::uint64_t>(n), info_.binary ? 28 : 8, "nodes");
         points_.reserve(n);
-        tagToNode_.assign(n + 1, NO_INDEX);
+        tagToNode_.reset(static_cast<std::size_t>(n), static_cast<std::size_t>(n));
         if (info_.binary)
         {
             in_.skipLine();
-            const char* p = in_.binary(static_cast<std::size_t>(n) * (4 + 24), "node data ($Nodes)");
+            const char* p =
+                in_.binary(static_cast<std::size_t>(n) * (4 + 24), "node data ($Nodes)");
             for (long i = 0; i < n; ++i, p += 28)
             {
                 int tag;
@@ -295,8 +402,10 @@ private:
         value<std::size_t>(bin, "minimum node tag");
         const std::size_t maxTag = value<std::size_t>(bin, "maximum node tag");
         if (maxTag > 2'000'000'000) in_.fail("node tags too large");
+        in_.checkCount(nBlocks, bin ? 24 : 8, "node blocks");
+        in_.checkCount(nNodes, bin ? 32 : 8, "nodes");
         points_.reserve(nNodes);
-        tagToNode_.assign(maxTag + 1, NO_INDEX);
+        tagToNode_.reset(nNodes, maxTag);
         std::vector<std::size_t> tags;
         for (std::size_t b = 0; b < nBlocks; ++b)
         {
@@ -310,8 +419,11 @@ private:
             if (bin)
             {
                 const char* p = in_.binary(n * sizeof(std::size_t), "node tags");
-                std::memcpy(tags.data(), p, n * sizeof(std::size_t));
-                if (parametric) in_.fail("parametric node blocks are not supported in binary files");
+                if (n > 0)
+                    std::memcpy(tags.data(), p,
+                                n * sizeof(std::size_t)); // data() may be null when empty
+                if (parametric)
+                    in_.fail("parametric node blocks are not supported in binary files");
                 const char* xyz = in_.binary(n * 24, "node coordinates");
                 for (std::size_t i = 0; i < n; ++i)
                 {
@@ -342,7 +454,11 @@ private:
     {
         const bool bin = info_.binary;
         std::size_t count[4];
-        for (auto& c : count) c = value<std::size_t>(bin, "number of entities");
+        for (auto& c : count)
+        {
+            c = value<std::size_t>(bin, "number of entities");
+            in_.checkCount(c, bin ? 40 : 10, "entities");
+        }
         for (int dim = 0; dim < 4; ++dim)
         {
             for (std::size_t i = 0; i < count[dim]; ++i)
@@ -351,8 +467,10 @@ private:
                 const int nReal = dim == 0 ? 3 : 6;
                 for (int k = 0; k < nReal; ++k)
                 {
-                    if (bin) in_.binaryValue<double>("entity bounding box");
-                    else in_.real("entity bounding box");
+                    if (bin)
+                        in_.binaryValue<double>("entity bounding box");
+                    else
+                        in_.real("entity bounding box");
                 }
                 const std::size_t nPhysical = value<std::size_t>(bin, "number of physical tags");
                 int firstPhysical = 0;
@@ -365,8 +483,10 @@ private:
                 if (nPhysical > 0 && (dim == 2 || dim == 3)) anyPhysical_ = true;
                 if (dim > 0)
                 {
-                    const std::size_t nBounding = value<std::size_t>(bin, "number of bounding entities");
-                    for (std::size_t k = 0; k < nBounding; ++k) value<int>(bin, "bounding entity tag");
+                    const std::size_t nBounding =
+                        value<std::size_t>(bin, "number of bounding entities");
+                    for (std::size_t k = 0; k < nBounding; ++k)
+                        value<int>(bin, "bounding entity tag");
                 }
             }
         }
@@ -376,21 +496,25 @@ private:
     // ---- elements ----
     label node(std::size_t tag, std::size_t elementTag)
     {
-        if (tag >= tagToNode_.size() || tagToNode_[tag] == NO_INDEX)
-            in_.fail("element " + std::to_string(elementTag) + " references node " + std::to_string(tag) +
-                     ", which is not in $Nodes");
-        return tagToNode_[tag];
+        const label index = tagToNode_.find(tag);
+        if (index == NO_INDEX)
+            in_.fail("element " + std::to_string(elementTag) + " references node " +
+                     std::to_string(tag) + ", which is not in $Nodes");
+        return index;
     }
 
     void addElement(int type, std::size_t elementTag, int physical, int entity, const label* nodes)
     {
         const ElementType et = elementType(type);
-        if (et.dim < 0) in_.fail("unsupported element type " + std::to_string(type) + " (element " + std::to_string(elementTag) + ")");
+        if (et.dim < 0)
+            in_.fail("unsupported element type " + std::to_string(type) + " (element " +
+                     std::to_string(elementTag) + ")");
         if (et.dim < 2) return;
         if (et.higherOrder) ++info_.higherOrderElements;
         if (et.dim == 3)
         {
             cellShape_.push_back(*et.shape);
+            cellTag_.push_back(elementTag);
             cellVertices_.appendRow(nodes, nodes + et.corners);
             cellPhysical_.push_back(physical);
             cellEntity_.push_back(entity);
@@ -407,6 +531,7 @@ private:
     {
         const long n = in_.integer<long>("number of elements");
         if (n < 0) in_.fail("expected a non-negative number of elements");
+        in_.checkCount(static_cast<std::uint64_t>(n), 8, "elements");
         std::vector<label> nodes;
         if (info_.binary)
         {
@@ -418,18 +543,24 @@ private:
                 const int nFollow = in_.binaryValue<int>("element block header");
                 const int nTags = in_.binaryValue<int>("element block header");
                 const ElementType et = elementType(type);
-                if (et.dim < 0) in_.fail("unsupported element type " + std::to_string(type) + " in binary element block");
-                if (nFollow <= 0 || nFollow > n - done || nTags < 0) in_.fail("corrupt binary element block header");
+                if (et.dim < 0)
+                    in_.fail("unsupported element type " + std::to_string(type) +
+                             " in binary element block");
+                if (nFollow <= 0 || nFollow > n - done || nTags < 0 || nTags > 64)
+                    in_.fail("corrupt binary element block header");
                 const std::size_t ints = static_cast<std::size_t>(1 + nTags + et.nodes);
-                const char* p = in_.binary(static_cast<std::size_t>(nFollow) * ints * 4, "element data");
+                const char* p =
+                    in_.binary(static_cast<std::size_t>(nFollow) * ints * 4, "element data");
                 std::vector<int> rec(ints);
                 nodes.resize(et.nodes);
                 for (int e = 0; e < nFollow; ++e)
                 {
                     std::memcpy(rec.data(), p + e * ints * 4, ints * 4);
                     const std::size_t tag = static_cast<std::size_t>(rec[0]);
-                    for (int k = 0; k < et.nodes; ++k) nodes[k] = node(static_cast<std::size_t>(rec[1 + nTags + k]), tag);
-                    addElement(type, tag, nTags > 0 ? rec[1] : 0, nTags > 1 ? rec[2] : 0, nodes.data());
+                    for (int k = 0; k < et.nodes; ++k)
+                        nodes[k] = node(static_cast<std::size_t>(rec[1 + nTags + k]), tag);
+                    addElement(type, tag, nTags > 0 ? rec[1] : 0, nTags > 1 ? rec[2] : 0,
+                               nodes.data());
                 }
                 done += nFollow;
             }
@@ -441,7 +572,9 @@ private:
                 const std::size_t tag = in_.integer<std::size_t>("element number");
                 const int type = in_.integer<int>("element type");
                 const ElementType et = elementType(type);
-                if (et.dim < 0) in_.fail("unsupported element type " + std::to_string(type) + " (element " + std::to_string(tag) + ")");
+                if (et.dim < 0)
+                    in_.fail("unsupported element type " + std::to_string(type) + " (element " +
+                             std::to_string(tag) + ")");
                 const int nTags = in_.integer<int>("number of element tags");
                 if (nTags < 0 || nTags > 64) in_.fail("expected a small number of element tags");
                 int physical = 0, entity = 0;
@@ -452,7 +585,8 @@ private:
                     if (k == 1) entity = t;
                 }
                 nodes.resize(et.nodes);
-                for (int k = 0; k < et.nodes; ++k) nodes[k] = node(in_.integer<std::size_t>("element node number"), tag);
+                for (int k = 0; k < et.nodes; ++k)
+                    nodes[k] = node(in_.integer<std::size_t>("element node number"), tag);
                 addElement(type, tag, physical, entity, nodes.data());
             }
         }
@@ -468,6 +602,8 @@ private:
         const std::size_t nElements = value<std::size_t>(bin, "number of elements");
         value<std::size_t>(bin, "minimum element tag");
         value<std::size_t>(bin, "maximum element tag");
+        in_.checkCount(nBlocks, bin ? 20 : 8, "element blocks");
+        in_.checkCount(nElements, bin ? 16 : 4, "elements");
         std::vector<label> nodes;
         std::vector<std::size_t> rec;
         for (std::size_t b = 0; b < nBlocks; ++b)
@@ -479,16 +615,22 @@ private:
             if (n > nElements) in_.fail("element block larger than the element count");
             const ElementType et = elementType(type);
             if (et.dim < 0) in_.fail("unsupported element type " + std::to_string(type));
-            if (et.dim != dim) in_.fail("element type " + std::to_string(type) + " in an entity of dimension " + std::to_string(dim));
+            if (et.dim != dim)
+                in_.fail("element type " + std::to_string(type) + " in an entity of dimension " +
+                         std::to_string(dim));
             auto it = entityPhysical_.find({dim, entity});
             const int physical = it == entityPhysical_.end() ? 0 : it->second;
             nodes.resize(et.nodes);
             rec.resize(1 + et.nodes);
-            const char* p = bin ? in_.binary(n * rec.size() * sizeof(std::size_t), "element data") : nullptr;
+            const char* p =
+                bin ? in_.binary(n * rec.size() * sizeof(std::size_t), "element data") : nullptr;
             for (std::size_t e = 0; e < n; ++e)
             {
-                if (bin) std::memcpy(rec.data(), p + e * rec.size() * sizeof(std::size_t), rec.size() * sizeof(std::size_t));
-                else for (auto& r : rec) r = in_.integer<std::size_t>("element tag or node tag");
+                if (bin)
+                    std::memcpy(rec.data(), p + e * rec.size() * sizeof(std::size_t),
+                                rec.size() * sizeof(std::size_t));
+                else
+                    for (auto& r : rec) r = in_.integer<std::size_t>("element tag or node tag");
                 for (int k = 0; k < et.nodes; ++k) nodes[k] = node(rec[1 + k], rec[0]);
                 addElement(type, rec[0], physical, entity, nodes.data());
             }
@@ -517,7 +659,8 @@ private:
     {
         const char *begin, *end;
         if (!sectionBody("$EndNodes", begin, end)) return false;
-        const std::vector<const char*> cuts = splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
+        const std::vector<const char*> cuts =
+            splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
         struct Chunk
         {
@@ -537,7 +680,8 @@ private:
             {
                 std::uint64_t tag;
                 Vec3 x;
-                if (!line.unsignedInt(tag) || !line.real(x.x) || !line.real(x.y) || !line.real(x.z) || !line.endLine())
+                if (!line.unsignedInt(tag) || !line.real(x.x) || !line.real(x.y) ||
+                    !line.real(x.z) || !line.endLine())
                 {
                     c.ok = false;
                     break;
@@ -559,15 +703,16 @@ private:
             for (std::size_t i = 0; i < c.tags.size(); ++i)
             {
                 const std::uint64_t tag = c.tags[i];
-                if (tag == 0 || tag > 2'000'000'000 || (tag < tagToNode_.size() && tagToNode_[tag] != NO_INDEX))
+                const Vec3& x = c.xyz[i];
+                if (tag == 0 || tag > 2'000'000'000 || !std::isfinite(x.x) || !std::isfinite(x.y) ||
+                    !std::isfinite(x.z) ||
+                    !tagToNode_.insert(tag, static_cast<label>(points_.size())))
                 {
                     points_.clear();
-                    tagToNode_.assign(static_cast<std::size_t>(n) + 1, NO_INDEX);
+                    tagToNode_.reset(static_cast<std::size_t>(n), static_cast<std::size_t>(n));
                     return false;
                 }
-                if (tag >= tagToNode_.size()) tagToNode_.resize(std::max<std::size_t>(tag + 1, tagToNode_.size() * 2), NO_INDEX);
-                tagToNode_[tag] = static_cast<label>(points_.size());
-                points_.push_back(c.xyz[i]);
+                points_.push_back(x);
             }
         in_.jump(end, 1 + static_cast<long>(n));
         return true;
@@ -579,7 +724,8 @@ private:
     {
         const char *begin, *end;
         if (!sectionBody("$EndElements", begin, end)) return false;
-        const std::vector<const char*> cuts = splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
+        const std::vector<const char*> cuts =
+            splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
         struct Chunk
         {
@@ -587,6 +733,7 @@ private:
             long elements = 0;
             label higherOrder = 0;
             std::vector<CellShape> cellShape;
+            std::vector<std::uint64_t> cellTag;
             std::vector<label> cellVertices;
             std::vector<int> cellPhysical, cellEntity;
             std::vector<label> faceVertices;
@@ -594,7 +741,8 @@ private:
             std::vector<int> facePhysical, faceEntity;
         };
         std::vector<Chunk> chunks(nChunks);
-        const std::vector<label>& tagToNode = tagToNode_;
+        const std::vector<label>& tagToNode =
+            tagToNode_.dense(); // misses fall back to the serial parser
 #pragma omp parallel for schedule(static, 1)
         for (int k = 0; k < nChunks; ++k)
         {
@@ -610,8 +758,8 @@ private:
             while (!line.atEnd())
             {
                 std::uint64_t tag, type, nTags, t;
-                c.ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax && line.unsignedInt(nTags) &&
-                       nTags <= 64;
+                c.ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax &&
+                       line.unsignedInt(nTags) && nTags <= 64;
                 const ElementType et = c.ok ? elementType(static_cast<int>(type)) : ElementType{};
                 c.ok = c.ok && et.dim >= 0;
                 int physical = 0, entity = 0;
@@ -634,6 +782,7 @@ private:
                 if (et.dim == 3)
                 {
                     c.cellShape.push_back(*et.shape);
+                    c.cellTag.push_back(tag);
                     c.cellVertices.insert(c.cellVertices.end(), nodes, nodes + et.corners);
                     c.cellPhysical.push_back(physical);
                     c.cellEntity.push_back(entity);
@@ -666,6 +815,7 @@ private:
         cellVertices_.reserve(static_cast<label>(nCells), nCellVertices);
         boundaryFaces_.reserve(static_cast<label>(nFaces), nFaceVertices);
         cellShape_.reserve(nCells);
+        cellTag_.reserve(nCells);
         cellPhysical_.reserve(nCells);
         cellEntity_.reserve(nCells);
         boundaryPhysical_.reserve(nFaces);
@@ -678,20 +828,24 @@ private:
             {
                 const auto k = static_cast<std::size_t>(shapeVertexCount(shape));
                 cellVertices_.appendRow(c.cellVertices.begin() + static_cast<std::ptrdiff_t>(at),
-                                        c.cellVertices.begin() + static_cast<std::ptrdiff_t>(at + k));
+                                        c.cellVertices.begin() +
+                                            static_cast<std::ptrdiff_t>(at + k));
                 at += k;
             }
             cellShape_.insert(cellShape_.end(), c.cellShape.begin(), c.cellShape.end());
+            cellTag_.insert(cellTag_.end(), c.cellTag.begin(), c.cellTag.end());
             cellPhysical_.insert(cellPhysical_.end(), c.cellPhysical.begin(), c.cellPhysical.end());
             cellEntity_.insert(cellEntity_.end(), c.cellEntity.begin(), c.cellEntity.end());
             at = 0;
             for (std::uint8_t k : c.faceSize)
             {
                 boundaryFaces_.appendRow(c.faceVertices.begin() + static_cast<std::ptrdiff_t>(at),
-                                         c.faceVertices.begin() + static_cast<std::ptrdiff_t>(at + k));
+                                         c.faceVertices.begin() +
+                                             static_cast<std::ptrdiff_t>(at + k));
                 at += k;
             }
-            boundaryPhysical_.insert(boundaryPhysical_.end(), c.facePhysical.begin(), c.facePhysical.end());
+            boundaryPhysical_.insert(boundaryPhysical_.end(), c.facePhysical.begin(),
+                                     c.facePhysical.end());
             boundaryEntity_.insert(boundaryEntity_.end(), c.faceEntity.begin(), c.faceEntity.end());
             c = Chunk{};
         }
@@ -705,6 +859,7 @@ private:
         ShapeMesh mesh;
         mesh.points = std::move(points_);
         mesh.cellShape = std::move(cellShape_);
+        mesh.cellTag = std::move(cellTag_);
         mesh.cellVertices = std::move(cellVertices_);
         mesh.boundaryFaces = std::move(boundaryFaces_);
 
@@ -716,7 +871,8 @@ private:
         for (label e = 0; e < nElements; ++e)
         {
             const int ph = boundaryPhysical_[e];
-            const std::pair<int, int> key = (anyPhysical_ && ph != 0) ? std::pair{0, ph} : std::pair{1, boundaryEntity_[e]};
+            const std::pair<int, int> key =
+                (anyPhysical_ && ph != 0) ? std::pair{0, ph} : std::pair{1, boundaryEntity_[e]};
             auto [it, inserted] = patchIndex.try_emplace(key, 0);
             if (inserted)
             {
@@ -724,7 +880,8 @@ private:
                 if (key.first == 0)
                 {
                     auto nameIt = physicalNames_.find({2, ph});
-                    name = nameIt != physicalNames_.end() ? nameIt->second : "patch" + std::to_string(ph);
+                    name = nameIt != physicalNames_.end() ? nameIt->second
+                                                          : "patch" + std::to_string(ph);
                 }
                 else
                     name = "surface_" + std::to_string(key.second);
@@ -741,7 +898,8 @@ private:
         for (label e = 0; e < nElements; ++e)
         {
             const int ph = boundaryPhysical_[e];
-            const std::pair<int, int> key = (anyPhysical_ && ph != 0) ? std::pair{0, ph} : std::pair{1, boundaryEntity_[e]};
+            const std::pair<int, int> key =
+                (anyPhysical_ && ph != 0) ? std::pair{0, ph} : std::pair{1, boundaryEntity_[e]};
             mesh.boundaryPatch[e] = patchIndex[key];
         }
 
@@ -755,7 +913,8 @@ private:
         {
             index = static_cast<label>(mesh.regionNames.size());
             auto nameIt = physicalNames_.find({3, tag});
-            mesh.regionNames.push_back(sanitise(nameIt != physicalNames_.end() ? nameIt->second : "zone" + std::to_string(tag)));
+            mesh.regionNames.push_back(sanitise(
+                nameIt != physicalNames_.end() ? nameIt->second : "zone" + std::to_string(tag)));
         }
         for (label c = 0; c < nCells; ++c)
             if (cellPhysical_[c] != 0) mesh.cellRegion[c] = regionIndex[cellPhysical_[c]];
@@ -766,7 +925,8 @@ private:
     static std::string sanitise(std::string name)
     {
         for (char& c : name)
-            if (TextCursor::isSpace(c) || TextCursor::isDelimiter(c) || c == '/' || c == '\\') c = '_';
+            if (TextCursor::isSpace(c) || TextCursor::isDelimiter(c) || c == '/' || c == '\\')
+                c = '_';
         return name.empty() ? std::string("unnamed") : name;
     }
 
@@ -778,8 +938,9 @@ private:
     std::map<std::pair<int, int>, int> entityPhysical_;
     bool anyPhysical_ = false;
     std::vector<Vec3> points_;
-    std::vector<label> tagToNode_;
+    NodeTagMap tagToNode_;
     std::vector<CellShape> cellShape_;
+    std::vector<std::uint64_t> cellTag_;
     labelCompactList cellVertices_;
     std::vector<int> cellPhysical_, cellEntity_;
     labelCompactList boundaryFaces_;

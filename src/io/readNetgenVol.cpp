@@ -21,9 +21,10 @@ std::string foamWord(std::string name)
 
 class VolReader
 {
-public:
+  public:
     VolReader(const std::string& path, std::vector<char>&& bytes, NetgenInfo& info)
-        : bytes_(std::move(bytes)), in_(path, bytes_.data(), bytes_.data() + bytes_.size()), info_(info)
+        : bytes_(std::move(bytes)), in_(path, bytes_.data(), bytes_.data() + bytes_.size()),
+          info_(info)
     {
     }
 
@@ -31,7 +32,8 @@ public:
     {
         const std::string_view first = keyword();
         if (first != "mesh3d")
-            in_.fail("expected 'mesh3d' at the start of a NETGEN .vol file, found " + describe(first));
+            in_.fail("expected 'mesh3d' at the start of a NETGEN .vol file, found " +
+                     describe(first));
         long pointsLine = 0, volumeLine = 0;
         while (true)
         {
@@ -41,11 +43,17 @@ public:
             if (word == "dimension")
             {
                 const int dim = in_.integer<int>("mesh dimension");
-                if (dim != 3) in_.fail("expected a 3D mesh (dimension 3), found dimension " + std::to_string(dim));
+                if (dim != 3)
+                    in_.fail("expected a 3D mesh (dimension 3), found dimension " +
+                             std::to_string(dim));
             }
-            else if (word == "geomtype") in_.integer<int>("geometry type");
-            else if (word == "surfaceelements" || word == "surfaceelementsgi" || word == "surfaceelementsuv")
-                readSurfaceElements(word == "surfaceelementsgi" ? 1 : word == "surfaceelementsuv" ? 2 : 0);
+            else if (word == "geomtype")
+                in_.integer<int>("geometry type");
+            else if (word == "surfaceelements" || word == "surfaceelementsgi" ||
+                     word == "surfaceelementsuv")
+                readSurfaceElements(word == "surfaceelementsgi"   ? 1
+                                    : word == "surfaceelementsuv" ? 2
+                                                                  : 0);
             else if (word == "volumeelements")
             {
                 readVolumeElements();
@@ -56,11 +64,15 @@ public:
                 readPoints();
                 pointsLine = line;
             }
-            else if (word == "materials") readNames(materialNames_, "material");
-            else if (word == "bcnames") readNames(bcNames_, "boundary condition");
-            else if (word == "identificationtypes") skipCountedValues();
-            else if (word.starts_with("edgesegments") || word == "pointelements" || word == "identifications" ||
-                     word == "cd2names" || word == "cd3names" || word.starts_with("singular_") || word == "face_colours")
+            else if (word == "materials")
+                readNames(materialNames_, "material");
+            else if (word == "bcnames")
+                readNames(bcNames_, "boundary condition");
+            else if (word == "identificationtypes")
+                skipCountedValues();
+            else if (word.starts_with("edgesegments") || word == "pointelements" ||
+                     word == "identifications" || word == "cd2names" || word == "cd3names" ||
+                     word.starts_with("singular_") || word == "face_colours")
                 skipCountedLines(word);
             // Any other word is skipped, as NETGEN's own loader skips what it does not know.
         }
@@ -70,7 +82,7 @@ public:
         return finish();
     }
 
-private:
+  private:
     // Next section keyword, skipping '#' comment lines.
     std::string_view keyword()
     {
@@ -102,6 +114,7 @@ private:
     {
         const long n = count("number of points");
         if (!points_.empty()) in_.fail("a second 'points' section");
+        in_.checkCount(static_cast<std::uint64_t>(n), 6, "points");
         points_.reserve(n);
         for (long i = 0; i < n; ++i)
         {
@@ -117,7 +130,8 @@ private:
     label node(const char* what)
     {
         const long p = in_.integer<long>(what);
-        if (p < 1 || p > labelMax) in_.fail(std::string("expected a ") + what + " >= 1, found " + std::to_string(p));
+        if (p < 1 || p > labelMax)
+            in_.fail(std::string("expected a ") + what + " >= 1, found " + std::to_string(p));
         return static_cast<label>(p - 1);
     }
 
@@ -134,7 +148,9 @@ private:
             int np = in_.integer<int>("surface element node count");
             if (np == 0) np = 3; // NETGEN's loader reads 0 as a triangle
             const int corners = netgenSurfaceCorners(np);
-            if (corners == 0) in_.fail("unsupported surface element with " + std::to_string(np) + " nodes: expected 3, 4, 6 or 8");
+            if (corners == 0)
+                in_.fail("unsupported surface element with " + std::to_string(np) +
+                         " nodes: expected 3, 4, 6 or 8");
             label nodes[8];
             for (int k = 0; k < np; ++k) nodes[k] = node("surface element node number");
             for (int k = 0; k < np * geomInfo; ++k) in_.real("surface element geometry info");
@@ -154,7 +170,9 @@ private:
             if (material == 0) material = 1; // as NETGEN's loader
             const int np = in_.integer<int>("volume element node count");
             const auto shape = netgenVolumeShape(np);
-            if (!shape) in_.fail("unsupported volume element with " + std::to_string(np) + " nodes: expected 4, 5, 6, 8, 10, 13, 15 or 20");
+            if (!shape)
+                in_.fail("unsupported volume element with " + std::to_string(np) +
+                         " nodes: expected 4, 5, 6, 8, 10, 13, 15 or 20");
             label nodes[20];
             for (int k = 0; k < np; ++k) nodes[k] = node("volume element node number");
             const int corners = shapeVertexCount(*shape);
@@ -180,8 +198,10 @@ private:
             const int nr = in_.integer<int>((std::string(what) + " number").c_str());
             // The name is the next word on the same line, if any.
             std::string_view rest = in_.restOfLine();
-            while (!rest.empty() && (rest.front() == ' ' || rest.front() == '\t')) rest.remove_prefix(1);
-            const auto end = std::find_if(rest.begin(), rest.end(), [](char c) { return TextCursor::isSpace(c); });
+            while (!rest.empty() && (rest.front() == ' ' || rest.front() == '\t'))
+                rest.remove_prefix(1);
+            const auto end = std::find_if(rest.begin(), rest.end(),
+                                          [](char c) { return TextCursor::isSpace(c); });
             names[nr] = std::string(rest.begin(), end);
         }
     }
@@ -192,7 +212,8 @@ private:
         in_.restOfLine();
         for (long i = 0; i < n; ++i)
         {
-            if (in_.atEnd()) in_.fail("unexpected end of file in section '" + std::string(section) + "'");
+            if (in_.atEnd())
+                in_.fail("unexpected end of file in section '" + std::string(section) + "'");
             in_.restOfLine();
         }
     }
@@ -206,12 +227,15 @@ private:
     void checkNodeRange()
     {
         const label nPoints = static_cast<label>(points_.size());
-        auto check = [&](const labelCompactList& elements, const std::vector<long>& lines) {
+        auto check = [&](const labelCompactList& elements, const std::vector<long>& lines)
+        {
             for (label e = 0; e < elements.size(); ++e)
                 for (label p : elements[e])
                     if (p >= nPoints)
-                        throw InputError(in_.file(), lines[e], "element references node " + std::to_string(p + 1) +
-                                                                   ", but the file has " + std::to_string(nPoints) + " points");
+                        throw InputError(in_.file(), lines[e],
+                                         "element references node " + std::to_string(p + 1) +
+                                             ", but the file has " + std::to_string(nPoints) +
+                                             " points");
         };
         check(cellVertices_, cellLine_);
         check(boundaryFaces_, boundaryLine_);
@@ -226,9 +250,11 @@ private:
         mesh.boundaryFaces = std::move(boundaryFaces_);
 
         // Patches by name (bc numbers with one name merge), ordered by their lowest bc number.
-        auto patchName = [&](int bcnr) {
+        auto patchName = [&](int bcnr)
+        {
             const auto it = bcNames_.find(bcnr);
-            return it != bcNames_.end() && !it->second.empty() ? foamWord(it->second) : "bc_" + std::to_string(bcnr);
+            return it != bcNames_.end() && !it->second.empty() ? foamWord(it->second)
+                                                               : "bc_" + std::to_string(bcnr);
         };
         std::map<int, std::string> bcToName;
         for (int bc : boundaryBc_) bcToName.try_emplace(bc, "");
@@ -236,7 +262,8 @@ private:
         for (auto& [bc, name] : bcToName)
         {
             name = patchName(bc);
-            if (nameIndex.try_emplace(name, static_cast<label>(mesh.patchNames.size())).second) mesh.patchNames.push_back(name);
+            if (nameIndex.try_emplace(name, static_cast<label>(mesh.patchNames.size())).second)
+                mesh.patchNames.push_back(name);
         }
         mesh.boundaryPatch.reserve(boundaryBc_.size());
         for (int bc : boundaryBc_) mesh.boundaryPatch.push_back(nameIndex[bcToName[bc]]);
@@ -254,8 +281,9 @@ private:
             {
                 index = static_cast<label>(mesh.regionNames.size());
                 const auto it = materialNames_.find(m);
-                mesh.regionNames.push_back(it != materialNames_.end() && !it->second.empty() ? foamWord(it->second)
-                                                                                            : "domain" + std::to_string(m));
+                mesh.regionNames.push_back(it != materialNames_.end() && !it->second.empty()
+                                               ? foamWord(it->second)
+                                               : "domain" + std::to_string(m));
             }
             for (label c = 0; c < nCells; ++c) mesh.cellRegion[c] = regionIndex[cellMaterial_[c]];
         }

@@ -2,6 +2,11 @@
 
 #include "core/Error.hpp"
 
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
 #include <omp.h>
@@ -19,8 +24,9 @@ namespace
 // An output file that is plain or gzip-compressed.
 class OutFile
 {
-public:
-    OutFile(const std::string& path, bool compress) : path_(compress ? path + ".gz" : path), compress_(compress)
+  public:
+    OutFile(const std::string& path, bool compress)
+        : path_(compress ? path + ".gz" : path), compress_(compress)
     {
         if (compress_)
         {
@@ -48,7 +54,8 @@ public:
             while (n > 0)
             {
                 const unsigned chunk = static_cast<unsigned>(std::min<std::size_t>(n, 1u << 30));
-                if (gzwrite(gz_, p, chunk) != static_cast<int>(chunk)) throw InputError(path_, 0, "write error");
+                if (gzwrite(gz_, p, chunk) != static_cast<int>(chunk))
+                    throw InputError(path_, 0, "write error");
                 p += chunk;
                 n -= chunk;
             }
@@ -67,32 +74,36 @@ public:
         if (!ok) throw InputError(path_, 0, "error closing file");
     }
 
-private:
+  private:
     std::string path_;
     bool compress_;
     gzFile gz_ = nullptr;
     FILE* file_ = nullptr;
 };
 
-void header(fmt::memory_buffer& b, FoamFormat format, const char* cls, const char* object, const std::string& note = "")
+void header(fmt::memory_buffer& b, FoamFormat format, const char* cls, const char* object,
+            const std::string& note = "")
 {
-    fmt::format_to(std::back_inserter(b),
-                   "/*--------------------------------*- C++ -*----------------------------------*\\\n"
-                   "  =========                 |\n"
-                   "  \\\\      /  F ield         | polyDual: polyhedral dual meshes for OpenFOAM\n"
-                   "   \\\\    /   O peration     |\n"
-                   "    \\\\  /    A nd           |\n"
-                   "     \\\\/     M anipulation  |\n"
-                   "\\*---------------------------------------------------------------------------*/\n"
-                   "FoamFile\n{{\n    version     2.0;\n    format      {};\n",
-                   format == FoamFormat::binary ? "binary" : "ascii");
-    if (format == FoamFormat::binary) fmt::format_to(std::back_inserter(b), "    arch        \"LSB;label=32;scalar=64\";\n");
+    fmt::format_to(
+        std::back_inserter(b),
+        "/*--------------------------------*- C++ -*----------------------------------*\\\n"
+        "  =========                 |\n"
+        "  \\\\      /  F ield         | polyDual: polyhedral dual meshes for OpenFOAM\n"
+        "   \\\\    /   O peration     |\n"
+        "    \\\\  /    A nd           |\n"
+        "     \\\\/     M anipulation  |\n"
+        "\\*---------------------------------------------------------------------------*/\n"
+        "FoamFile\n{{\n    version     2.0;\n    format      {};\n",
+        format == FoamFormat::binary ? "binary" : "ascii");
+    if (format == FoamFormat::binary)
+        fmt::format_to(std::back_inserter(b), "    arch        \"LSB;label=32;scalar=64\";\n");
     fmt::format_to(std::back_inserter(b), "    class       {};\n", cls);
     if (!note.empty()) fmt::format_to(std::back_inserter(b), "    note        \"{}\";\n", note);
-    fmt::format_to(std::back_inserter(b),
-                   "    location    \"constant/polyMesh\";\n    object      {};\n}}\n"
-                   "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n\n",
-                   object);
+    fmt::format_to(
+        std::back_inserter(b),
+        "    location    \"constant/polyMesh\";\n    object      {};\n}}\n"
+        "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n\n",
+        object);
 }
 
 constexpr std::size_t flushSize = 1 << 22;
@@ -108,14 +119,16 @@ void flushIfLarge(OutFile& out, fmt::memory_buffer& b)
 
 // ASCII lists are formatted in parallel: rounds of one block of items per thread, each into its
 // own buffer, written in order (so the file is the same whatever the thread count).
-template <class Format> void formatInBlocks(OutFile& out, fmt::memory_buffer& b, std::size_t n, Format format)
+template <class Format>
+void formatInBlocks(OutFile& out, fmt::memory_buffer& b, std::size_t n, Format format)
 {
     out.write(b);
     b.clear();
     constexpr std::size_t blockItems = 1 << 15;
     const int nThreads = n < 4 * blockItems ? 1 : std::max(1, omp_get_max_threads());
     std::vector<fmt::memory_buffer> buffers(static_cast<std::size_t>(nThreads));
-    for (std::size_t roundStart = 0; roundStart < n; roundStart += blockItems * static_cast<std::size_t>(nThreads))
+    for (std::size_t roundStart = 0; roundStart < n;
+         roundStart += blockItems * static_cast<std::size_t>(nThreads))
     {
 #pragma omp parallel for schedule(static, 1) num_threads(nThreads)
         for (int t = 0; t < nThreads; ++t)
@@ -138,7 +151,8 @@ inline void labelLine(fmt::memory_buffer& b, label v)
     b.push_back('\n');
 }
 
-template <class T> void binaryList(OutFile& out, fmt::memory_buffer& b, const T* data, std::size_t n)
+template <class T>
+void binaryList(OutFile& out, fmt::memory_buffer& b, const T* data, std::size_t n)
 {
     fmt::format_to(std::back_inserter(b), "\n{}\n", n);
     if (n > 0)
@@ -152,20 +166,23 @@ template <class T> void binaryList(OutFile& out, fmt::memory_buffer& b, const T*
     b.push_back('\n');
 }
 
-void labelListFile(const std::string& path, const std::vector<label>& list, const FoamWriteOptions& opt,
-                   const char* object, const std::string& note)
+void labelListFile(const std::string& path, const std::vector<label>& list,
+                   const FoamWriteOptions& opt, const char* object, const std::string& note)
 {
     OutFile out(path, opt.compress);
     fmt::memory_buffer b;
     header(b, opt.format, "labelList", object, note);
-    if (opt.format == FoamFormat::binary) binaryList(out, b, list.data(), list.size());
+    if (opt.format == FoamFormat::binary)
+        binaryList(out, b, list.data(), list.size());
     else
     {
         fmt::format_to(std::back_inserter(b), "\n{}\n(\n", list.size());
-        formatInBlocks(out, b, list.size(), [&](fmt::memory_buffer& buf, std::size_t i) { labelLine(buf, list[i]); });
+        formatInBlocks(out, b, list.size(),
+                       [&](fmt::memory_buffer& buf, std::size_t i) { labelLine(buf, list[i]); });
         b.append(std::string_view(")\n"));
     }
-    b.append(std::string_view("\n\n// ************************************************************************* //\n"));
+    b.append(std::string_view(
+        "\n\n// ************************************************************************* //\n"));
     out.write(b);
     out.close();
 }
@@ -183,14 +200,18 @@ void writePoints(const PolyMesh& mesh, const std::string& dir, const FoamWriteOp
     else
     {
         fmt::format_to(std::back_inserter(b), "\n{}\n(\n", mesh.points.size());
-        formatInBlocks(out, b, mesh.points.size(), [&](fmt::memory_buffer& buf, std::size_t i) {
-            // Shortest round-trip representation: reading back gives the same doubles.
-            const Vec3& p = mesh.points[i];
-            fmt::format_to(std::back_inserter(buf), "({} {} {})\n", p.x, p.y, p.z);
-        });
+        formatInBlocks(out, b, mesh.points.size(),
+                       [&](fmt::memory_buffer& buf, std::size_t i)
+                       {
+                           // Shortest round-trip representation: reading back gives the same
+                           // doubles.
+                           const Vec3& p = mesh.points[i];
+                           fmt::format_to(std::back_inserter(buf), "({} {} {})\n", p.x, p.y, p.z);
+                       });
         b.append(std::string_view(")\n"));
     }
-    b.append(std::string_view("\n\n// ************************************************************************* //\n"));
+    b.append(std::string_view(
+        "\n\n// ************************************************************************* //\n"));
     out.write(b);
     out.close();
 }
@@ -210,23 +231,27 @@ void writeFaces(const PolyMesh& mesh, const std::string& dir, const FoamWriteOpt
         header(b, opt.format, "faceList", "faces");
         const label n = mesh.nFaces();
         fmt::format_to(std::back_inserter(b), "\n{}\n(\n", n);
-        formatInBlocks(out, b, static_cast<std::size_t>(n), [&](fmt::memory_buffer& buf, std::size_t f) {
-            // "k(v0 v1 ...)" by hand: fmt::join's per-item formatting dominates otherwise.
-            const auto face = mesh.faces[static_cast<label>(f)];
-            const fmt::format_int k(face.size());
-            buf.append(k.data(), k.data() + k.size());
-            buf.push_back('(');
-            for (std::size_t i = 0; i < face.size(); ++i)
-            {
-                if (i > 0) buf.push_back(' ');
-                const fmt::format_int v(face[i]);
-                buf.append(v.data(), v.data() + v.size());
-            }
-            buf.append(std::string_view(")\n"));
-        });
+        formatInBlocks(out, b, static_cast<std::size_t>(n),
+                       [&](fmt::memory_buffer& buf, std::size_t f)
+                       {
+                           // "k(v0 v1 ...)" by hand: fmt::join's per-item formatting dominates
+                           // otherwise.
+                           const auto face = mesh.faces[static_cast<label>(f)];
+                           const fmt::format_int k(face.size());
+                           buf.append(k.data(), k.data() + k.size());
+                           buf.push_back('(');
+                           for (std::size_t i = 0; i < face.size(); ++i)
+                           {
+                               if (i > 0) buf.push_back(' ');
+                               const fmt::format_int v(face[i]);
+                               buf.append(v.data(), v.data() + v.size());
+                           }
+                           buf.append(std::string_view(")\n"));
+                       });
         b.append(std::string_view(")\n"));
     }
-    b.append(std::string_view("\n\n// ************************************************************************* //\n"));
+    b.append(std::string_view(
+        "\n\n// ************************************************************************* //\n"));
     out.write(b);
     out.close();
 }
@@ -241,19 +266,25 @@ void writeBoundary(const PolyMesh& mesh, const std::string& dir)
     fmt::format_to(std::back_inserter(b), "{}\n(\n", mesh.patches.size());
     for (const Patch& p : mesh.patches)
     {
-        fmt::format_to(std::back_inserter(b), "    {}\n    {{\n        type            {};\n", p.name, p.type);
+        fmt::format_to(std::back_inserter(b), "    {}\n    {{\n        type            {};\n",
+                       p.name, p.type);
         std::vector<std::string> groups = p.inGroups;
         if (groups.empty() && p.type == "wall") groups.push_back("wall");
         if (!groups.empty())
-            fmt::format_to(std::back_inserter(b), "        inGroups        List<word> {}({});\n", groups.size(), fmt::join(groups, " "));
-        fmt::format_to(std::back_inserter(b), "        nFaces          {};\n        startFace       {};\n    }}\n", p.size, p.start);
+            fmt::format_to(std::back_inserter(b), "        inGroups        List<word> {}({});\n",
+                           groups.size(), fmt::join(groups, " "));
+        fmt::format_to(std::back_inserter(b),
+                       "        nFaces          {};\n        startFace       {};\n    }}\n", p.size,
+                       p.start);
     }
-    b.append(std::string_view(")\n\n// ************************************************************************* //\n"));
+    b.append(std::string_view(
+        ")\n\n// ************************************************************************* //\n"));
     out.write(b);
     out.close();
 }
 
-void writeZones(const std::vector<Zone>& zones, const std::string& path, const char* cls, bool faceZone)
+void writeZones(const std::vector<Zone>& zones, const std::string& path, const char* cls,
+                bool faceZone)
 {
     // Zones are written ASCII whatever the mesh format (they are small and List<bool> has no
     // portable binary layout).
@@ -263,21 +294,24 @@ void writeZones(const std::vector<Zone>& zones, const std::string& path, const c
     fmt::format_to(std::back_inserter(b), "{}\n(\n", zones.size());
     for (const Zone& z : zones)
     {
-        fmt::format_to(std::back_inserter(b), "{}\n{{\n    type {};\n{} List<label> {}\n(\n", z.name,
-                       faceZone ? "faceZone" : "cellZone", faceZone ? "faceLabels" : "cellLabels", z.labels.size());
+        fmt::format_to(std::back_inserter(b), "{}\n{{\n    type {};\n{} List<label> {}\n(\n",
+                       z.name, faceZone ? "faceZone" : "cellZone",
+                       faceZone ? "faceLabels" : "cellLabels", z.labels.size());
         for (label v : z.labels) fmt::format_to(std::back_inserter(b), "{}\n", v);
         b.append(std::string_view(")\n;\n"));
         if (faceZone)
         {
             fmt::format_to(std::back_inserter(b), "flipMap List<bool> {}\n(\n", z.labels.size());
             for (std::size_t i = 0; i < z.labels.size(); ++i)
-                fmt::format_to(std::back_inserter(b), "{}\n", i < z.flipMap.size() && z.flipMap[i] ? 1 : 0);
+                fmt::format_to(std::back_inserter(b), "{}\n",
+                               i < z.flipMap.size() && z.flipMap[i] ? 1 : 0);
             b.append(std::string_view(")\n;\n"));
         }
         b.append(std::string_view("}\n"));
         flushIfLarge(out, b);
     }
-    b.append(std::string_view(")\n\n// ************************************************************************* //\n"));
+    b.append(std::string_view(
+        ")\n\n// ************************************************************************* //\n"));
     out.write(b);
     out.close();
 }
@@ -286,16 +320,42 @@ void writeZones(const std::vector<Zone>& zones, const std::string& path, const c
 
 void writeFoamMeshFiles(const PolyMesh& mesh, const std::string& dir, const FoamWriteOptions& opt)
 {
-    const std::string note = fmt::format("nPoints:{}  nCells:{}  nFaces:{}  nInternalFaces:{}", mesh.nPoints(),
-                                         mesh.nCells(), mesh.nFaces(), mesh.nInternalFaces());
+    const std::string note =
+        fmt::format("nPoints:{}  nCells:{}  nFaces:{}  nInternalFaces:{}", mesh.nPoints(),
+                    mesh.nCells(), mesh.nFaces(), mesh.nInternalFaces());
     writePoints(mesh, dir, opt);
     writeFaces(mesh, dir, opt);
     labelListFile(dir + "/owner", mesh.owner, opt, "owner", note);
     labelListFile(dir + "/neighbour", mesh.neighbour, opt, "neighbour", note);
     writeBoundary(mesh, dir);
-    if (!mesh.cellZones.empty()) writeZones(mesh.cellZones, dir + "/cellZones", "regIOobject", false);
-    if (!mesh.faceZones.empty()) writeZones(mesh.faceZones, dir + "/faceZones", "regIOobject", true);
+    if (!mesh.cellZones.empty())
+        writeZones(mesh.cellZones, dir + "/cellZones", "regIOobject", false);
+    if (!mesh.faceZones.empty())
+        writeZones(mesh.faceZones, dir + "/faceZones", "regIOobject", true);
 }
+
+namespace
+{
+
+// Removes the temporary directories of writers that were killed (their process is gone).
+void removeLeftovers(const fs::path& constant)
+{
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(constant, ec))
+    {
+        const std::string name = entry.path().filename().string();
+        for (const char* prefix : {".polyMesh.writing.", ".polyMesh.old."})
+        {
+            const std::string p(prefix);
+            if (name.rfind(p, 0) != 0) continue;
+            const long pid = std::strtol(name.c_str() + p.size(), nullptr, 10);
+            if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+                fs::remove_all(entry.path(), ec);
+        }
+    }
+}
+
+} // namespace
 
 void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir, const FoamWriteOptions& opt)
 {
@@ -307,6 +367,7 @@ void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir, const FoamW
     const std::string tag = std::to_string(::getpid());
     const fs::path temporary = constant / (".polyMesh.writing." + tag);
     const fs::path old = constant / (".polyMesh.old." + tag);
+    removeLeftovers(constant);
     fs::remove_all(temporary, ec);
     fs::create_directory(temporary, ec);
     if (ec) throw InputError(temporary.string(), 0, "cannot create directory: " + ec.message());
@@ -320,10 +381,19 @@ void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir, const FoamW
         throw;
     }
     // Swap the new mesh in; anything else the old directory held (sets, zones) goes with it.
-    const bool hadOld = fs::exists(target);
-    if (hadOld) fs::rename(target, old);
-    fs::rename(temporary, target);
-    if (hadOld) fs::remove_all(old, ec);
+    // The exchange is atomic (renameat2), so a kill at any moment leaves one complete mesh in
+    // place; file systems without it get two renames and a tiny window.
+    if (!fs::exists(target))
+        fs::rename(temporary, target);
+    else if (::renameat2(AT_FDCWD, temporary.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) ==
+             0)
+        fs::remove_all(temporary, ec); // now the old mesh
+    else
+    {
+        fs::rename(target, old);
+        fs::rename(temporary, target);
+        fs::remove_all(old, ec);
+    }
 }
 
 } // namespace pd

@@ -4,6 +4,7 @@
 //   points             (nPoints)
 //   cellShape          (nCells)          tet, pyramid, prism or hex, Gmsh vertex order
 //   cellVertices       (nCells) CSR      corner vertices
+//   cellTag            (nCells or 0)     the element's number in the file, for messages (else c + 1)
 //   cellRegion         (nCells)          index into regionNames, NO_INDEX when none
 //   boundaryFaces      (nElements) CSR   triangle / quad loops of the surface elements
 //   boundaryPatch      (nElements)       index into patchNames
@@ -31,6 +32,7 @@ struct ShapeMesh
     std::vector<Vec3> points;
     std::vector<CellShape> cellShape;
     labelCompactList cellVertices;
+    std::vector<std::uint64_t> cellTag;
     std::vector<label> cellRegion;
     std::vector<std::string> regionNames;
     labelCompactList boundaryFaces;

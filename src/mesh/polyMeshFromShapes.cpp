@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 namespace pd
 {
@@ -16,10 +18,14 @@ namespace
 {
 
 constexpr ShapeFaces tetFaces{4, {3, 3, 3, 3}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}};
-constexpr ShapeFaces pyramidFaces{5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
-constexpr ShapeFaces prismFaces{5, {3, 3, 4, 4, 4}, {{0, 2, 1}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {0, 3, 5, 2}}};
+constexpr ShapeFaces pyramidFaces{
+    5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
+constexpr ShapeFaces prismFaces{
+    5, {3, 3, 4, 4, 4}, {{0, 2, 1}, {3, 4, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}, {0, 3, 5, 2}}};
 constexpr ShapeFaces hexFaces{
-    6, {4, 4, 4, 4, 4, 4}, {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {0, 4, 7, 3}}};
+    6,
+    {4, 4, 4, 4, 4, 4},
+    {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {0, 4, 7, 3}}};
 
 // Signed volume of a shape from its outward faces (pyramids to the vertex average).
 double shapeVolume(CellShape shape, std::span<const label> v, const std::vector<Vec3>& points)
@@ -42,15 +48,95 @@ double shapeVolume(CellShape shape, std::span<const label> v, const std::vector<
     return volume / 6.0;
 }
 
+// An element this flat, relative to the cube of its bounding-box diagonal, has zero volume in
+// double precision for any practical purpose (Gmsh's worst slivers are above 1e-6).
+constexpr double degenerateVolume = 1e-13;
+
+double boxDiagonal(std::span<const label> v, const std::vector<Vec3>& points)
+{
+    Vec3 lo = points[v[0]], hi = lo;
+    for (label p : v)
+        for (int k = 0; k < 3; ++k)
+        {
+            lo[k] = std::min(lo[k], points[p][k]);
+            hi[k] = std::max(hi[k], points[p][k]);
+        }
+    return mag(hi - lo);
+}
+
+const char* shapeName(CellShape shape)
+{
+    switch (shape)
+    {
+    case CellShape::tet:
+        return "tetrahedron";
+    case CellShape::pyramid:
+        return "pyramid";
+    case CellShape::prism:
+        return "prism";
+    case CellShape::hex:
+        break;
+    }
+    return "hexahedron";
+}
+
+// "element 12 (tetrahedron)": the number the file gives the element.
+std::string elementName(const ShapeMesh& shapes, label c)
+{
+    const std::uint64_t tag =
+        shapes.cellTag.empty() ? static_cast<std::uint64_t>(c) + 1 : shapes.cellTag[c];
+    return "element " + std::to_string(tag) + " (" + shapeName(shapes.cellShape[c]) + ")";
+}
+
+// Where an element is: its vertex average.
+std::string describeElement(const ShapeMesh& shapes, label c)
+{
+    Vec3 centre;
+    const auto v = shapes.cellVertices[c];
+    for (label p : v) centre += shapes.points[p];
+    centre /= static_cast<double>(v.size());
+    char buffer[128];
+    std::snprintf(buffer, sizeof buffer, "centred at (%.6g %.6g %.6g)", centre.x, centre.y,
+                  centre.z);
+    return buffer;
+}
+
+// True if two occurrences of one face wind the same way: the cells are on the same side of
+// it, so they overlap (a duplicated or folded element).
+bool sameWinding(const ShapeMesh& shapes, label who0, label who1)
+{
+    auto loop = [&](label who, label* out)
+    {
+        const ShapeFaces& sf = shapeFaces(shapes.cellShape[who / 8]);
+        const auto v = shapes.cellVertices[who / 8];
+        for (int i = 0; i < sf.nVertices[who % 8]; ++i) out[i] = v[sf.vertex[who % 8][i]];
+        return sf.nVertices[who % 8];
+    };
+    label a[4], b[4];
+    const int n = loop(who0, a);
+    loop(who1, b);
+    int at = 0;
+    while (at < n && b[at] != a[0]) ++at;
+    return at < n && b[(at + 1) % n] == a[1];
+}
+
 // Reverses the orientation of an inverted element by a vertex permutation.
 void flipShape(CellShape shape, std::span<label> v)
 {
     switch (shape)
     {
-    case CellShape::tet: std::swap(v[1], v[2]); break;
-    case CellShape::pyramid: std::swap(v[1], v[3]); break;
-    case CellShape::prism: for (int i = 0; i < 3; ++i) std::swap(v[i], v[i + 3]); break;
-    case CellShape::hex: for (int i = 0; i < 4; ++i) std::swap(v[i], v[i + 4]); break;
+    case CellShape::tet:
+        std::swap(v[1], v[2]);
+        break;
+    case CellShape::pyramid:
+        std::swap(v[1], v[3]);
+        break;
+    case CellShape::prism:
+        for (int i = 0; i < 3; ++i) std::swap(v[i], v[i + 3]);
+        break;
+    case CellShape::hex:
+        for (int i = 0; i < 4; ++i) std::swap(v[i], v[i + 4]);
+        break;
     }
 }
 
@@ -107,10 +193,14 @@ const ShapeFaces& shapeFaces(CellShape shape)
 {
     switch (shape)
     {
-    case CellShape::tet: return tetFaces;
-    case CellShape::pyramid: return pyramidFaces;
-    case CellShape::prism: return prismFaces;
-    case CellShape::hex: break;
+    case CellShape::tet:
+        return tetFaces;
+    case CellShape::pyramid:
+        return pyramidFaces;
+    case CellShape::prism:
+        return prismFaces;
+    case CellShape::hex:
+        break;
     }
     return hexFaces;
 }
@@ -119,18 +209,26 @@ int shapeVertexCount(CellShape shape)
 {
     switch (shape)
     {
-    case CellShape::tet: return 4;
-    case CellShape::pyramid: return 5;
-    case CellShape::prism: return 6;
-    case CellShape::hex: break;
+    case CellShape::tet:
+        return 4;
+    case CellShape::pyramid:
+        return 5;
+    case CellShape::prism:
+        return 6;
+    case CellShape::hex:
+        break;
     }
     return 8;
 }
 
-PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, ConversionReport& report)
+PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
+                            ConversionReport& report)
 {
     const label nCells = static_cast<label>(shapes.cellShape.size());
-    if (nCells == 0) throw InputError(fileName, 0, "the mesh has no volume elements (tetrahedra, hexahedra, prisms or pyramids)");
+    if (nCells == 0)
+        throw InputError(
+            fileName, 0,
+            "the mesh has no volume elements (tetrahedra, hexahedra, prisms or pyramids)");
     if (nCells > labelMax / 8) throw InputError(fileName, 0, "too many cells for 32-bit labels");
 
     // Drop points no cell uses, renumbering cells and boundary elements.
@@ -143,17 +241,27 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
     for (label& v : shapes.boundaryFaces.values) v = newPoint[v];
     std::vector<label>().swap(newPoint);
 
-    label nInverted = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nInverted)
+    // Inverted elements are turned the right way out; degenerate ones are an error, since the
+    // dual of a flat element is not a mesh.
+    label nInverted = 0, firstDegenerate = labelMax;
+#pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate)
     for (label c = 0; c < nCells; ++c)
     {
         auto v = shapes.cellVertices[c];
-        if (shapeVolume(shapes.cellShape[c], v, shapes.points) < 0)
+        const double volume = shapeVolume(shapes.cellShape[c], v, shapes.points);
+        if (std::abs(volume) <= degenerateVolume * std::pow(boxDiagonal(v, shapes.points), 3))
+            firstDegenerate = std::min(firstDegenerate, c);
+        else if (volume < 0)
         {
             flipShape(shapes.cellShape[c], v);
             ++nInverted;
         }
     }
+    if (firstDegenerate != labelMax)
+        throw InputError(fileName, 0,
+                         elementName(shapes, firstDegenerate) +
+                             " has zero volume: " + describeElement(shapes, firstDegenerate) +
+                             "; remove or fix it (the dual of a degenerate element is not a mesh)");
     report.invertedCellsFixed = nInverted;
 
     // Bucket all face occurrences (cell faces and surface elements) by lowest vertex.
@@ -187,7 +295,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
     std::vector<FaceKey> keys(bucketStart.back());
     {
         std::vector<label> cursor(bucketStart.begin(), bucketStart.end() - 1);
-        auto put = [&](const label* loop, int n, label who) {
+        auto put = [&](const label* loop, int n, label who)
+        {
             label sorted[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
             for (int i = 0; i < n; ++i) // insertion sort of 3 or 4 labels
             {
@@ -196,8 +305,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
                 for (; j > 0 && sorted[j - 1] > v; --j) sorted[j] = sorted[j - 1];
                 sorted[j] = v;
             }
-            const std::uint64_t rest01 = static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
-                                         static_cast<std::uint32_t>(sorted[2]);
+            const std::uint64_t rest01 =
+                static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
+                static_cast<std::uint32_t>(sorted[2]);
             keys[cursor[sorted[0]]++] = FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who};
         };
         for (label c = 0; c < nCells; ++c)
@@ -216,7 +326,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
             if (!elementValid[e]) continue;
             const auto loop = shapes.boundaryFaces[e];
             if (loop.size() != 3 && loop.size() != 4)
-                throw InputError(fileName, 0, "boundary element with " + std::to_string(loop.size()) + " vertices");
+                throw InputError(fileName, 0,
+                                 "boundary element with " + std::to_string(loop.size()) +
+                                     " vertices");
             put(loop.data(), static_cast<int>(loop.size()), -1 - e);
         }
     }
@@ -230,7 +342,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
     for (label e = 0; e < nElements; ++e) nUnmatched += elementValid[e] ? 0 : 1;
     std::vector<label> bucketFaces(nPoints + 1, 0), bucketSlots(nPoints + 1, 0);
     label firstBad = labelMax, nDefault = 0, nInternalElements = 0;
-    auto groupSize = [&](const FaceGroup& g) { return shapeFaces(shapes.cellShape[g.cellFace[0] / 8]).nVertices[g.cellFace[0] % 8]; };
+    auto groupSize = [&](const FaceGroup& g)
+    { return shapeFaces(shapes.cellShape[g.cellFace[0] / 8]).nVertices[g.cellFace[0] % 8]; };
 #pragma omp parallel for schedule(dynamic, 512) reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad)
     for (label p = 0; p < nPoints; ++p)
     {
@@ -244,7 +357,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
             while (groupEnd != last && groupEnd->sameFace(*it)) ++groupEnd;
             const FaceGroup g = readGroup(it, groupEnd);
             it = groupEnd;
-            if (g.nCellFaces > 2) firstBad = std::min(firstBad, p);
+            if (g.nCellFaces > 2 ||
+                (g.nCellFaces == 2 && sameWinding(shapes, g.cellFace[0], g.cellFace[1])))
+                firstBad = std::min(firstBad, p);
             if (g.nCellFaces == 0 || g.nCellFaces > 2)
             {
                 nUnmatched += g.nCellFaces == 0 ? g.nElements : 0;
@@ -252,7 +367,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
             }
             ++nFacesHere;
             nSlotsHere += groupSize(g);
-            if (g.nCellFaces == 2) nInternalElements += g.nElements;
+            if (g.nCellFaces == 2)
+                nInternalElements += g.nElements;
             else
             {
                 nDefault += g.element == NO_INDEX ? 1 : 0;
@@ -275,9 +391,19 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
             it = groupEnd;
             if (g.nCellFaces > 2)
                 throw InputError(fileName, 0,
-                                 "non-conforming mesh: a face of element " + std::to_string(g.cellFace[0] / 8 + 1) +
-                                     " is shared by " + std::to_string(g.nCellFaces) +
-                                     " volume elements (expected at most 2)");
+                                 "non-conforming mesh: a face of " +
+                                     elementName(shapes, g.cellFace[0] / 8) + " " +
+                                     describeElement(shapes, g.cellFace[0] / 8) + " is shared by " +
+                                     std::to_string(g.nCellFaces) +
+                                     " volume elements (expected at most 2: duplicated or "
+                                     "overlapping elements)");
+            if (g.nCellFaces == 2 && sameWinding(shapes, g.cellFace[0], g.cellFace[1]))
+                throw InputError(
+                    fileName, 0,
+                    "overlapping elements: " + elementName(shapes, g.cellFace[1] / 8) + " and " +
+                        elementName(shapes, g.cellFace[0] / 8) + " " +
+                        describeElement(shapes, g.cellFace[0] / 8) +
+                        " lie on the same side of a shared face (a duplicated or folded element)");
         }
     }
     report.defaultFaces = nDefault;
@@ -316,12 +442,14 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
             const int f0 = g.cellFace[0] % 8;
             const ShapeFaces& sf = shapeFaces(shapes.cellShape[c0]);
             const auto v = shapes.cellVertices[c0];
-            for (int i = 0; i < sf.nVertices[f0]; ++i) set.faces.values[slot++] = v[sf.vertex[f0][i]];
+            for (int i = 0; i < sf.nVertices[f0]; ++i)
+                set.faces.values[slot++] = v[sf.vertex[f0][i]];
             set.faces.offsets[face + 1] = slot;
             set.backCell[face] = c0;
             set.frontCell[face] = g.nCellFaces == 2 ? g.cellFace[1] / 8 : NO_INDEX;
-            set.patch[face] = g.nCellFaces == 2 ? NO_INDEX
-                              : g.element != NO_INDEX ? shapes.boundaryPatch[g.element] : defaultPatch;
+            set.patch[face] = g.nCellFaces == 2       ? NO_INDEX
+                              : g.element != NO_INDEX ? shapes.boundaryPatch[g.element]
+                                                      : defaultPatch;
             ++face;
         }
     }
@@ -350,7 +478,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, Con
         for (label c = 0; c < nCells; ++c)
             if (shapes.cellRegion[c] != NO_INDEX) zoneCells[shapes.cellRegion[c]].push_back(c);
         for (std::size_t z = 0; z < zoneCells.size(); ++z)
-            if (!zoneCells[z].empty()) mesh.cellZones.push_back({shapes.regionNames[z], std::move(zoneCells[z]), {}});
+            if (!zoneCells[z].empty())
+                mesh.cellZones.push_back({shapes.regionNames[z], std::move(zoneCells[z]), {}});
     }
     return mesh;
 }

@@ -47,7 +47,9 @@ class BadInput(unittest.TestCase):
         self.assertTrue(os.path.isdir(os.path.join(case, "constant", "polyMesh")))
 
     def test_truncated_file(self):
-        self.assertFails(GOOD[:GOOD.index("3 0 1 0")], 8, r"expected node number, found end of file")
+        # The node count promises more than the file holds: refused at the count, before reading.
+        self.assertFails(GOOD[:GOOD.index("3 0 1 0")], 5, r"the file declares 4 nodes, but only 17 bytes follow")
+        self.assertFails(GOOD[:GOOD.index("$EndNodes")], 10, r"expected .\$EndNodes. after the node list, found end of file")
 
     def test_truncated_elements(self):
         self.assertFails(GOOD[:GOOD.index(" 3 4\n$EndElements")], 13, r"expected element node number, found end of file")
