@@ -5,12 +5,14 @@
 #include "dual/DualMesh.hpp"
 #include "io/caseSkeleton.hpp"
 #include "io/foamMesh.hpp"
+#include "dual/RegionDual.hpp"
 #include "io/readMesh.hpp"
 #include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
 #include "io/writeDolfyn.hpp"
 #include "io/writeVtk.hpp"
 
+#include <numeric>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <filesystem>
@@ -71,7 +73,7 @@ std::vector<std::string> dictionaryArguments(const std::string& caseDir)
 
 int main(int argc, char** argv)
 {
-    std::string input, caseDir, format, centre, boundary;
+    std::string input, caseDir, format, centre, boundary, regionsMode;
     double featureAngle = 30;
     bool noDual = false, compress = false, quiet = false, noRepair = false;
     std::string dolfynName, vtkFile;
@@ -96,6 +98,11 @@ int main(int argc, char** argv)
         ("boundary", po::value(&boundary)->default_value("preserve"),
          "preserve: dual boundary lies exactly on the primal one; smooth: thesis' basic rule "
          "(face centres joined directly away from features)")
+        ("regions", po::value(&regionsMode)->default_value("zones"),
+         "meshes with several regions (Gmsh physical volumes, NETGEN materials, cellZones): zones = one mesh, "
+         "a dual cell per region at each interface point, regions as cellZones and interfaces as faceZones | "
+         "split = each region its own mesh, constant/<region>/polyMesh, interfaces as mappedWall patch pairs | "
+         "ignore = one region")
         ("noRepair", po::bool_switch(&noRepair),
          "do not repair dual cells that fail the quality limits (for studying the raw dual)")
         ("dolfyn", po::value(&dolfynName), "also write DOLFYN files NAME.dge (and NAME.vrt/.cel/.bnd/.inp for "
@@ -129,6 +136,9 @@ int main(int argc, char** argv)
         if (centre != "centroid" && centre != "circumcentre" && centre != "hybrid")
             throw UsageError("-centre must be centroid, circumcentre or hybrid");
         if (boundary != "preserve" && boundary != "smooth") throw UsageError("-boundary must be preserve or smooth");
+        if (regionsMode != "zones" && regionsMode != "split" && regionsMode != "ignore")
+            throw UsageError("-regions must be zones, split or ignore");
+        if (regionsMode == "split" && noDual) throw UsageError("-regions split needs the dual (not -noDual)");
         if (!(featureAngle >= 0 && featureAngle <= 180)) throw UsageError("-featureAngle must be in [0, 180]");
     }
     catch (const po::error& e)
@@ -170,6 +180,7 @@ int main(int argc, char** argv)
                 fmt::print("  note: {} surface elements on internal faces ignored\n", c.internalBoundaryElements);
         }
 
+        if (!noDual && inputReport.format == "OpenFOAM polyMesh") checkPrimalTopology(primal, input);
         if (!noDual)
             if (const label dropped = removeUnusedPoints(primal); dropped > 0 && !quiet)
                 fmt::print("  note: {} points used by no face dropped\n", dropped);
@@ -180,6 +191,8 @@ int main(int argc, char** argv)
 
         PolyMesh result;
         DualReport dualReport;
+        std::vector<PolyMesh> regionMeshes; // -regions split
+        std::vector<std::string> regionMeshNames;
         if (noDual) result = std::move(primal);
         else
         {
@@ -192,7 +205,27 @@ int main(int argc, char** argv)
             dualOptions.repair = !noRepair;
             try
             {
-                result = buildDualMesh(primal, dualOptions, dualReport);
+                std::vector<std::string> regionNames;
+                const std::vector<label> cellRegion =
+                    regionsMode == "ignore" ? std::vector<label>{} : cellRegions(primal, regionNames);
+                if (regionNames.size() >= 2)
+                {
+                    RegionDual regionDual = buildRegionDual(primal, cellRegion, regionNames, dualOptions, dualReport, regionsMode == "split");
+                    result = std::move(regionDual.merged);
+                    regionMeshes = std::move(regionDual.regions);
+                    regionMeshNames = std::move(regionDual.names);
+                }
+                else
+                {
+                    result = buildDualMesh(primal, dualOptions, dualReport);
+                    // One region: its name carries over as a cellZone of every cell.
+                    if (regionNames.size() == 1 && regionsMode != "ignore")
+                    {
+                        Zone all{regionNames[0], std::vector<label>(result.nCells()), {}};
+                        std::iota(all.labels.begin(), all.labels.end(), 0);
+                        result.cellZones.push_back(std::move(all));
+                    }
+                }
             }
             catch (const InputError& e)
             {
@@ -209,8 +242,18 @@ int main(int argc, char** argv)
         FoamWriteOptions writeOptions;
         writeOptions.format = format == "ascii" ? FoamFormat::ascii : FoamFormat::binary;
         writeOptions.compress = compress;
-        writeFoamMesh(result, caseDir, writeOptions);
-        if (writeCaseSkeleton(caseDir) > 0 && !quiet) fmt::print("  note: wrote minimal system/ files so OpenFOAM tools can open the case\n");
+        if (regionMeshes.empty()) writeFoamMesh(result, caseDir, writeOptions);
+        else
+            for (std::size_t r = 0; r < regionMeshes.size(); ++r)
+            {
+                if (regionMeshes[r].nCells() == 0) continue;
+                writeOptions.region = regionMeshNames[r];
+                writeFoamMesh(regionMeshes[r], caseDir, writeOptions);
+                if (!quiet)
+                    fmt::print("  region {}: {} cells -> {}/constant/{}/polyMesh\n", regionMeshNames[r], regionMeshes[r].nCells(),
+                               caseDir, regionMeshNames[r]);
+            }
+        if (writeCaseSkeleton(caseDir, regionMeshes.empty() ? std::vector<std::string>{} : regionMeshNames) > 0 && !quiet) fmt::print("  note: wrote minimal system/ files so OpenFOAM tools can open the case\n");
         if (!dolfynName.empty())
         {
             DolfynOptions dolfynOptions;
@@ -260,6 +303,13 @@ int main(int argc, char** argv)
         }
         fmt::print("  cells {}  faces {}  internal faces {}  points {}  patches {}\n", result.nCells(), result.nFaces(),
                    result.nInternalFaces(), result.nPoints(), result.patches.size());
+        if (!result.cellZones.empty() && !noDual)
+        {
+            fmt::print("  regions {}:", result.cellZones.size());
+            for (const Zone& z : result.cellZones) fmt::print(" {} ({} cells)", z.name, z.labels.size());
+            fmt::print("\n");
+            for (const Zone& z : result.faceZones) fmt::print("  interface {}: {} faces\n", z.name, z.labels.size());
+        }
         fmt::print("  volume {:.12g} (primal {:.12g}, relative change {:.6e})\n", volume, primalVolume,
                    primalVolume != 0 ? (volume - primalVolume) / primalVolume : 0.0);
         fmt::print("  time {:.3f} s, peak memory {:.1f} MB\n", timer.total(), peakResidentBytes() / 1048576.0);

@@ -16,6 +16,8 @@ struct ClassificationOptions
     // Points whose dual cell is split into several cells (multiCellPoints[p]): every boundary
     // edge at them splits and they are kept, so each boundary face around them is a dual face.
     const std::vector<bool>* multiCellPoints = nullptr;
+    // Boundary points kept as dual points whatever their edges (empty = none).
+    const std::vector<std::uint8_t>* keepPoints = nullptr;
 };
 
 enum EdgeFlags : std::uint8_t

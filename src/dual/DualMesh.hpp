@@ -6,6 +6,10 @@
 #include "geometry/Simplex.hpp"
 #include "mesh/PolyMesh.hpp"
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
 namespace pd
 {
 
@@ -17,6 +21,29 @@ struct DualOptions
     bool repair = true;          // repair cells that fail `limits` (barycentric refinement)
     QualityLimits limits;
     int maxRepairRounds = 4;
+    // For duals built piecewise (regions, see buildRegionDual): primal points always kept as
+    // dual points, and points whose dual cell is never split (empty = none). Both keep the
+    // dual faces on a region interface the same from either side.
+    std::vector<std::uint8_t> keepPoints;
+    std::vector<std::uint8_t> noSplitPoints;
+    bool recordPointOrigins = false; // fill DualReport::pointOrigins
+};
+
+// Where a dual point comes from. cellCentre: a = primal cell; faceCentre: a = primal face
+// (boundary faces, and internal ones inserted by repair); edgeMidpoint: a < b the edge's
+// primal points; primalPoint: a = the primal point.
+enum class DualPointKind : std::uint8_t
+{
+    cellCentre,
+    faceCentre,
+    edgeMidpoint,
+    primalPoint
+};
+struct DualPointOrigin
+{
+    DualPointKind kind;
+    label a;
+    label b;
 };
 
 struct DualReport
@@ -43,6 +70,7 @@ struct DualReport
     std::vector<RepairSite> repairSites;
     double maxNonOrthogonality = 0; // after repair, degrees
     double maxSkewness = 0;
+    std::vector<DualPointOrigin> pointOrigins; // (dual nPoints) when recordPointOrigins
 };
 
 // Dual points of a primal cell and a primal boundary face by `rule` (tets and triangles; other
@@ -56,5 +84,11 @@ void computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<V
 // faces in face order (nBoundaryFaces), then edge midpoints, kept primal points, and the points
 // repair adds.
 PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualReport& report);
+
+// Throws InputError(fileName) unless every face has 3+ distinct valid vertices and every cell
+// closes up (each of its edges used by exactly two of its faces): what the dual relies on.
+// Meshes converted from element lists satisfy it by construction; a polyMesh read from disk
+// is checked with this first.
+void checkPrimalTopology(const PolyMesh& primal, const std::string& fileName);
 
 } // namespace pd

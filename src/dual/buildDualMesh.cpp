@@ -40,6 +40,7 @@ int edgeDirection(std::span<const label> loop, label a, label b)
 struct DualInputs
 {
     Classification cls;
+    bool recordOrigins = false;
     std::vector<Vec3> cellCentres;     // (nCells) central points
     std::vector<Vec3> boundaryCentres; // (nBoundaryFaces) central points
 };
@@ -523,9 +524,11 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     });
 
     std::vector<Patch> patches;
-    for (const Patch& p : primal.patches) patches.push_back({p.name, p.type, 0, 0, p.inGroups});
+    for (const Patch& p : primal.patches) patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
     // Joining and ordering copy the faces: the primal's addressing goes first so they do not
     // add up (nothing above is used past this point; a repair round rebuilds what it needs).
+    std::vector<Edge> edgeList; // the edges, for the origins (the primal's go now)
+    if (in.recordOrigins) edgeList = edges;
     primal.releaseDerived();
     // Every set's place in the joined one is known up front: copied in parallel, in order.
     std::vector<FaceSet*> parts;
@@ -561,6 +564,19 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         std::copy(c.frontCell.begin(), c.frontCell.end(), set.frontCell.begin() + f0);
         std::copy(c.patch.begin(), c.patch.end(), set.patch.begin() + f0);
         c = FaceSet{};
+    }
+    if (in.recordOrigins)
+    {
+        std::vector<DualPointOrigin>& origins = report.pointOrigins;
+        origins.assign(dualPoints.size(), DualPointOrigin{DualPointKind::cellCentre, NO_INDEX, NO_INDEX});
+        for (label c = 0; c < nCells; ++c) origins[c] = {DualPointKind::cellCentre, c, NO_INDEX};
+        for (label b = 0; b < nBoundary; ++b) origins[boundaryFaceBase + b] = {DualPointKind::faceCentre, nInternal + b, NO_INDEX};
+        for (label e = 0; e < nEdges; ++e)
+            if (edgeMidpoint[e] != NO_INDEX) origins[edgeMidpoint[e]] = {DualPointKind::edgeMidpoint, edgeList[e].start, edgeList[e].end};
+        for (label p = 0; p < nPoints; ++p)
+            if (keptPoint[p] != NO_INDEX) origins[keptPoint[p]] = {DualPointKind::primalPoint, p, NO_INDEX};
+        for (label f = 0; f < static_cast<label>(faceCentrePoint.size()); ++f)
+            if (faceCentrePoint[f] != NO_INDEX) origins[faceCentrePoint[f]] = {DualPointKind::faceCentre, f, NO_INDEX};
     }
     return orderFaces(std::move(dualPoints), std::move(set), std::move(patches));
 }
@@ -669,7 +685,8 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
 {
     const label nPoints = primal.nPoints();
     DualInputs in;
-    in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, nullptr});
+    in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, nullptr, &options.keepPoints});
+    in.recordOrigins = options.recordPointOrigins;
     report.featureEdges = in.cls.nFeatureEdges;
     report.featurePoints = in.cls.nFeaturePoints;
     report.splitEdges = in.cls.nSplitEdges;
@@ -712,7 +729,8 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         {
             if (!badPoint[p]) continue;
             repaired[p] = true;
-            if (pointHasConcaveEdge[p] && !triedSplit[p])
+            const bool maySplit = options.noSplitPoints.empty() || !options.noSplitPoints[p];
+            if (pointHasConcaveEdge[p] && !triedSplit[p] && maySplit)
             {
                 triedSplit[p] = true;
                 multiCell[p] = newSplits = changed = true;
@@ -756,7 +774,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
             for (label p = 0; p < nPoints; ++p)
                 for (label s : sectors[p]) builder.fill(p, s);
             split.sector = builder.finish();
-            in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell});
+            in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &options.keepPoints});
             // Every primal face between two sectors is cut: its centre becomes a dual point.
             for (label p = 0; p < nPoints; ++p)
             {

@@ -121,7 +121,7 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
         if (nFeature == 2 && turnCosine(featureEnds) < cosFeature) corner = true;
         cls.featurePoint[p] = corner;
         nFeaturePoints += corner ? 1 : 0;
-        bool keep = corner || multiCell;
+        bool keep = corner || multiCell || (options.keepPoints && !options.keepPoints->empty() && (*options.keepPoints)[p]);
         if (!keep && options.preserveBoundary)
         {
             // p itself is needed unless its split edges form one straight line through it.

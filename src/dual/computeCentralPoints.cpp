@@ -25,13 +25,15 @@ void computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<V
         const auto cf = cellFaces[c];
         bool tet = cf.size() == 4;
         for (label f : cf) tet = tet && faces.rowSize(f) == 3;
+        label apex = NO_INDEX;
+        if (tet)
+            for (label v : faces[cf[1]])
+                if (std::find(faces[cf[0]].begin(), faces[cf[0]].end(), v) == faces[cf[0]].end()) apex = v;
+        tet = tet && apex != NO_INDEX; // four triangles on three points: not a tet (centroid)
         isTet[c] = tet;
         nOther += tet ? 0 : 1;
         if (!tet) continue;
         const auto base = faces[cf[0]];
-        label apex = NO_INDEX;
-        for (label v : faces[cf[1]])
-            if (std::find(base.begin(), base.end(), v) == base.end()) apex = v;
         cellCentres[c] = tetCentre(points[base[0]], points[base[1]], points[base[2]], points[apex], rule);
     }
     if (nOther > 0)

@@ -60,16 +60,35 @@ solvers {}
 )foam";
 } // namespace
 
-int writeCaseSkeleton(const std::string& caseDir)
+int writeCaseSkeleton(const std::string& caseDir, const std::vector<std::string>& regions)
 {
     namespace fs = std::filesystem;
+    int written = 0;
+    // Multi-region tools (checkMesh -region r) read system/<r>/fvSchemes and fvSolution.
+    for (const std::string& region : regions)
+    {
+        const fs::path dir = fs::path(caseDir) / "system" / region;
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (ec) throw InputError(dir.string(), 0, "cannot create directory: " + ec.message());
+        for (const auto& [name, text] :
+             {std::pair{"fvSchemes", fvSchemesText}, std::pair{"fvSolution", fvSolutionText}})
+        {
+            const fs::path path = dir / name;
+            if (fs::exists(path)) continue;
+            std::ofstream out(path);
+            out << text;
+            if (!out) throw InputError(path.string(), 0, "cannot write file");
+            ++written;
+        }
+    }
     const fs::path system = fs::path(caseDir) / "system";
     std::error_code ec;
     fs::create_directories(system, ec);
     if (ec) throw InputError(system.string(), 0, "cannot create directory: " + ec.message());
-    int written = 0;
-    const std::pair<const char*, const char*> files[] = {
-        {"controlDict", controlDictText}, {"fvSchemes", fvSchemesText}, {"fvSolution", fvSolutionText}};
+    const std::pair<const char*, const char*> files[] = {{"controlDict", controlDictText},
+                                                         {"fvSchemes", fvSchemesText},
+                                                         {"fvSolution", fvSolutionText}};
     for (const auto& [name, text] : files)
     {
         const fs::path path = system / name;

@@ -19,9 +19,10 @@ struct FoamWriteOptions
     FoamFormat format = FoamFormat::binary;
     bool compress = false;
     std::string note;   // appended to the header note of owner (e.g. the producing command)
+    std::string region; // non-empty: write constant/<region>/polyMesh (multi-region cases)
 };
 
-// Writes `mesh` to `caseDir`/constant/polyMesh atomically: into a temporary directory beside
+// Writes `mesh` to `caseDir`/constant[/region]/polyMesh atomically: into a temporary directory beside
 // it, renamed into place at the end (a failure leaves any previous mesh untouched).
 void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir, const FoamWriteOptions& options);
 

@@ -273,9 +273,10 @@ void writeBoundary(const PolyMesh& mesh, const std::string& dir)
         if (!groups.empty())
             fmt::format_to(std::back_inserter(b), "        inGroups        List<word> {}({});\n",
                            groups.size(), fmt::join(groups, " "));
-        fmt::format_to(std::back_inserter(b),
-                       "        nFaces          {};\n        startFace       {};\n    }}\n", p.size,
+        fmt::format_to(std::back_inserter(b), "        nFaces          {};\n        startFace       {};\n", p.size,
                        p.start);
+        for (const auto& [key, value] : p.entries) fmt::format_to(std::back_inserter(b), "        {:<15s} {};\n", key, value);
+        b.append(std::string_view("    }\n"));
     }
     b.append(std::string_view(
         ")\n\n// ************************************************************************* //\n"));
@@ -359,7 +360,7 @@ void removeLeftovers(const fs::path& constant)
 
 void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir, const FoamWriteOptions& opt)
 {
-    const fs::path constant = fs::path(caseDir) / "constant";
+    const fs::path constant = opt.region.empty() ? fs::path(caseDir) / "constant" : fs::path(caseDir) / "constant" / opt.region;
     const fs::path target = constant / "polyMesh";
     std::error_code ec;
     fs::create_directories(constant, ec);

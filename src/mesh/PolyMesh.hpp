@@ -13,6 +13,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pd
@@ -25,6 +26,8 @@ struct Patch
     label start = 0;            // first face
     label size = 0;             // number of faces
     std::vector<std::string> inGroups;
+    // Further boundary-file entries, written as they are (e.g. a mappedWall's sampleRegion).
+    std::vector<std::pair<std::string, std::string>> entries;
     bool operator==(const Patch&) const = default;
 };
 

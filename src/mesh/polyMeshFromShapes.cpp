@@ -464,8 +464,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     std::vector<label>().swap(shapes.boundaryPatch);
 
     std::vector<Patch> patches;
-    for (const auto& name : shapes.patchNames) patches.push_back({name, "patch", 0, 0, {}});
-    patches.push_back({"defaultFaces", "patch", 0, 0, {}});
+    for (const auto& name : shapes.patchNames) patches.push_back({name, "patch", 0, 0, {}, {}});
+    patches.push_back({"defaultFaces", "patch", 0, 0, {}, {}});
     PolyMesh mesh = orderFaces(std::move(shapes.points), std::move(set), std::move(patches));
 
     // Drop patches that received no faces (names that only tag curves, or no defaultFaces).

@@ -44,7 +44,7 @@ PolyMesh lShapedPrism(double arm = 4)
         m.faces.appendRow(std::begin(side), std::end(side));
     }
     m.owner.assign(m.faces.size(), 0);
-    m.patches.push_back({"walls", "wall", 0, m.faces.size(), {}});
+    m.patches.push_back({"walls", "wall", 0, m.faces.size(), {}, {}});
     return m;
 }
 

@@ -1,0 +1,299 @@
+#include "dual/RegionDual.hpp"
+
+#include "core/Assert.hpp"
+#include "mesh/orderFaces.hpp"
+#include "mesh/subsetRegion.hpp"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace pd
+{
+
+std::vector<label> cellRegions(const PolyMesh& primal, std::vector<std::string>& names)
+{
+    const label nCells = primal.nCells();
+    std::vector<label> region(nCells, NO_INDEX);
+    names.clear();
+    for (const Zone& zone : primal.cellZones)
+    {
+        const label r = static_cast<label>(names.size());
+        names.push_back(zone.name);
+        for (label c : zone.labels)
+            if (c >= 0 && c < nCells && region[c] == NO_INDEX) region[c] = r;
+    }
+    if (std::find(region.begin(), region.end(), NO_INDEX) != region.end())
+    {
+        const label r = static_cast<label>(names.size());
+        names.push_back("unzoned");
+        for (label& x : region)
+            if (x == NO_INDEX) x = r;
+    }
+    return region;
+}
+
+namespace
+{
+
+// A dual point shared by the regions on both sides of an interface, keyed by what it is the
+// dual point of: a primal point, edge or face (never by its coordinates).
+struct SharedPoints
+{
+    std::vector<label> ofPoint;                      // (primal nPoints)
+    std::unordered_map<std::uint64_t, label> ofEdge; // (a << 32 | b), a < b
+    std::map<std::vector<label>, label> ofFace;      // sorted primal vertices
+};
+
+// The interface face waiting for its other side.
+struct PendingFace
+{
+    std::vector<label> loop; // merged points, outward from `cell`
+    label cell;
+};
+
+void addReport(DualReport& total, const DualReport& r, const std::vector<label>& pointMap)
+{
+    total.featureEdges += r.featureEdges;
+    total.featurePoints += r.featurePoints;
+    total.splitEdges += r.splitEdges;
+    total.keptPoints += r.keptPoints;
+    total.nonManifoldEdges += r.nonManifoldEdges;
+    total.badCellsBeforeRepair += r.badCellsBeforeRepair;
+    total.badCellsAfterRepair += r.badCellsAfterRepair;
+    total.repairedCells += r.repairedCells;
+    total.splitCells += r.splitCells;
+    total.splitPieces += r.splitPieces;
+    total.insertedFaceCentres += r.insertedFaceCentres;
+    total.repairRounds = std::max(total.repairRounds, r.repairRounds);
+    for (DualReport::RepairSite site : r.repairSites)
+    {
+        site.point = pointMap[site.point];
+        total.repairSites.push_back(site);
+    }
+    total.maxNonOrthogonality = std::max(total.maxNonOrthogonality, r.maxNonOrthogonality);
+    total.maxSkewness = std::max(total.maxSkewness, r.maxSkewness);
+}
+
+} // namespace
+
+RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cellRegion,
+                           const std::vector<std::string>& names, const DualOptions& options,
+                           DualReport& report, bool keepRegionMeshes)
+{
+    const label nRegions = static_cast<label>(names.size());
+    const label nPrimalPoints = primal.nPoints();
+    const label nInternal = primal.nInternalFaces();
+    RegionDual out;
+    out.names = names;
+
+    // Points on an interface are never split (their interface faces must be the same from
+    // both sides); where an interface meets another surface (a patch, another interface) they
+    // are kept in every region, as the sides may see different numbers of patches there.
+    std::vector<std::uint8_t> onInterface(nPrimalPoints, 0), keep(nPrimalPoints, 0);
+    std::vector<label> firstPair(nPrimalPoints, NO_INDEX);
+    for (label f = 0; f < nInternal; ++f)
+    {
+        const label ro = cellRegion[primal.owner[f]], rn = cellRegion[primal.neighbour[f]];
+        if (ro == rn) continue;
+        const label pair = std::min(ro, rn) * nRegions + std::max(ro, rn);
+        for (label p : primal.faces[f])
+        {
+            onInterface[p] = 1;
+            if (firstPair[p] == NO_INDEX)
+                firstPair[p] = pair;
+            else if (firstPair[p] != pair)
+                keep[p] = 1;
+        }
+    }
+    for (label f = nInternal; f < primal.nFaces(); ++f)
+        for (label p : primal.faces[f])
+            if (onInterface[p]) keep[p] = 1;
+
+    SharedPoints shared;
+    shared.ofPoint.assign(nPrimalPoints, NO_INDEX);
+    std::vector<Vec3> points;
+    FaceSet set;
+    std::map<std::vector<label>, PendingFace> pending;
+    std::vector<label> cellStart{0};
+    out.regions.resize(keepRegionMeshes ? nRegions : 0);
+
+    for (label r = 0; r < nRegions; ++r)
+    {
+        RegionSubset sub = subsetRegion(primal, cellRegion, r, names);
+        if (sub.cellMap.empty())
+        {
+            cellStart.push_back(cellStart.back());
+            continue;
+        }
+        DualOptions regionOptions = options;
+        const label nSubPoints = sub.mesh.nPoints();
+        regionOptions.keepPoints.assign(nSubPoints, 0);
+        regionOptions.noSplitPoints.assign(nSubPoints, 0);
+        for (label p = 0; p < nSubPoints; ++p)
+        {
+            regionOptions.keepPoints[p] = keep[sub.pointMap[p]];
+            regionOptions.noSplitPoints[p] = onInterface[sub.pointMap[p]];
+        }
+        regionOptions.recordPointOrigins = true;
+        DualReport regionReport;
+        PolyMesh dual = buildDualMesh(sub.mesh, regionOptions, regionReport);
+        addReport(report, regionReport, sub.pointMap);
+
+        // Points: the shared ones once, the others as they are.
+        const auto& origins = regionReport.pointOrigins;
+        PD_ASSERT(origins.size() == dual.points.size());
+        const label subInternal = sub.mesh.nInternalFaces();
+        std::vector<label> mergedPoint(dual.points.size());
+        std::vector<label> key;
+        for (std::size_t i = 0; i < origins.size(); ++i)
+        {
+            const DualPointOrigin& o = origins[i];
+            label* slot = nullptr;
+            switch (o.kind)
+            {
+            case DualPointKind::cellCentre:
+                break;
+            case DualPointKind::faceCentre:
+                if (o.a >= subInternal &&
+                    sub.interfaceRegion[sub.mesh.patchOfFace(o.a)] != NO_INDEX)
+                {
+                    key.clear();
+                    for (label v : sub.mesh.faces[o.a]) key.push_back(sub.pointMap[v]);
+                    std::sort(key.begin(), key.end());
+                    slot = &shared.ofFace.try_emplace(key, NO_INDEX).first->second;
+                }
+                break;
+            case DualPointKind::edgeMidpoint:
+            {
+                label a = sub.pointMap[o.a], b = sub.pointMap[o.b];
+                if (a > b) std::swap(a, b);
+                slot = &shared.ofEdge
+                            .try_emplace(static_cast<std::uint64_t>(a) << 32 |
+                                             static_cast<std::uint32_t>(b),
+                                         NO_INDEX)
+                            .first->second;
+                break;
+            }
+            case DualPointKind::primalPoint:
+                slot = &shared.ofPoint[sub.pointMap[o.a]];
+                break;
+            }
+            if (slot && *slot != NO_INDEX)
+            {
+                mergedPoint[i] = *slot;
+                continue;
+            }
+            mergedPoint[i] = static_cast<label>(points.size());
+            points.push_back(dual.points[i]);
+            if (slot) *slot = mergedPoint[i];
+        }
+
+        // Faces: internal and patch faces as they are; interface faces paired with the other
+        // side's.
+        const label offset = cellStart.back();
+        const label nDualInternal = dual.nInternalFaces();
+        const std::vector<label> dualPatch = dual.boundaryFacePatch();
+        std::vector<label> loop;
+        for (label f = 0; f < dual.nFaces(); ++f)
+        {
+            loop.clear();
+            for (label v : dual.faces[f]) loop.push_back(mergedPoint[v]);
+            const label back = dual.owner[f] + offset;
+            if (f < nDualInternal)
+            {
+                set.faces.appendRow(loop.begin(), loop.end());
+                set.backCell.push_back(back);
+                set.frontCell.push_back(dual.neighbour[f] + offset);
+                set.patch.push_back(NO_INDEX);
+                continue;
+            }
+            const label patch = dualPatch[f - nDualInternal];
+            if (sub.interfaceRegion[patch] == NO_INDEX)
+            {
+                set.faces.appendRow(loop.begin(), loop.end());
+                set.backCell.push_back(back);
+                set.frontCell.push_back(NO_INDEX);
+                set.patch.push_back(patch); // the primal's patches come first in every region
+                continue;
+            }
+            std::vector<label> sorted = loop;
+            std::sort(sorted.begin(), sorted.end());
+            auto it = pending.find(sorted);
+            if (it == pending.end())
+            {
+                pending.emplace(std::move(sorted), PendingFace{loop, back});
+                continue;
+            }
+            set.faces.appendRow(it->second.loop.begin(), it->second.loop.end());
+            set.backCell.push_back(it->second.cell);
+            set.frontCell.push_back(back);
+            set.patch.push_back(NO_INDEX);
+            pending.erase(it);
+        }
+        cellStart.push_back(offset + dual.nCells());
+        if (keepRegionMeshes)
+        {
+            // Each region's mesh on its own: only the patches it has faces on.
+            // Interfaces become mappedWall patch pairs, each naming its partner, as OpenFOAM's
+            // splitMeshRegions writes them for multi-region solvers.
+            std::vector<Patch> kept;
+            for (std::size_t i = 0; i < dual.patches.size(); ++i)
+            {
+                Patch p = dual.patches[i];
+                if (p.size == 0) continue;
+                if (const label other = sub.interfaceRegion[i]; other != NO_INDEX)
+                {
+                    p.type = "mappedWall";
+                    p.inGroups = {"wall"};
+                    p.entries = {{"sampleMode", "nearestPatchFace"},
+                                 {"sampleRegion", names[other]},
+                                 {"samplePatch", names[other] + "_to_" + names[r]}};
+                }
+                kept.push_back(std::move(p));
+            }
+            dual.patches = std::move(kept);
+            out.regions[r] = std::move(dual);
+        }
+    }
+    if (!pending.empty())
+        throw std::logic_error("region dual: " + std::to_string(pending.size()) +
+                               " interface faces have no partner on the other side (the two "
+                               "regions' duals differ there)");
+
+    std::vector<Patch> patches;
+    for (const Patch& p : primal.patches)
+        patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
+    out.merged = orderFaces(std::move(points), std::move(set), std::move(patches));
+
+    // Zones: the regions' cells, and the faces between cells of different regions.
+    PolyMesh& m = out.merged;
+    std::vector<label> regionOfCell(cellStart.back());
+    for (label r = 0; r < nRegions; ++r)
+    {
+        if (cellStart[r + 1] == cellStart[r]) continue;
+        Zone z{names[r], {}, {}};
+        for (label c = cellStart[r]; c < cellStart[r + 1]; ++c)
+        {
+            z.labels.push_back(c);
+            regionOfCell[c] = r;
+        }
+        m.cellZones.push_back(std::move(z));
+    }
+    std::map<std::pair<label, label>, Zone> faceZones;
+    for (label f = 0; f < m.nInternalFaces(); ++f)
+    {
+        const label ro = regionOfCell[m.owner[f]], rn = regionOfCell[m.neighbour[f]];
+        if (ro == rn) continue;
+        const auto pair = std::minmax(ro, rn);
+        Zone& z = faceZones[{pair.first, pair.second}];
+        if (z.name.empty()) z.name = names[pair.first] + "_to_" + names[pair.second];
+        z.labels.push_back(f);
+        z.flipMap.push_back(ro != pair.first);
+    }
+    for (auto& [pair, z] : faceZones) m.faceZones.push_back(std::move(z));
+    return out;
+}
+
+} // namespace pd

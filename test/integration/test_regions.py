@@ -1,0 +1,144 @@
+"""Issue 9: multi-region meshes. Gmsh physical volumes become regions; a primal point on an
+interface gets one dual cell per region around it, the interface is preserved like a boundary
+and its dual faces form a faceZone. Shown on two boxes sharing a face (fluid, solid) and a
+sphere of a second material inside a box, each at two sizes: checkMesh passes; the cellZones
+partition the cells, each zone's volume equals the primal zone's and the interface faceZone's
+area equals the primal interface's to 1e-12 relative; no dual cell straddles an interface;
+-regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh."""
+import os
+import re
+import unittest
+
+import numpy as np
+
+import pdtest as t
+
+CASES = {
+    # name: (geometry, sizes, region names)
+    "two_regions": ("two_regions.geo", (0.15, 0.09), ("fluid", "solid")),
+    "sphere_material": ("sphere_material.geo", (0.1, 0.06), ("fluid", "core")),
+}
+
+
+def read_zones(case, kind):
+    """{name: (labels, flipMap or None)} from an ASCII cellZones/faceZones file."""
+    path = os.path.join(case, "constant", "polyMesh", kind)
+    if not os.path.exists(path):
+        return {}
+    text = open(path).read()
+    text = text[text.index("}", text.index("FoamFile")) + 1:]
+    zones = {}
+    for name, body in re.findall(r"\n(\w+)\s*\{(.*?)\n\}", text, re.S):
+        lists = re.findall(r"(cellLabels|faceLabels|flipMap)\s+List<\w+>\s+(\d+)\s*\((.*?)\)", body, re.S)
+        got = {key: np.array(values.split(), dtype=np.int64) for key, _, values in lists}
+        zones[name] = (got.get("cellLabels", got.get("faceLabels")), got.get("flipMap"))
+    return zones
+
+
+def cell_volumes(mesh):
+    S, C = mesh.face_geometry()
+    v = np.einsum("ij,ij->i", S, C) / 3.0
+    vol = np.zeros(mesh.nCells)
+    nI = len(mesh.neighbour)
+    np.add.at(vol, mesh.owner, v)
+    np.add.at(vol, mesh.neighbour, -v[:nI])
+    return vol
+
+
+def interface_area(mesh, cell_region):
+    """Sum of |S| over the internal faces whose cells are in different regions."""
+    S, _ = mesh.face_geometry()
+    nI = len(mesh.neighbour)
+    between = cell_region[mesh.owner[:nI]] != cell_region[mesh.neighbour]
+    return float(np.linalg.norm(S[:nI][between], axis=1).sum()), np.nonzero(between)[0]
+
+
+class Regions(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.work = t.workdir("regions")
+
+    def mesh(self, name, size):
+        geo, _, _ = CASES[name]
+        return t.cached_gmsh("%s_%g.msh" % (name, size), os.path.join(t.GEOMETRY, geo), "-setnumber", "size", str(size),
+                             "-format", "msh22")
+
+    def regions_of(self, case, names):
+        mesh = t.PolyMeshData(case)
+        zones = read_zones(case, "cellZones")
+        self.assertEqual(sorted(zones), sorted(names))
+        region = np.full(mesh.nCells, -1)
+        for i, n in enumerate(names):
+            labels = zones[n][0]
+            self.assertTrue((region[labels] == -1).all(), "a cell in two zones")
+            region[labels] = i
+        self.assertTrue((region >= 0).all(), "cells in no zone")
+        return mesh, region, zones
+
+    def test_dual_preserves_regions_and_interfaces(self):
+        for name, (_, sizes, names) in CASES.items():
+            for size in sizes:
+                with self.subTest(case=name, size=size):
+                    msh = self.mesh(name, size)
+                    primal_case = os.path.join(self.work, "%s_%g_primal" % (name, size))
+                    t.polyDual("-noDual", msh, "-case", primal_case, "-format", "ascii")
+                    case = os.path.join(self.work, "%s_%g" % (name, size))
+                    out = t.polyDual(msh, "-case", case, "-format", "ascii").stdout
+                    self.assertIn("regions 2:", out)
+                    r = t.checkMesh(case)
+                    self.assertTrue(r["ok"], r["text"][-3000:])
+
+                    primal, primal_region, _ = self.regions_of(primal_case, names)
+                    dual, dual_region, _ = self.regions_of(case, names)
+                    # Every dual cell is closed, and the zones' volumes are the primal zones'.
+                    self.assertLess(dual.cell_openness().max(), 1e-12)
+                    pv, dv = cell_volumes(primal), cell_volumes(dual)
+                    for i, n in enumerate(names):
+                        vp, vd = pv[primal_region == i].sum(), dv[dual_region == i].sum()
+                        self.assertLess(abs(vd - vp) / vp, 1e-12, "%s volume %r vs primal %r" % (n, vd, vp))
+                    # The interface: same area as the primal's, and it is exactly the faceZone.
+                    ap, _ = interface_area(primal, primal_region)
+                    ad, between = interface_area(dual, dual_region)
+                    self.assertLess(abs(ad - ap) / ap, 1e-12, "interface area %r vs primal %r" % (ad, ap))
+                    face_zones = read_zones(case, "faceZones")
+                    zone = face_zones["%s_to_%s" % names]
+                    self.assertEqual(sorted(zone[0].tolist()), between.tolist())
+                    # flipMap is false exactly where the normal runs from the first region to the second.
+                    self.assertTrue(((dual_region[dual.owner[zone[0]]] == 1) == (zone[1] == 1)).all())
+                    # More dual cells than primal points: one per region at interface points.
+                    self.assertGreater(dual.nCells, len(primal.points))
+
+    def test_no_dual_cell_straddles_the_interface(self):
+        # Two boxes: every point of a fluid cell has x <= 1, of a solid cell x >= 1.
+        case = os.path.join(self.work, "straddle")
+        t.polyDual(self.mesh("two_regions", 0.15), "-case", case, "-format", "ascii")
+        mesh, region, _ = self.regions_of(case, ("fluid", "solid"))
+        x = mesh.points[:, 0]
+        for c in range(mesh.nCells):
+            faces = np.concatenate([np.nonzero(mesh.owner == c)[0], np.nonzero(mesh.neighbour == c)[0]])
+            xs = np.concatenate([x[mesh.face(f)] for f in faces])
+            if region[c] == 0:
+                self.assertLessEqual(xs.max(), 1 + 1e-12)
+            else:
+                self.assertGreaterEqual(xs.min(), 1 - 1e-12)
+
+    def test_regions_split(self):
+        for name, (_, sizes, names) in CASES.items():
+            with self.subTest(case=name):
+                case = os.path.join(self.work, name + "_split")
+                out = t.polyDual(self.mesh(name, sizes[0]), "-case", case, "-regions", "split", "-format", "ascii").stdout
+                for n in names:
+                    self.assertIn("region %s:" % n, out)
+                    p = t.openfoam("checkMesh -case %s -region %s" % (case, n), check=False)
+                    self.assertIn("\nMesh OK.", p.stdout, p.stdout[-3000:])
+                    boundary = open(os.path.join(case, "constant", n, "polyMesh", "boundary")).read()
+                    other = names[1] if n == names[0] else names[0]
+                    block = re.search(r"%s_to_%s\s*\{(.*?)\}" % (n, other), boundary, re.S).group(1)
+                    self.assertIn("mappedWall", block)
+                    self.assertRegex(block, r"sampleRegion\s+%s;" % other)
+                    self.assertRegex(block, r"samplePatch\s+%s_to_%s;" % (other, n))
+                self.assertFalse(os.path.exists(os.path.join(case, "constant", "polyMesh")))
+
+
+if __name__ == "__main__":
+    t.main()
