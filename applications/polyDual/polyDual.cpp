@@ -5,7 +5,7 @@
 #include "dual/DualMesh.hpp"
 #include "io/caseSkeleton.hpp"
 #include "io/foamMesh.hpp"
-#include "dual/RegionDual.hpp"
+#include "dual/PartitionedDual.hpp"
 #include "io/readMesh.hpp"
 #include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
@@ -75,7 +75,7 @@ int main(int argc, char** argv)
 {
     std::string input, caseDir, format, centre, boundary, regionsMode;
     double featureAngle = 30;
-    bool noDual = false, compress = false, quiet = false, noRepair = false;
+    bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;
     std::string dolfynName, vtkFile;
     bool dolfynBinary = false;
 
@@ -103,6 +103,9 @@ int main(int argc, char** argv)
          "a dual cell per region at each interface point, regions as cellZones and interfaces as faceZones | "
          "split = each region its own mesh, constant/<region>/polyMesh, interfaces as mappedWall patch pairs | "
          "ignore = one region")
+        ("baffles", po::bool_switch(&baffles),
+         "internal surfaces (Gmsh physical surfaces inside a volume) become pairs of wall patches "
+         "<name>_master / <name>_slave, as OpenFOAM's createBaffles makes them (default: a faceZone <name>)")
         ("noRepair", po::bool_switch(&noRepair),
          "do not repair dual cells that fail the quality limits (for studying the raw dual)")
         ("dolfyn", po::value(&dolfynName), "also write DOLFYN files NAME.dge (and NAME.vrt/.cel/.bnd/.inp for "
@@ -177,7 +180,8 @@ int main(int argc, char** argv)
             if (c.unmatchedBoundaryElements > 0)
                 fmt::print("  note: {} surface elements on no boundary face ignored\n", c.unmatchedBoundaryElements);
             if (c.internalBoundaryElements > 0)
-                fmt::print("  note: {} surface elements on internal faces ignored\n", c.internalBoundaryElements);
+                fmt::print("  note: {} surface elements on internal faces kept as faceZones (internal surfaces)\n",
+                           c.internalBoundaryElements);
         }
 
         if (!noDual && inputReport.format == "OpenFOAM polyMesh") checkPrimalTopology(primal, input);
@@ -193,6 +197,7 @@ int main(int argc, char** argv)
         DualReport dualReport;
         std::vector<PolyMesh> regionMeshes; // -regions split
         std::vector<std::string> regionMeshNames;
+        std::vector<std::string> partitionNotes;
         if (noDual) result = std::move(primal);
         else
         {
@@ -205,27 +210,15 @@ int main(int argc, char** argv)
             dualOptions.repair = !noRepair;
             try
             {
-                std::vector<std::string> regionNames;
-                const std::vector<label> cellRegion =
-                    regionsMode == "ignore" ? std::vector<label>{} : cellRegions(primal, regionNames);
-                if (regionNames.size() >= 2)
-                {
-                    RegionDual regionDual = buildRegionDual(primal, cellRegion, regionNames, dualOptions, dualReport, regionsMode == "split");
-                    result = std::move(regionDual.merged);
-                    regionMeshes = std::move(regionDual.regions);
-                    regionMeshNames = std::move(regionDual.names);
-                }
-                else
-                {
-                    result = buildDualMesh(primal, dualOptions, dualReport);
-                    // One region: its name carries over as a cellZone of every cell.
-                    if (regionNames.size() == 1 && regionsMode != "ignore")
-                    {
-                        Zone all{regionNames[0], std::vector<label>(result.nCells()), {}};
-                        std::iota(all.labels.begin(), all.labels.end(), 0);
-                        result.cellZones.push_back(std::move(all));
-                    }
-                }
+                PartitionOptions partition;
+                partition.regions = regionsMode != "ignore";
+                partition.split = regionsMode == "split";
+                partition.baffles = baffles;
+                PartitionedDual parts = buildPartitionedDual(primal, dualOptions, dualReport, partition);
+                result = std::move(parts.mesh);
+                regionMeshes = std::move(parts.regionMeshes);
+                regionMeshNames = std::move(parts.regionNames);
+                partitionNotes = std::move(parts.notes);
             }
             catch (const InputError& e)
             {
@@ -236,6 +229,8 @@ int main(int argc, char** argv)
             }
             primal = PolyMesh{};
             timer.stop();
+            if (baffles && !partitionNotes.empty()) throw InputError(input, 0, "cannot make baffles: " + partitionNotes.front());
+            for (const auto& note : partitionNotes) fmt::print("  warning: {}\n", note);
         }
 
         timer.start("write");
@@ -308,7 +303,7 @@ int main(int argc, char** argv)
             fmt::print("  regions {}:", result.cellZones.size());
             for (const Zone& z : result.cellZones) fmt::print(" {} ({} cells)", z.name, z.labels.size());
             fmt::print("\n");
-            for (const Zone& z : result.faceZones) fmt::print("  interface {}: {} faces\n", z.name, z.labels.size());
+            for (const Zone& z : result.faceZones) fmt::print("  faceZone {}: {} faces\n", z.name, z.labels.size());
         }
         fmt::print("  volume {:.12g} (primal {:.12g}, relative change {:.6e})\n", volume, primalVolume,
                    primalVolume != 0 ? (volume - primalVolume) / primalVolume : 0.0);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 
 namespace pd
 {
@@ -415,6 +416,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         bucketSlots[p + 1] += bucketSlots[p];
     }
 
+    std::vector<label> taggedInternal; // surface elements on internal faces (internal surfaces)
     FaceSet set;
     const label nFaces = bucketFaces.back();
     set.faces.offsets.resize(nFaces + 1);
@@ -450,8 +452,24 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             set.patch[face] = g.nCellFaces == 2       ? NO_INDEX
                               : g.element != NO_INDEX ? shapes.boundaryPatch[g.element]
                                                       : defaultPatch;
+            if (g.nCellFaces == 2 && g.element != NO_INDEX)
+            {
+#pragma omp critical(taggedInternalFaces)
+                taggedInternal.push_back(g.element);
+            }
             ++face;
         }
+    }
+    // Internal surfaces (surface elements on internal faces: embedded surfaces, interfaces):
+    // their loops, to find their faces once ordered.
+    std::sort(taggedInternal.begin(), taggedInternal.end());
+    std::map<std::vector<label>, std::pair<std::vector<label>, label>> internalSurface; // sorted loop -> (loop, patch)
+    for (label e : taggedInternal)
+    {
+        const auto loop = shapes.boundaryFaces[e];
+        std::vector<label> sorted(loop.begin(), loop.end());
+        std::sort(sorted.begin(), sorted.end());
+        internalSurface.try_emplace(std::move(sorted), std::vector<label>(loop.begin(), loop.end()), shapes.boundaryPatch[e]);
     }
     // The element lists are no longer needed: free them before orderFaces makes its copy.
     std::vector<FaceKey>().swap(keys);
@@ -467,6 +485,30 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     for (const auto& name : shapes.patchNames) patches.push_back({name, "patch", 0, 0, {}, {}});
     patches.push_back({"defaultFaces", "patch", 0, 0, {}, {}});
     PolyMesh mesh = orderFaces(std::move(shapes.points), std::move(set), std::move(patches));
+
+    // One faceZone per internal surface (named after its physical surface), flipMap true where
+    // the face's normal opposes the surface elements'.
+    if (!internalSurface.empty())
+    {
+        std::map<label, Zone> zones;
+        std::vector<label> sorted;
+        for (label f = 0; f < mesh.nInternalFaces(); ++f)
+        {
+            const auto loop = mesh.faces[f];
+            sorted.assign(loop.begin(), loop.end());
+            std::sort(sorted.begin(), sorted.end());
+            const auto it = internalSurface.find(sorted);
+            if (it == internalSurface.end()) continue;
+            const std::vector<label>& element = it->second.first;
+            const std::size_t at = static_cast<std::size_t>(std::find(element.begin(), element.end(), loop[0]) - element.begin());
+            const bool same = element[(at + 1) % element.size()] == loop[1];
+            Zone& z = zones[it->second.second];
+            z.name = mesh.patches[it->second.second].name;
+            z.labels.push_back(f);
+            z.flipMap.push_back(!same);
+        }
+        for (auto& [patch, z] : zones) mesh.faceZones.push_back(std::move(z));
+    }
 
     // Drop patches that received no faces (names that only tag curves, or no defaultFaces).
     std::erase_if(mesh.patches, [](const Patch& p) { return p.size == 0; });

@@ -4,7 +4,10 @@ and its dual faces form a faceZone. Shown on two boxes sharing a face (fluid, so
 sphere of a second material inside a box, each at two sizes: checkMesh passes; the cellZones
 partition the cells, each zone's volume equals the primal zone's and the interface faceZone's
 area equals the primal interface's to 1e-12 relative; no dual cell straddles an interface;
--regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh."""
+-regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh.
+Internal surfaces (a plate dividing a box, fluid on both sides): a faceZone with the plate's
+area, or with -baffles two wall patches of equal area; a plate with free edges inside the
+volume cannot be followed: a warning, and -baffles refuses it."""
 import os
 import re
 import unittest
@@ -138,6 +141,60 @@ class Regions(unittest.TestCase):
                     self.assertRegex(block, r"sampleRegion\s+%s;" % other)
                     self.assertRegex(block, r"samplePatch\s+%s_to_%s;" % (other, n))
                 self.assertFalse(os.path.exists(os.path.join(case, "constant", "polyMesh")))
+
+    def plate(self, size):
+        return t.cached_gmsh("plate_divider_%g.msh" % size, os.path.join(t.GEOMETRY, "plate_divider.geo"), "-setnumber", "size",
+                             str(size), "-format", "msh22")
+
+    def test_internal_surface_is_a_face_zone(self):
+        for size in (0.15, 0.1):
+            with self.subTest(size=size):
+                case = os.path.join(self.work, "plate_%g" % size)
+                out = t.polyDual(self.plate(size), "-case", case, "-format", "ascii").stdout
+                self.assertRegex(out, r"note: \d+ surface elements on internal faces kept as faceZones")
+                r = t.checkMesh(case)
+                self.assertTrue(r["ok"], r["text"][-3000:])
+                mesh = t.PolyMeshData(case)
+                labels, flip = read_zones(case, "faceZones")["plate"]
+                S, C = mesh.face_geometry()
+                self.assertTrue((labels < len(mesh.neighbour)).all())
+                self.assertTrue(np.allclose(C[labels, 0], 0.5, atol=1e-12), "a plate face off the plate")
+                self.assertLess(abs(np.linalg.norm(S[labels], axis=1).sum() - 1.0), 1e-12)  # the plate is 1 x 1
+                # Oriented consistently: with flipMap applied, every normal points the same way.
+                nx = S[labels, 0] * np.where(flip == 1, -1, 1)
+                self.assertTrue((nx > 0).all() or (nx < 0).all())
+                self.assertEqual(read_zones(case, "cellZones")["fluid"][0].size, mesh.nCells)
+
+    def test_baffles_make_two_wall_patches(self):
+        case = os.path.join(self.work, "plate_baffles")
+        t.polyDual(self.plate(0.1), "-case", case, "-format", "ascii", "-baffles")
+        r = t.checkMesh(case)
+        self.assertTrue(r["ok"], r["text"][-3000:])
+        mesh = t.PolyMeshData(case)
+        S, C = mesh.face_geometry()
+        patches = {name: (kind, start, size) for name, kind, start, size in mesh.patches}
+        areas = {}
+        for side in ("plate_master", "plate_slave"):
+            kind, start, size = patches[side]
+            self.assertEqual(kind, "wall")
+            self.assertTrue(np.allclose(C[start:start + size, 0], 0.5, atol=1e-12))
+            areas[side] = np.linalg.norm(S[start:start + size], axis=1).sum()
+            self.assertLess(abs(areas[side] - 1.0), 1e-12)
+        self.assertEqual(patches["plate_master"][2], patches["plate_slave"][2])
+        # The two sides face away from each other.
+        m, sl = patches["plate_master"], patches["plate_slave"]
+        self.assertTrue((np.sign(S[m[1]:m[1] + m[2], 0]) == -np.sign(S[sl[1]:sl[1] + sl[2], 0][0])).all())
+
+    def test_plate_with_free_edges_is_refused_as_baffles(self):
+        msh = t.cached_gmsh("plate_embedded.msh", os.path.join(t.GEOMETRY, "plate_embedded.geo"), "-format", "msh22")
+        case = os.path.join(self.work, "plate_embedded")
+        out = t.polyDual(msh, "-case", case).stdout
+        self.assertIn("warning: internal surface plate has a free edge inside the volume", out)
+        self.assertTrue(t.checkMesh(case)["ok"])
+        p = t.polyDual(msh, "-case", case + "_baffles", "-baffles", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("cannot make baffles: internal surface plate has a free edge", p.stderr)
+        self.assertFalse(os.path.exists(case + "_baffles"))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,258 @@
+#include "dual/PartitionedDual.hpp"
+
+#include "dual/RegionDual.hpp"
+#include "mesh/orderFaces.hpp"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+namespace pd
+{
+
+namespace
+{
+
+label findRoot(std::vector<label>& parent, label x)
+{
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+// What a dual face between two parts is: nothing (same part), a region interface, or an
+// internal surface.
+struct FaceKind
+{
+    enum
+    {
+        none,
+        interface,
+        surface
+    } kind = none;
+    std::string zone;
+    bool flip = false;
+    bool masterSideIsOwner = true; // internal surface: the owner is on the surface's back side
+};
+
+} // namespace
+
+PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
+                                     DualReport& report, const PartitionOptions& partition)
+{
+    PartitionedDual out;
+    const label nCells = primal.nCells();
+    const label nInternal = primal.nInternalFaces();
+    std::vector<std::string> regionNames;
+    std::vector<label> region =
+        partition.regions ? cellRegions(primal, regionNames) : std::vector<label>(nCells, 0);
+    if (regionNames.empty()) regionNames = {""}; // one region without a name
+    const label nRegions = static_cast<label>(regionNames.size());
+
+    // Internal surfaces that cut their region: faces of the primal's faceZones between cells
+    // of one region. A surface that does not separate the cells on its two sides (it has a
+    // free edge inside the volume) is dropped, and the parts found again without it.
+    std::vector<label> cutZone(nInternal, NO_INDEX);
+    if (!partition.split)
+        for (std::size_t z = 0; z < primal.faceZones.size(); ++z)
+            for (label f : primal.faceZones[z].labels)
+                if (f >= 0 && f < nInternal &&
+                    region[primal.owner[f]] == region[primal.neighbour[f]] &&
+                    cutZone[f] == NO_INDEX)
+                    cutZone[f] = static_cast<label>(z);
+    std::vector<label> parent(nCells);
+    for (;;)
+    {
+        std::iota(parent.begin(), parent.end(), 0);
+        for (label f = 0; f < nInternal; ++f)
+        {
+            const label o = primal.owner[f], n = primal.neighbour[f];
+            if (region[o] == region[n] && cutZone[f] == NO_INDEX)
+                parent[findRoot(parent, o)] = findRoot(parent, n);
+        }
+        std::vector<bool> leaky(primal.faceZones.size(), false);
+        for (label f = 0; f < nInternal; ++f)
+            if (cutZone[f] != NO_INDEX &&
+                findRoot(parent, primal.owner[f]) == findRoot(parent, primal.neighbour[f]))
+                leaky[cutZone[f]] = true;
+        if (std::find(leaky.begin(), leaky.end(), true) == leaky.end()) break;
+        for (std::size_t z = 0; z < leaky.size(); ++z)
+            if (leaky[z])
+                out.notes.push_back(
+                    "internal surface " + primal.faceZones[z].name +
+                    " has a free edge inside the volume: it does not cut its region, so the dual "
+                    "cannot follow it (left out; only surfaces that separate their region are "
+                    "kept)");
+        for (label& z : cutZone)
+            if (z != NO_INDEX && leaky[z]) z = NO_INDEX;
+    }
+    const bool anyCut = std::find_if(cutZone.begin(), cutZone.end(),
+                                     [](label z) { return z != NO_INDEX; }) != cutZone.end();
+
+    // Parts: the regions, or (with cuts) the pieces the cuts leave of them.
+    std::vector<label> cellPart(nCells);
+    std::vector<label> partRegion;
+    if (!anyCut)
+    {
+        cellPart = region;
+        for (label r = 0; r < nRegions; ++r) partRegion.push_back(r);
+    }
+    else
+    {
+        std::vector<label> partOfRoot(nCells, NO_INDEX);
+        for (label c = 0; c < nCells; ++c)
+        {
+            const label root = findRoot(parent, c);
+            if (partOfRoot[root] == NO_INDEX)
+            {
+                partOfRoot[root] = static_cast<label>(partRegion.size());
+                partRegion.push_back(region[c]);
+            }
+            cellPart[c] = partOfRoot[root];
+        }
+    }
+    const label nParts = static_cast<label>(partRegion.size());
+    if (nParts < 2)
+    {
+        out.mesh = buildDualMesh(primal, options, report);
+        if (!regionNames[0].empty())
+        {
+            Zone all{regionNames[0], std::vector<label>(out.mesh.nCells()), {}};
+            std::iota(all.labels.begin(), all.labels.end(), 0);
+            out.mesh.cellZones.push_back(std::move(all));
+        }
+        return out;
+    }
+    std::vector<std::string> partNames(nParts);
+    {
+        std::vector<int> seen(nRegions, 0);
+        for (label p = 0; p < nParts; ++p)
+        {
+            const std::string base =
+                regionNames[partRegion[p]].empty() ? "part" : regionNames[partRegion[p]];
+            partNames[p] = anyCut ? base + "_" + std::to_string(++seen[partRegion[p]]) : base;
+        }
+    }
+    // Each internal surface's sides: the part its normal (flipMap applied) points away from.
+    std::map<std::pair<label, label>, std::pair<label, label>>
+        surfaceOfPair; // (part, part) -> (zone, back part)
+    for (label f = 0; f < nInternal; ++f)
+    {
+        if (cutZone[f] == NO_INDEX) continue;
+        const label a = cellPart[primal.owner[f]], b = cellPart[primal.neighbour[f]];
+        const Zone& z = primal.faceZones[cutZone[f]];
+        const std::size_t i = static_cast<std::size_t>(
+            std::find(z.labels.begin(), z.labels.end(), f) - z.labels.begin());
+        const bool flip = i < z.flipMap.size() && z.flipMap[i];
+        surfaceOfPair.try_emplace(std::minmax(a, b), cutZone[f], flip ? b : a);
+    }
+
+    RegionDual joined =
+        buildRegionDual(primal, cellPart, partNames, options, report, partition.split);
+    PolyMesh& dual = joined.merged;
+    if (partition.split)
+    {
+        out.regionMeshes = std::move(joined.regions);
+        out.regionNames = partNames;
+    }
+
+    // The dual's cells by part (its cellZones are the parts, empty ones left out), then the
+    // zones by region.
+    std::vector<label> dualPart(dual.nCells(), NO_INDEX);
+    for (const Zone& z : dual.cellZones)
+    {
+        const label p = static_cast<label>(std::find(partNames.begin(), partNames.end(), z.name) -
+                                           partNames.begin());
+        for (label c : z.labels) dualPart[c] = p;
+    }
+    std::vector<Zone> cellZones;
+    for (label r = 0; r < nRegions; ++r)
+    {
+        Zone z{regionNames[r].empty() ? "part" : regionNames[r], {}, {}};
+        for (label c = 0; c < dual.nCells(); ++c)
+            if (partRegion[dualPart[c]] == r) z.labels.push_back(c);
+        if (!z.labels.empty() && !regionNames[r].empty()) cellZones.push_back(std::move(z));
+    }
+    auto kindOf = [&](const PolyMesh& m, label f)
+    {
+        FaceKind k;
+        const label a = dualPart[m.owner[f]], b = dualPart[m.neighbour[f]];
+        if (a == b) return k;
+        const label ra = partRegion[a], rb = partRegion[b];
+        if (ra != rb)
+        {
+            k.kind = FaceKind::interface;
+            k.zone = regionNames[std::min(ra, rb)] + "_to_" + regionNames[std::max(ra, rb)];
+            k.flip = ra > rb;
+            return k;
+        }
+        const auto it = surfaceOfPair.find(std::minmax(a, b));
+        if (it == surfaceOfPair.end()) return k; // pieces of one region that only touch at edges
+        k.kind = FaceKind::surface;
+        k.zone = primal.faceZones[it->second.first].name;
+        k.masterSideIsOwner = a == it->second.second;
+        k.flip = !k.masterSideIsOwner;
+        return k;
+    };
+
+    if (partition.baffles && anyCut)
+    {
+        // Each internal-surface face becomes two wall faces, one per side (OpenFOAM's baffles).
+        std::vector<Patch> patches;
+        for (const Patch& p : dual.patches)
+            patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
+        std::map<std::string, label> masterPatch;
+        FaceSet set;
+        std::vector<label> loop;
+        for (label f = 0; f < dual.nFaces(); ++f)
+        {
+            const auto v = dual.faces[f];
+            loop.assign(v.begin(), v.end());
+            const bool internal = f < dual.nInternalFaces();
+            const FaceKind k = internal ? kindOf(dual, f) : FaceKind{};
+            if (k.kind != FaceKind::surface)
+            {
+                set.faces.appendRow(loop.begin(), loop.end());
+                set.backCell.push_back(dual.owner[f]);
+                set.frontCell.push_back(internal ? dual.neighbour[f] : NO_INDEX);
+                set.patch.push_back(internal ? NO_INDEX : dual.patchOfFace(f));
+                continue;
+            }
+            auto [it, inserted] =
+                masterPatch.try_emplace(k.zone, static_cast<label>(patches.size()));
+            if (inserted)
+            {
+                patches.push_back({k.zone + "_master", "wall", 0, 0, {"wall"}, {}});
+                patches.push_back({k.zone + "_slave", "wall", 0, 0, {"wall"}, {}});
+            }
+            const label master = it->second;
+            set.faces.appendRow(loop.begin(), loop.end());
+            set.backCell.push_back(dual.owner[f]);
+            set.frontCell.push_back(NO_INDEX);
+            set.patch.push_back(k.masterSideIsOwner ? master : master + 1);
+            std::reverse(loop.begin() + 1, loop.end());
+            set.faces.appendRow(loop.begin(), loop.end());
+            set.backCell.push_back(dual.neighbour[f]);
+            set.frontCell.push_back(NO_INDEX);
+            set.patch.push_back(k.masterSideIsOwner ? master + 1 : master);
+        }
+        std::vector<Vec3> points = std::move(dual.points);
+        dual = orderFaces(std::move(points), std::move(set), std::move(patches));
+    }
+    dual.cellZones = std::move(cellZones);
+    std::map<std::string, Zone> faceZones;
+    for (label f = 0; f < dual.nInternalFaces(); ++f)
+    {
+        const FaceKind k = kindOf(dual, f);
+        if (k.kind == FaceKind::none) continue;
+        Zone& z = faceZones[k.zone];
+        z.name = k.zone;
+        z.labels.push_back(f);
+        z.flipMap.push_back(k.flip);
+    }
+    dual.faceZones.clear();
+    for (auto& [name, z] : faceZones) dual.faceZones.push_back(std::move(z));
+    out.mesh = std::move(dual);
+    return out;
+}
+
+} // namespace pd
