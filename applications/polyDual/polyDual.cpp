@@ -276,6 +276,8 @@ int main(int argc, char** argv)
             const Counts d = countEntities(result, false);
             fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "dual", d.vertices, d.edges, d.faces, d.solids);
             fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges, dualReport.featurePoints);
+            if (dualReport.surfacePoints > 0)
+                fmt::print("  internal surfaces: the cells of {} points split into the surfaces' two sides\n", dualReport.surfacePoints);
             if (dualReport.badCellsBeforeRepair > 0)
                 fmt::print("  repaired {} cells ({} failed the quality limits; {} split at re-entrant edges into {} cells, "
                            "{} primal face centres inserted, {} rounds); {} cells still fail\n",

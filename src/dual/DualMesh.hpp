@@ -26,7 +26,11 @@ struct DualOptions
     // dual faces on a region interface the same from either side.
     std::vector<std::uint8_t> keepPoints;
     std::vector<std::uint8_t> noSplitPoints;
-    bool recordPointOrigins = false; // fill DualReport::pointOrigins
+    bool recordPointOrigins = false; // fill DualReport::pointOrigins and cellStart
+    // (primal nFaces or empty) internal faces the dual must not cross: internal surfaces.
+    // The dual cells of the points on them are split into the two sides (multi-cell points),
+    // the sides separated by the kites of the cut faces (see sectorsAlongCuts).
+    std::vector<std::uint8_t> cutFaces;
 };
 
 // Where a dual point comes from. cellCentre: a = primal cell; faceCentre: a = primal face
@@ -71,6 +75,9 @@ struct DualReport
     double maxNonOrthogonality = 0; // after repair, degrees
     double maxSkewness = 0;
     std::vector<DualPointOrigin> pointOrigins; // (dual nPoints) when recordPointOrigins
+    std::vector<label> cellStart;              // (primal nPoints + 1) first dual cell of each point, likewise
+    label unsplitCutPoints = 0;                // points on cut faces whose cell could not be split
+    label surfacePoints = 0;                   // points on cut faces whose cell was split into sides
 };
 
 // Dual points of a primal cell and a primal boundary face by `rule` (tets and triangles; other

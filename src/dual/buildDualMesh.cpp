@@ -1,11 +1,14 @@
 #include "dual/DualMesh.hpp"
 
+#include "dual/Sectors.hpp"
+
 #include "core/Error.hpp"
 #include "dual/DualQuality.hpp"
 #include "geometry/Polygon.hpp"
 #include "mesh/orderFaces.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <exception>
 #include <numeric>
 #include <string>
@@ -41,6 +44,7 @@ struct DualInputs
 {
     Classification cls;
     bool recordOrigins = false;
+    const std::vector<std::uint8_t>* cutFaces = nullptr; // internal surfaces (DualOptions::cutFaces)
     std::vector<Vec3> cellCentres;     // (nCells) central points
     std::vector<Vec3> boundaryCentres; // (nBoundaryFaces) central points
 };
@@ -389,6 +393,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     struct Kite
     {
         label back, front, start, centre, end; // loop p -> start -> centre -> end
+        bool surface;                          // on an internal surface (not chained with others)
     };
     std::vector<Kite> kites;
     const auto& pointFaces = primal.pointFaces();
@@ -405,18 +410,23 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             const label k = static_cast<label>(face.size());
             const label i = static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
             const auto fe = faceEdges[f];
-            PD_ASSERT(keptPoint[p] != NO_INDEX && !faceCentrePoint.empty() && faceCentrePoint[f] != NO_INDEX);
+            PD_ASSERT(!faceCentrePoint.empty() && faceCentrePoint[f] != NO_INDEX);
             label start = midpointOf(fe[i]), end = midpointOf(fe[(i + k - 1) % k]);
             if (back > front) std::swap(back, front), std::swap(start, end);
-            kites.push_back({back, front, start, faceCentrePoint[f], end});
+            const bool surface = in.cutFaces && !in.cutFaces->empty() && (*in.cutFaces)[f];
+            kites.push_back({back, front, start, faceCentrePoint[f], end, surface});
         }
+        // Kites on an internal surface make faces of their own (the surface's faceZone or
+        // baffles), apart from the kites of the faces that continue it beyond a free edge.
         std::sort(kites.begin(), kites.end(), [](const Kite& x, const Kite& y) {
-            return x.back < y.back || (x.back == y.back && (x.front < y.front || (x.front == y.front && x.start < y.start)));
+            return std::tie(x.back, x.front, x.surface, x.start) < std::tie(y.back, y.front, y.surface, y.start);
         });
         for (std::size_t g = 0; g < kites.size();)
         {
             std::size_t h = g;
-            while (h < kites.size() && kites[h].back == kites[g].back && kites[h].front == kites[g].front) ++h;
+            while (h < kites.size() && kites[h].back == kites[g].back && kites[h].front == kites[g].front &&
+                   kites[h].surface == kites[g].surface)
+                ++h;
             // Chain the group's kites: each starts where another ends, except a chain's first.
             std::vector<bool> done(h - g, false);
             auto isEnd = [&](label point) {
@@ -438,7 +448,13 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                     if (next == h) break;
                     x = next;
                 }
-                if (loop.back() == loop[1]) loop.pop_back(); // a closed ring around p
+                if (loop.back() == loop[1])
+                {
+                    // A closed ring around p (an internal point on a surface): p is inside it.
+                    loop.pop_back();
+                    loop.erase(loop.begin());
+                }
+                PD_ASSERT(loop.front() != NO_INDEX); // an open fan of kites starts at p, a dual point
                 emit(kites[first].back, kites[first].front, NO_INDEX);
             };
             for (std::size_t x = g; x < h; ++x)
@@ -679,6 +695,47 @@ label pointOfDualCell(const CellSplit& split, label d)
     return static_cast<label>(std::upper_bound(split.cellStart.begin(), split.cellStart.end(), d) - split.cellStart.begin()) - 1;
 }
 
+// Makes `split` give the points flagged in multiCell the cells sectorsOf(p) describes (row
+// aligned with pointCells[p], sector ids from 0), and flags for insertion the centres of the
+// primal faces between two sectors of a point (every such face is cut).
+template <class SectorsOf>
+void applySectors(const PolyMesh& primal, const std::vector<bool>& multiCell, SectorsOf&& sectorsOf, CellSplit& split,
+                  std::vector<bool>& insert)
+{
+    const label nPoints = primal.nPoints();
+    const label nInternal = primal.nInternalFaces();
+    CompactListBuilder<label> builder(nPoints);
+    split.cellStart.assign(nPoints + 1, 0);
+    for (label p = 0; p < nPoints; ++p)
+    {
+        label n = 1;
+        if (multiCell[p])
+        {
+            const std::vector<label>& row = sectorsOf(p);
+            n = 1 + *std::max_element(row.begin(), row.end());
+            builder.count(p, static_cast<label>(row.size()));
+        }
+        else
+            builder.count(p, 0);
+        split.cellStart[p + 1] = split.cellStart[p] + n;
+    }
+    builder.startFill();
+    for (label p = 0; p < nPoints; ++p)
+        if (multiCell[p])
+            for (label s : sectorsOf(p)) builder.fill(p, s);
+    split.sector = builder.finish();
+    const auto& pointFaces = primal.pointFaces();
+    for (label p = 0; p < nPoints; ++p)
+    {
+        if (!multiCell[p]) continue;
+        const auto cells = primal.pointCells()[p];
+        const auto row = split.sector[p];
+        auto sectorOf = [&](label c) { return row[std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()]; };
+        for (label f : pointFaces[p])
+            if (f < nInternal && sectorOf(primal.owner[f]) != sectorOf(primal.neighbour[f])) insert[f] = true;
+    }
+}
+
 } // namespace
 
 PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualReport& report)
@@ -692,8 +749,29 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     report.splitEdges = in.cls.nSplitEdges;
     computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
 
+    in.cutFaces = &options.cutFaces;
     CellSplit split = unsplit(nPoints);
-    PolyMesh dual = assembleDual(primal, in, {}, split, report);
+    const label nInternal = primal.nInternalFaces();
+    std::vector<bool> insert(nInternal, false);
+    std::vector<bool> multiCell(nPoints, false);
+    // Points on internal surfaces: their cells split into the surface's sides from the start.
+    std::vector<std::vector<label>> surfaceSectors;
+    std::vector<std::uint8_t> keepPoints = options.keepPoints;
+    if (!options.cutFaces.empty())
+    {
+        std::vector<std::uint8_t> extension, onFreeEdge;
+        surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge, report.unsplitCutPoints);
+        for (label p = 0; p < nPoints; ++p) multiCell[p] = !surfaceSectors[p].empty();
+        applySectors(primal, multiCell, [&](label p) { return surfaceSectors[p]; }, split, insert);
+        // Points on a free edge are vertices of their sides' faces; inside the surface they are not.
+        keepPoints = options.keepPoints;
+        keepPoints.resize(nPoints, 0);
+        for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
+        in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
+    }
+    PolyMesh dual = assembleDual(primal, in, insert, split, report);
+    if (options.recordPointOrigins) report.cellStart = split.cellStart;
+    report.surfacePoints = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
     if (!options.repair) return dual;
 
     // Repair, in rounds, of the dual cells that fail the quality limits:
@@ -701,9 +779,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     //    lie in the kernel of an L-shaped cell when the tets are unevenly spread);
     //  - elsewhere, the barycentric refinement: the centres of the primal faces around the
     //    point become dual points, and hybrid/circumcentre points fall back to centroids.
-    const label nInternal = primal.nInternalFaces();
-    std::vector<bool> insert(nInternal, false);
-    std::vector<bool> repaired(nPoints, false), multiCell(nPoints, false), triedSplit(nPoints, false);
+    std::vector<bool> repaired(nPoints, false), triedSplit(nPoints, false);
     std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made on the first repair round
     std::vector<bool> pointHasConcaveEdge(nPoints, false);
     for (label e = 0; e < static_cast<label>(primal.edges().size()); ++e)
@@ -755,46 +831,34 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         {
             // Sectors first (points that cannot be split fall back to refinement next round),
             // then the classification that makes their boundary edges split.
-            CompactListBuilder<label> builder(nPoints);
             std::vector<std::vector<label>> sectors(nPoints);
             for (label p = 0; p < nPoints; ++p)
                 if (multiCell[p])
                 {
-                    sectors[p] = sectorsOfPoint(primal, in.cls, p);
+                    sectors[p] = !surfaceSectors.empty() && !surfaceSectors[p].empty() ? surfaceSectors[p]
+                                                                                        : sectorsOfPoint(primal, in.cls, p);
                     if (sectors[p].empty()) multiCell[p] = false;
                 }
-            split.cellStart.assign(nPoints + 1, 0);
-            for (label p = 0; p < nPoints; ++p)
-            {
-                const label n = sectors[p].empty() ? 1 : 1 + *std::max_element(sectors[p].begin(), sectors[p].end());
-                split.cellStart[p + 1] = split.cellStart[p] + n;
-                builder.count(p, static_cast<label>(sectors[p].size()));
-            }
-            builder.startFill();
-            for (label p = 0; p < nPoints; ++p)
-                for (label s : sectors[p]) builder.fill(p, s);
-            split.sector = builder.finish();
-            in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &options.keepPoints});
-            // Every primal face between two sectors is cut: its centre becomes a dual point.
-            for (label p = 0; p < nPoints; ++p)
-            {
-                if (!multiCell[p]) continue;
-                const auto cells = primal.pointCells()[p];
-                const auto row = split.sector[p];
-                auto sectorOf = [&](label c) { return row[std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()]; };
-                for (label f : pointFaces[p])
-                    if (f < nInternal && sectorOf(primal.owner[f]) != sectorOf(primal.neighbour[f])) insert[f] = true;
-            }
+            applySectors(primal, multiCell, [&](label p) { return sectors[p]; }, split, insert);
+            in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
         }
         dual = assembleDual(primal, in, insert, split, report);
         quality = assessCells(dual, options.limits);
         ++report.repairRounds;
     }
+    if (options.recordPointOrigins) report.cellStart = split.cellStart;
     report.repairedCells = static_cast<label>(std::count(repaired.begin(), repaired.end(), true));
     for (label p = 0; p < nPoints; ++p)
         if (repaired[p]) report.repairSites.push_back({p, primal.points[p], multiCell[p]});
-    report.splitCells = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
-    report.splitPieces = split.cellStart.back() - (nPoints - report.splitCells);
+    // Re-entrant repairs and internal-surface sides are reported apart.
+    report.splitCells = report.splitPieces = report.surfacePoints = 0;
+    for (label p = 0; p < nPoints; ++p)
+    {
+        if (!multiCell[p]) continue;
+        const bool surface = !surfaceSectors.empty() && !surfaceSectors[p].empty();
+        (surface ? report.surfacePoints : report.splitCells) += 1;
+        if (!surface) report.splitPieces += split.cellStart[p + 1] - split.cellStart[p];
+    }
     report.insertedFaceCentres = static_cast<label>(std::count(insert.begin(), insert.end(), true));
     report.badCellsAfterRepair = quality.nBad;
     report.maxNonOrthogonality = quality.maxNonOrthogonality;

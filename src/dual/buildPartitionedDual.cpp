@@ -1,6 +1,7 @@
 #include "dual/PartitionedDual.hpp"
 
 #include "dual/RegionDual.hpp"
+#include "geometry/Polygon.hpp"
 #include "mesh/orderFaces.hpp"
 
 #include <algorithm>
@@ -34,6 +35,72 @@ struct FaceKind
     bool masterSideIsOwner = true; // internal surface: the owner is on the surface's back side
 };
 
+// The zones of a joined or split dual: cellZones as given, faceZones from kindOf (region
+// interfaces and internal surfaces); with `baffles` each internal-surface face first becomes a
+// pair of wall faces, "<surface>_master" on the side the surface's normal points away from.
+template <class KindOf>
+PolyMesh finishZones(PolyMesh dual, KindOf&& kindOf, std::vector<Zone> cellZones, bool baffles)
+{
+    if (baffles)
+    {
+        // Each internal-surface face becomes two wall faces, one per side (OpenFOAM's baffles).
+        std::vector<Patch> patches;
+        for (const Patch& p : dual.patches)
+            patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
+        std::map<std::string, label> masterPatch;
+        FaceSet set;
+        std::vector<label> loop;
+        for (label f = 0; f < dual.nFaces(); ++f)
+        {
+            const auto v = dual.faces[f];
+            loop.assign(v.begin(), v.end());
+            const bool internal = f < dual.nInternalFaces();
+            const FaceKind k = internal ? kindOf(dual, f) : FaceKind{};
+            if (k.kind != FaceKind::surface)
+            {
+                set.faces.appendRow(loop.begin(), loop.end());
+                set.backCell.push_back(dual.owner[f]);
+                set.frontCell.push_back(internal ? dual.neighbour[f] : NO_INDEX);
+                set.patch.push_back(internal ? NO_INDEX : dual.patchOfFace(f));
+                continue;
+            }
+            auto [it, inserted] =
+                masterPatch.try_emplace(k.zone, static_cast<label>(patches.size()));
+            if (inserted)
+            {
+                patches.push_back({k.zone + "_master", "wall", 0, 0, {"wall"}, {}});
+                patches.push_back({k.zone + "_slave", "wall", 0, 0, {"wall"}, {}});
+            }
+            const label master = it->second;
+            set.faces.appendRow(loop.begin(), loop.end());
+            set.backCell.push_back(dual.owner[f]);
+            set.frontCell.push_back(NO_INDEX);
+            set.patch.push_back(k.masterSideIsOwner ? master : master + 1);
+            std::reverse(loop.begin() + 1, loop.end());
+            set.faces.appendRow(loop.begin(), loop.end());
+            set.backCell.push_back(dual.neighbour[f]);
+            set.frontCell.push_back(NO_INDEX);
+            set.patch.push_back(k.masterSideIsOwner ? master + 1 : master);
+        }
+        std::vector<Vec3> points = std::move(dual.points);
+        dual = orderFaces(std::move(points), std::move(set), std::move(patches));
+    }
+    dual.cellZones = std::move(cellZones);
+    std::map<std::string, Zone> faceZones;
+    for (label f = 0; f < dual.nInternalFaces(); ++f)
+    {
+        const FaceKind k = kindOf(dual, f);
+        if (k.kind == FaceKind::none) continue;
+        Zone& z = faceZones[k.zone];
+        z.name = k.zone;
+        z.labels.push_back(f);
+        z.flipMap.push_back(k.flip);
+    }
+    dual.faceZones.clear();
+    for (auto& [name, z] : faceZones) dual.faceZones.push_back(std::move(z));
+    return dual;
+}
+
 } // namespace
 
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
@@ -60,6 +127,7 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
                     cutZone[f] == NO_INDEX)
                     cutZone[f] = static_cast<label>(z);
     std::vector<label> parent(nCells);
+    std::vector<label> leakyZoneOfFace(nInternal, NO_INDEX); // surfaces with a free edge
     for (;;)
     {
         std::iota(parent.begin(), parent.end(), 0);
@@ -75,15 +143,12 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
                 findRoot(parent, primal.owner[f]) == findRoot(parent, primal.neighbour[f]))
                 leaky[cutZone[f]] = true;
         if (std::find(leaky.begin(), leaky.end(), true) == leaky.end()) break;
-        for (std::size_t z = 0; z < leaky.size(); ++z)
-            if (leaky[z])
-                out.notes.push_back(
-                    "internal surface " + primal.faceZones[z].name +
-                    " has a free edge inside the volume: it does not cut its region, so the dual "
-                    "cannot follow it (left out; only surfaces that separate their region are "
-                    "kept)");
-        for (label& z : cutZone)
-            if (z != NO_INDEX && leaky[z]) z = NO_INDEX;
+        for (label f = 0; f < nInternal; ++f)
+            if (cutZone[f] != NO_INDEX && leaky[cutZone[f]])
+            {
+                leakyZoneOfFace[f] = cutZone[f];
+                cutZone[f] = NO_INDEX;
+            }
     }
     const bool anyCut = std::find_if(cutZone.begin(), cutZone.end(),
                                      [](label z) { return z != NO_INDEX; }) != cutZone.end();
@@ -111,17 +176,88 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         }
     }
     const label nParts = static_cast<label>(partRegion.size());
+    const bool anyLeaky =
+        std::find_if(leakyZoneOfFace.begin(), leakyZoneOfFace.end(),
+                     [](label z) { return z != NO_INDEX; }) != leakyZoneOfFace.end();
     if (nParts < 2)
     {
-        out.mesh = buildDualMesh(primal, options, report);
+        // One piece: surfaces with free edges are followed by splitting the dual cells of their
+        // points into the two sides (DualOptions::cutFaces).
+        DualOptions cutOptions = options;
+        if (anyLeaky)
+        {
+            cutOptions.cutFaces.assign(primal.nFaces(), 0);
+            for (label f = 0; f < nInternal; ++f)
+                cutOptions.cutFaces[f] = leakyZoneOfFace[f] != NO_INDEX;
+            cutOptions.recordPointOrigins = true;
+        }
+        PolyMesh dual = buildDualMesh(primal, cutOptions, report);
+        if (report.unsplitCutPoints > 0)
+            out.notes.push_back(std::to_string(report.unsplitCutPoints) +
+                                " points of internal surfaces (on a free edge that reaches a wall, "
+                                "or where the surface branches) "
+                                "keep one dual cell: the surface is open there");
+        std::vector<Zone> cellZones;
         if (!regionNames[0].empty())
         {
-            Zone all{regionNames[0], std::vector<label>(out.mesh.nCells()), {}};
+            Zone all{regionNames[0], std::vector<label>(dual.nCells()), {}};
             std::iota(all.labels.begin(), all.labels.end(), 0);
-            out.mesh.cellZones.push_back(std::move(all));
+            cellZones.push_back(std::move(all));
         }
+        if (!anyLeaky)
+        {
+            dual.cellZones = std::move(cellZones);
+            out.mesh = std::move(dual);
+            return out;
+        }
+        // A surface face is a face between two cells of one primal point (its sides) through
+        // the centre of a surface face; its sense against the primal surface's gives flipMap.
+        std::vector<label> pointOfCell(dual.nCells());
+        for (label p = 0; p + 1 < static_cast<label>(report.cellStart.size()); ++p)
+            for (label c = report.cellStart[p]; c < report.cellStart[p + 1]; ++c)
+                pointOfCell[c] = p;
+        const std::vector<DualPointOrigin> origins = std::move(report.pointOrigins);
+        std::vector<Vec3> zoneNormal(nInternal);
+        for (label f = 0; f < nInternal; ++f)
+            if (leakyZoneOfFace[f] != NO_INDEX)
+            {
+                Vec3 c;
+                faceCentreAndArea(primal.faces[f], primal.points, c, zoneNormal[f]);
+                const Zone& z = primal.faceZones[leakyZoneOfFace[f]];
+                const std::size_t i = static_cast<std::size_t>(
+                    std::find(z.labels.begin(), z.labels.end(), f) - z.labels.begin());
+                if (i < z.flipMap.size() && z.flipMap[i]) zoneNormal[f] = -1.0 * zoneNormal[f];
+            }
+        auto kindOf = [&](const PolyMesh& m, label f)
+        {
+            FaceKind k;
+            if (pointOfCell[m.owner[f]] != pointOfCell[m.neighbour[f]]) return k;
+            for (label v : m.faces[f])
+            {
+                const DualPointOrigin& o = origins[v];
+                if (o.kind != DualPointKind::faceCentre || o.a >= nInternal ||
+                    leakyZoneOfFace[o.a] == NO_INDEX)
+                    continue;
+                Vec3 c, area;
+                faceCentreAndArea(m.faces[f], m.points, c, area);
+                k.kind = FaceKind::surface;
+                k.zone = primal.faceZones[leakyZoneOfFace[o.a]].name;
+                k.masterSideIsOwner = dot(area, zoneNormal[o.a]) >= 0;
+                k.flip = !k.masterSideIsOwner;
+                return k;
+            }
+            return k;
+        };
+        out.mesh = finishZones(std::move(dual), kindOf, std::move(cellZones), partition.baffles);
         return out;
     }
+    for (std::size_t z = 0; z < primal.faceZones.size(); ++z)
+        if (std::find(leakyZoneOfFace.begin(), leakyZoneOfFace.end(), static_cast<label>(z)) !=
+            leakyZoneOfFace.end())
+            out.notes.push_back("internal surface " + primal.faceZones[z].name +
+                                " has a free edge inside the volume of a mesh with several regions "
+                                "or cut surfaces: "
+                                "the dual does not follow it there (left out)");
     std::vector<std::string> partNames(nParts);
     {
         std::vector<int> seen(nRegions, 0);
@@ -194,64 +330,8 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         return k;
     };
 
-    if (partition.baffles && anyCut)
-    {
-        // Each internal-surface face becomes two wall faces, one per side (OpenFOAM's baffles).
-        std::vector<Patch> patches;
-        for (const Patch& p : dual.patches)
-            patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
-        std::map<std::string, label> masterPatch;
-        FaceSet set;
-        std::vector<label> loop;
-        for (label f = 0; f < dual.nFaces(); ++f)
-        {
-            const auto v = dual.faces[f];
-            loop.assign(v.begin(), v.end());
-            const bool internal = f < dual.nInternalFaces();
-            const FaceKind k = internal ? kindOf(dual, f) : FaceKind{};
-            if (k.kind != FaceKind::surface)
-            {
-                set.faces.appendRow(loop.begin(), loop.end());
-                set.backCell.push_back(dual.owner[f]);
-                set.frontCell.push_back(internal ? dual.neighbour[f] : NO_INDEX);
-                set.patch.push_back(internal ? NO_INDEX : dual.patchOfFace(f));
-                continue;
-            }
-            auto [it, inserted] =
-                masterPatch.try_emplace(k.zone, static_cast<label>(patches.size()));
-            if (inserted)
-            {
-                patches.push_back({k.zone + "_master", "wall", 0, 0, {"wall"}, {}});
-                patches.push_back({k.zone + "_slave", "wall", 0, 0, {"wall"}, {}});
-            }
-            const label master = it->second;
-            set.faces.appendRow(loop.begin(), loop.end());
-            set.backCell.push_back(dual.owner[f]);
-            set.frontCell.push_back(NO_INDEX);
-            set.patch.push_back(k.masterSideIsOwner ? master : master + 1);
-            std::reverse(loop.begin() + 1, loop.end());
-            set.faces.appendRow(loop.begin(), loop.end());
-            set.backCell.push_back(dual.neighbour[f]);
-            set.frontCell.push_back(NO_INDEX);
-            set.patch.push_back(k.masterSideIsOwner ? master + 1 : master);
-        }
-        std::vector<Vec3> points = std::move(dual.points);
-        dual = orderFaces(std::move(points), std::move(set), std::move(patches));
-    }
-    dual.cellZones = std::move(cellZones);
-    std::map<std::string, Zone> faceZones;
-    for (label f = 0; f < dual.nInternalFaces(); ++f)
-    {
-        const FaceKind k = kindOf(dual, f);
-        if (k.kind == FaceKind::none) continue;
-        Zone& z = faceZones[k.zone];
-        z.name = k.zone;
-        z.labels.push_back(f);
-        z.flipMap.push_back(k.flip);
-    }
-    dual.faceZones.clear();
-    for (auto& [name, z] : faceZones) dual.faceZones.push_back(std::move(z));
-    out.mesh = std::move(dual);
+    out.mesh =
+        finishZones(std::move(dual), kindOf, std::move(cellZones), partition.baffles && anyCut);
     return out;
 }
 

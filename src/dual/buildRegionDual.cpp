@@ -66,6 +66,8 @@ void addReport(DualReport& total, const DualReport& r, const std::vector<label>&
     total.splitCells += r.splitCells;
     total.splitPieces += r.splitPieces;
     total.insertedFaceCentres += r.insertedFaceCentres;
+    total.surfacePoints += r.surfacePoints;
+    total.unsplitCutPoints += r.unsplitCutPoints;
     total.repairRounds = std::max(total.repairRounds, r.repairRounds);
     for (DualReport::RepairSite site : r.repairSites)
     {

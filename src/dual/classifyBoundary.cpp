@@ -103,8 +103,13 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
                 ++nSplit;
             }
         }
-        if (nSplit == 0) continue;
         const bool multiCell = options.multiCellPoints && (*options.multiCellPoints)[p];
+        if (nSplit == 0)
+        {
+            // An internal point on an internal surface's free edge: its sides' faces meet at it.
+            if (options.keepPoints && !options.keepPoints->empty() && (*options.keepPoints)[p]) cls.keepPoint[p] = 1;
+            continue;
+        }
         label patches[3];
         int nPatches = 0;
         for (label f : pointFaces[p])

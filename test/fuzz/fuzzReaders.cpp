@@ -8,6 +8,8 @@
 #include "io/readMesh.hpp"
 #include "mesh/Addressing.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -53,11 +55,13 @@ void writeFile(const fs::path& path, std::string_view bytes, bool gzip)
     if (gzip)
     {
         gzFile out = gzopen(path.c_str(), "wb1");
+        if (!out) return;
         if (bytes.size()) gzwrite(out, bytes.data(), static_cast<unsigned>(bytes.size()));
         gzclose(out);
         return;
     }
     std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) return; // the input names a file that cannot be made: nothing to read
     if (bytes.size()) std::fwrite(bytes.data(), 1, bytes.size(), f);
     std::fclose(f);
 }
@@ -110,9 +114,12 @@ void fuzzPolyMesh(std::string_view input)
             raw = true;
             name = name.substr(4);
         }
-        if (name.empty() || name.find('/') != std::string::npos || name.size() > 32 ||
-            name[0] == '.')
-            continue;
+        const bool plain = std::all_of(name.begin(), name.end(),
+                                       [](char c) {
+                                           return std::isalnum(static_cast<unsigned char>(c)) ||
+                                                  c == '.' || c == '_';
+                                       });
+        if (name.empty() || !plain || name.size() > 32 || name[0] == '.') continue;
         const bool gzip = !raw && name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0;
         writeFile(dir / name, body, gzip);
     }

@@ -5,9 +5,9 @@ sphere of a second material inside a box, each at two sizes: checkMesh passes; t
 partition the cells, each zone's volume equals the primal zone's and the interface faceZone's
 area equals the primal interface's to 1e-12 relative; no dual cell straddles an interface;
 -regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh.
-Internal surfaces (a plate dividing a box, fluid on both sides): a faceZone with the plate's
-area, or with -baffles two wall patches of equal area; a plate with free edges inside the
-volume cannot be followed: a warning, and -baffles refuses it."""
+Internal surfaces with fluid on both sides (a plate dividing a box; a square plate and a tilted
+disc with free edges inside the box): a faceZone with the primal surface's area, or with
+-baffles two wall patches of that area."""
 import os
 import re
 import unittest
@@ -185,17 +185,59 @@ class Regions(unittest.TestCase):
         m, sl = patches["plate_master"], patches["plate_slave"]
         self.assertTrue((np.sign(S[m[1]:m[1] + m[2], 0]) == -np.sign(S[sl[1]:sl[1] + sl[2], 0][0])).all())
 
-    def test_plate_with_free_edges_is_refused_as_baffles(self):
-        msh = t.cached_gmsh("plate_embedded.msh", os.path.join(t.GEOMETRY, "plate_embedded.geo"), "-format", "msh22")
-        case = os.path.join(self.work, "plate_embedded")
-        out = t.polyDual(msh, "-case", case).stdout
-        self.assertIn("warning: internal surface plate has a free edge inside the volume", out)
-        self.assertTrue(t.checkMesh(case)["ok"])
-        p = t.polyDual(msh, "-case", case + "_baffles", "-baffles", check=False)
-        self.assertEqual(p.returncode, 1)
-        self.assertIn("cannot make baffles: internal surface plate has a free edge", p.stderr)
-        self.assertFalse(os.path.exists(case + "_baffles"))
+    def free_surface(self, geo, size):
+        return t.cached_gmsh("%s_%g.msh" % (geo, size), os.path.join(t.GEOMETRY, geo + ".geo"), "-setnumber", "size", str(size),
+                             "-format", "msh22")
 
+    def test_surfaces_with_free_edges(self):
+        # A square plate and a tilted disc inside a box, their edges free in the fluid: the
+        # cells of their points split into the two sides (the cut closed beyond the edge).
+        for geo, name in (("plate_embedded", "plate"), ("disc_tilted", "disc")):
+            for size in (0.1, 0.06):
+                with self.subTest(geometry=geo, size=size):
+                    msh = self.free_surface(geo, size)
+                    primal_case = os.path.join(self.work, "%s_%g_primal" % (geo, size))
+                    t.polyDual("-noDual", msh, "-case", primal_case, "-format", "ascii")
+                    primal = t.PolyMeshData(primal_case)
+                    pz, _ = read_zones(primal_case, "faceZones")[name]
+                    Sp, _ = primal.face_geometry()
+                    primal_area = np.linalg.norm(Sp[pz], axis=1).sum()
+                    on_surface = np.unique(np.concatenate([primal.face(f) for f in pz])).size
+
+                    case = os.path.join(self.work, "%s_%g" % (geo, size))
+                    out = t.polyDual(msh, "-case", case, "-format", "ascii").stdout
+                    self.assertNotIn("warning", out)
+                    r = t.checkMesh(case)
+                    self.assertTrue(r["ok"], r["text"][-3000:])
+                    dual = t.PolyMeshData(case)
+                    self.assertEqual(dual.nCells, len(primal.points) + on_surface)  # two sides per surface point
+                    self.assertLess(dual.cell_openness().max(), 1e-12)
+                    labels, flip = read_zones(case, "faceZones")[name]
+                    S, C = dual.face_geometry()
+                    self.assertLess(abs(np.linalg.norm(S[labels], axis=1).sum() - primal_area) / primal_area, 1e-12)
+                    # One sense: with flipMap applied all normals agree with the primal zone's.
+                    signed = S[labels] * np.where(flip == 1, -1.0, 1.0)[:, None]
+                    mean = signed.sum(axis=0)
+                    self.assertTrue((signed @ mean > 0).all())
+
+                    baffled = case + "_baffles"
+                    t.polyDual(msh, "-case", baffled, "-format", "ascii", "-baffles")
+                    r = t.checkMesh(baffled)
+                    self.assertTrue(r["ok"], r["text"][-3000:])
+                    mesh = t.PolyMeshData(baffled)
+                    S, C = mesh.face_geometry()
+                    patches = {n: (kind, start, size) for n, kind, start, size in mesh.patches}
+                    sums = []
+                    for side in (name + "_master", name + "_slave"):
+                        kind, start, count = patches[side]
+                        self.assertEqual(kind, "wall")
+                        area = np.linalg.norm(S[start:start + count], axis=1).sum()
+                        self.assertLess(abs(area - primal_area) / primal_area, 1e-12)
+                        sums.append(S[start:start + count].sum(axis=0))
+                    self.assertEqual(patches[name + "_master"][2], patches[name + "_slave"][2])
+                    # Flat surfaces: the two sides' area vectors cancel exactly.
+                    self.assertLess(np.linalg.norm(sums[0] + sums[1]), 1e-12)
+                    self.assertAlmostEqual(mesh.total_volume(), 1.0, delta=1e-12)
 
 if __name__ == "__main__":
     t.main()

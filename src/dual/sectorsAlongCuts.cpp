@@ -1,0 +1,260 @@
+#include "dual/Sectors.hpp"
+
+#include "geometry/Polygon.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <numeric>
+#include <queue>
+
+namespace pd
+{
+
+namespace
+{
+
+label root(std::vector<label>& parent, label x)
+{
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+// Groups of the cells around p (local indices into `cells`) joined across the faces at p that
+// are not cut; returns the number of groups, `side` the group of each cell.
+int groupCells(const PolyMesh& primal, std::span<const label> cells,
+               const std::vector<label>& faces, const std::vector<char>& cut,
+               std::vector<label>& side)
+{
+    const label nInternal = primal.nInternalFaces();
+    std::vector<label> parent(cells.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto local = [&](label c)
+    { return static_cast<label>(std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()); };
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+        const label f = faces[i];
+        if (f >= nInternal || cut[i]) continue;
+        parent[root(parent, local(primal.owner[f]))] = root(parent, local(primal.neighbour[f]));
+    }
+    side.assign(cells.size(), NO_INDEX);
+    std::vector<label> group(cells.size(), NO_INDEX);
+    int n = 0;
+    for (std::size_t c = 0; c < cells.size(); ++c)
+    {
+        const label r = root(parent, static_cast<label>(c));
+        if (group[r] == NO_INDEX) group[r] = n++;
+        side[c] = group[r];
+    }
+    return n;
+}
+
+} // namespace
+
+std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
+                                                 const std::vector<std::uint8_t>& cutFaces,
+                                                 std::vector<std::uint8_t>& extension,
+                                                 std::vector<std::uint8_t>& onFreeEdge,
+                                                 label& unsplit)
+{
+    const label nPoints = primal.nPoints();
+    const label nInternal = primal.nInternalFaces();
+    const auto& pointFaces = primal.pointFaces();
+    const auto& pointCells = primal.pointCells();
+    std::vector<std::vector<label>> sectors(nPoints);
+    extension.assign(primal.nFaces(), 0);
+    onFreeEdge.assign(nPoints, 0);
+    unsplit = 0;
+    std::vector<label> faces, side;
+    std::vector<char> cut;
+    for (label p = 0; p < nPoints; ++p)
+    {
+        faces.assign(pointFaces[p].begin(), pointFaces[p].end());
+        cut.assign(faces.size(), 0);
+        bool onCut = false, onBoundary = false;
+        for (std::size_t i = 0; i < faces.size(); ++i)
+        {
+            cut[i] = faces[i] < nInternal && cutFaces[faces[i]];
+            onCut = onCut || cut[i];
+            onBoundary = onBoundary || faces[i] >= nInternal;
+        }
+        if (!onCut) continue;
+        const auto cells = pointCells[p];
+        if (groupCells(primal, cells, faces, cut, side) >= 2)
+        {
+            sectors[p] = side;
+            continue;
+        }
+        // On a free edge of the surface: close the cut around p. The faces at p are the edges
+        // of p's link (a graph on p's neighbours: face (p, a, ..., b) joins a and b); the cut
+        // faces form a path between the two neighbours along the free edge; the closing path
+        // runs between them through uncut internal faces, avoiding the cut path's inner
+        // vertices, and costs each face its distance from the surface's plane at p.
+        if (onBoundary)
+        {
+            ++unsplit; // a free edge reaching the wall: not handled
+            continue;
+        }
+        auto sidesAtP = [&](label f, label& a, label& b)
+        {
+            const auto loop = primal.faces[f];
+            const std::size_t k = loop.size();
+            const std::size_t i =
+                static_cast<std::size_t>(std::find(loop.begin(), loop.end(), p) - loop.begin());
+            a = loop[(i + 1) % k];
+            b = loop[(i + k - 1) % k];
+        };
+        std::vector<std::pair<label, int>> degree; // (neighbour, cut faces at it)
+        Vec3 normal;
+        Vec3 firstNormal;
+        bool haveFirst = false;
+        for (std::size_t i = 0; i < faces.size(); ++i)
+        {
+            if (!cut[i]) continue;
+            label a, b;
+            sidesAtP(faces[i], a, b);
+            for (label q : {a, b})
+            {
+                auto it = std::find_if(degree.begin(), degree.end(),
+                                       [&](const auto& d) { return d.first == q; });
+                if (it == degree.end())
+                    degree.push_back({q, 1});
+                else
+                    ++it->second;
+            }
+            Vec3 c, area;
+            faceCentreAndArea(primal.faces[faces[i]], primal.points, c, area);
+            if (!haveFirst) firstNormal = area, haveFirst = true;
+            normal += dot(area, firstNormal) >= 0 ? area : -1.0 * area;
+        }
+        std::vector<label> ends, inner;
+        for (const auto& [q, d] : degree) (d == 1 ? ends : inner).push_back(q);
+        if (ends.size() != 2)
+        {
+            ++unsplit;
+            continue;
+        }
+        normal = normalised(normal);
+        // The surface's wedge at p, in its plane: from the direction of ends[0] to that of
+        // ends[1], on the side the surface's faces lie. The closing path must go round the
+        // other side (beyond the free edge), not over the surface, so faces whose centre lies
+        // over the wedge cost extra.
+        const Vec3& x = primal.points[p];
+        auto inPlane = [&](const Vec3& d) { return d - dot(d, normal) * normal; };
+        const Vec3 r1 = inPlane(primal.points[ends[0]] - x);
+        auto angleOf = [&](const Vec3& d)
+        {
+            const double a = std::atan2(dot(normal, cross(r1, d)), dot(r1, d));
+            return a < 0 ? a + 2 * std::numbers::pi : a;
+        };
+        Vec3 inward;
+        for (std::size_t i = 0; i < faces.size(); ++i)
+            if (cut[i])
+            {
+                Vec3 c, area;
+                faceCentreAndArea(primal.faces[faces[i]], primal.points, c, area);
+                inward += normalised(inPlane(c - x));
+            }
+        const double angle2 = angleOf(inPlane(primal.points[ends[1]] - x));
+        const bool wedgeBelow =
+            angleOf(inward) < angle2; // the wedge is [0, angle2], else [angle2, 2 pi)
+        auto overSurface = [&](const Vec3& d)
+        {
+            const double a = angleOf(inPlane(d));
+            return wedgeBelow ? a < angle2 : a > angle2;
+        };
+        // Dijkstra over the link from ends[1] to ends[0].
+        std::vector<label> nodes;
+        std::vector<std::pair<std::pair<label, label>, std::pair<double, std::size_t>>>
+            links; // ((a, b), (cost, face slot))
+        double scale = 0;
+        for (std::size_t i = 0; i < faces.size(); ++i)
+        {
+            if (faces[i] >= nInternal || cut[i]) continue;
+            label a, b;
+            sidesAtP(faces[i], a, b);
+            Vec3 c, area;
+            faceCentreAndArea(primal.faces[faces[i]], primal.points, c, area);
+            const Vec3 d = c - primal.points[p];
+            scale = std::max(scale, mag(d));
+            links.push_back({{a, b}, {std::abs(dot(normal, d)), i}});
+            if (overSurface(d)) links.back().second.first += 10 * mag(d);
+            nodes.push_back(a);
+            nodes.push_back(b);
+        }
+        std::sort(nodes.begin(), nodes.end());
+        nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+        auto node = [&](label q)
+        {
+            const auto it = std::lower_bound(nodes.begin(), nodes.end(), q);
+            return it != nodes.end() && *it == q ? static_cast<label>(it - nodes.begin())
+                                                 : NO_INDEX;
+        };
+        const label source = node(ends[1]), target = node(ends[0]);
+        if (source == NO_INDEX || target == NO_INDEX)
+        {
+            ++unsplit;
+            continue;
+        }
+        std::vector<char> forbidden(nodes.size(), 0);
+        for (label q : inner)
+            if (const label n = node(q); n != NO_INDEX) forbidden[n] = 1;
+        std::vector<std::vector<std::pair<label, std::size_t>>> adjacent(
+            nodes.size()); // (node, link)
+        for (std::size_t l = 0; l < links.size(); ++l)
+        {
+            const label a = node(links[l].first.first), b = node(links[l].first.second);
+            adjacent[a].push_back({b, l});
+            adjacent[b].push_back({a, l});
+        }
+        std::vector<double> cost(nodes.size(), std::numeric_limits<double>::infinity());
+        std::vector<std::size_t> via(nodes.size(), links.size());
+        using Item = std::pair<double, label>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+        cost[source] = 0;
+        queue.push({0, source});
+        while (!queue.empty())
+        {
+            const auto [c, n] = queue.top();
+            queue.pop();
+            if (c > cost[n] || n == target) continue;
+            for (const auto& [m, l] : adjacent[n])
+            {
+                if (forbidden[m]) continue;
+                const double next = c + links[l].second.first + 1e-3 * scale;
+                if (next < cost[m])
+                {
+                    cost[m] = next;
+                    via[m] = l;
+                    queue.push({next, m});
+                }
+            }
+        }
+        if (via[target] == links.size())
+        {
+            ++unsplit;
+            continue;
+        }
+        std::vector<std::size_t> path;
+        for (label n = target; n != source;)
+        {
+            const std::size_t l = via[n];
+            path.push_back(links[l].second.second);
+            const label a = node(links[l].first.first), b = node(links[l].first.second);
+            n = a == n ? b : a;
+        }
+        for (std::size_t slot : path) cut[slot] = 1;
+        if (groupCells(primal, cells, faces, cut, side) != 2)
+        {
+            ++unsplit;
+            continue;
+        }
+        for (std::size_t slot : path) extension[faces[slot]] = 1;
+        onFreeEdge[p] = 1;
+        sectors[p] = side;
+    }
+    return sectors;
+}
+
+} // namespace pd
