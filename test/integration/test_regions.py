@@ -4,7 +4,8 @@ and its dual faces form a faceZone. Shown on two boxes sharing a face (fluid, so
 sphere of a second material inside a box, each at two sizes: checkMesh passes; the cellZones
 partition the cells, each zone's volume equals the primal zone's and the interface faceZone's
 area equals the primal interface's to 1e-12 relative; no dual cell straddles an interface;
--regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh.
+-regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh;
+NETGEN materials are regions too.
 Internal surfaces with fluid on both sides (a plate dividing a box; a square plate and a tilted
 disc with free edges inside the box): a faceZone with the primal surface's area, or with
 -baffles two wall patches of that area."""
@@ -21,6 +22,16 @@ CASES = {
     "two_regions": ("two_regions.geo", (0.15, 0.09), ("fluid", "solid")),
     "sphere_material": ("sphere_material.geo", (0.1, 0.06), ("fluid", "core")),
 }
+
+
+NETGEN_TWO_MATERIALS = """
+geo = CSGeometry()
+box = OrthoBrick(Pnt(0, 0, 0), Pnt(1, 1, 1)).bc("walls")
+ball = Sphere(Pnt(0.5, 0.5, 0.5), 0.3).bc("interface")
+geo.Add((box - ball).mat("fluid"))
+geo.Add((ball * box).mat("core"))
+maxh = 0.15
+"""
 
 
 def read_zones(case, kind):
@@ -82,34 +93,41 @@ class Regions(unittest.TestCase):
         for name, (_, sizes, names) in CASES.items():
             for size in sizes:
                 with self.subTest(case=name, size=size):
-                    msh = self.mesh(name, size)
-                    primal_case = os.path.join(self.work, "%s_%g_primal" % (name, size))
-                    t.polyDual("-noDual", msh, "-case", primal_case, "-format", "ascii")
-                    case = os.path.join(self.work, "%s_%g" % (name, size))
-                    out = t.polyDual(msh, "-case", case, "-format", "ascii").stdout
-                    self.assertIn("regions 2:", out)
-                    r = t.checkMesh(case)
-                    self.assertTrue(r["ok"], r["text"][-3000:])
+                    self.check_regions(self.mesh(name, size), "%s_%g" % (name, size), names)
 
-                    primal, primal_region, _ = self.regions_of(primal_case, names)
-                    dual, dual_region, _ = self.regions_of(case, names)
-                    # Every dual cell is closed, and the zones' volumes are the primal zones'.
-                    self.assertLess(dual.cell_openness().max(), 1e-12)
-                    pv, dv = cell_volumes(primal), cell_volumes(dual)
-                    for i, n in enumerate(names):
-                        vp, vd = pv[primal_region == i].sum(), dv[dual_region == i].sum()
-                        self.assertLess(abs(vd - vp) / vp, 1e-12, "%s volume %r vs primal %r" % (n, vd, vp))
-                    # The interface: same area as the primal's, and it is exactly the faceZone.
-                    ap, _ = interface_area(primal, primal_region)
-                    ad, between = interface_area(dual, dual_region)
-                    self.assertLess(abs(ad - ap) / ap, 1e-12, "interface area %r vs primal %r" % (ad, ap))
-                    face_zones = read_zones(case, "faceZones")
-                    zone = face_zones["%s_to_%s" % names]
-                    self.assertEqual(sorted(zone[0].tolist()), between.tolist())
-                    # flipMap is false exactly where the normal runs from the first region to the second.
-                    self.assertTrue(((dual_region[dual.owner[zone[0]]] == 1) == (zone[1] == 1)).all())
-                    # More dual cells than primal points: one per region at interface points.
-                    self.assertGreater(dual.nCells, len(primal.points))
+    def test_netgen_materials_are_regions(self):
+        vol, _ = t.cached_netgen("ng_two_materials", NETGEN_TWO_MATERIALS)
+        self.check_regions(vol, "ng_two_materials", ("fluid", "core"))
+
+    def check_regions(self, msh, name, names):
+        """The dual of `msh` (two regions `names`) against its primal, as the module doc says."""
+        primal_case = os.path.join(self.work, name + "_primal")
+        t.polyDual("-noDual", msh, "-case", primal_case, "-format", "ascii")
+        case = os.path.join(self.work, name)
+        out = t.polyDual(msh, "-case", case, "-format", "ascii").stdout
+        self.assertIn("regions 2:", out)
+        r = t.checkMesh(case)
+        self.assertTrue(r["ok"], r["text"][-3000:])
+
+        primal, primal_region, _ = self.regions_of(primal_case, names)
+        dual, dual_region, _ = self.regions_of(case, names)
+        # Every dual cell is closed, and the zones' volumes are the primal zones'.
+        self.assertLess(dual.cell_openness().max(), 1e-12)
+        pv, dv = cell_volumes(primal), cell_volumes(dual)
+        for i, n in enumerate(names):
+            vp, vd = pv[primal_region == i].sum(), dv[dual_region == i].sum()
+            self.assertLess(abs(vd - vp) / vp, 1e-12, "%s volume %r vs primal %r" % (n, vd, vp))
+        # The interface: same area as the primal's, and it is exactly the faceZone.
+        ap, _ = interface_area(primal, primal_region)
+        ad, between = interface_area(dual, dual_region)
+        self.assertLess(abs(ad - ap) / ap, 1e-12, "interface area %r vs primal %r" % (ad, ap))
+        face_zones = read_zones(case, "faceZones")
+        zone = face_zones["%s_to_%s" % names]
+        self.assertEqual(sorted(zone[0].tolist()), between.tolist())
+        # flipMap is false exactly where the normal runs from the first region to the second.
+        self.assertTrue(((dual_region[dual.owner[zone[0]]] == 1) == (zone[1] == 1)).all())
+        # More dual cells than primal points: one per region at interface points.
+        self.assertGreater(dual.nCells, len(primal.points))
 
     def test_no_dual_cell_straddles_the_interface(self):
         # Two boxes: every point of a fluid cell has x <= 1, of a solid cell x >= 1.
