@@ -24,6 +24,9 @@ class TextCursor
     TextCursor(std::string fileName, const char* begin, const char* end)
         : file_(std::move(fileName)), begin_(begin), pos_(begin), end_(end)
     {
+        // An empty file's buffer may be null, and no arithmetic is defined on a null pointer.
+        static constexpr char empty = '\0';
+        if (!begin_) begin_ = pos_ = end_ = &empty;
     }
 
     const std::string& file() const { return file_; }

@@ -769,7 +769,10 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
         in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
     }
-    PolyMesh dual = assembleDual(primal, in, insert, split, report);
+    // No face centres to insert (the usual first round): an empty list spares assembleDual a
+    // per-face table.
+    const bool anyInsert = std::find(insert.begin(), insert.end(), true) != insert.end();
+    PolyMesh dual = assembleDual(primal, in, anyInsert ? insert : std::vector<bool>{}, split, report);
     if (options.recordPointOrigins) report.cellStart = split.cellStart;
     report.surfacePoints = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
     if (!options.repair) return dual;

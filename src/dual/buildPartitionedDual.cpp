@@ -107,6 +107,22 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
                                      DualReport& report, const PartitionOptions& partition)
 {
     PartitionedDual out;
+    // The usual case, one region and no internal surfaces: no per-cell or per-face work (and
+    // memory) beyond the dual's own.
+    const bool oneRegion = !partition.regions || primal.cellZones.empty() ||
+                           (primal.cellZones.size() == 1 &&
+                            static_cast<label>(primal.cellZones[0].labels.size()) == primal.nCells());
+    if (primal.faceZones.empty() && oneRegion)
+    {
+        out.mesh = buildDualMesh(primal, options, report);
+        if (partition.regions && primal.cellZones.size() == 1)
+        {
+            Zone all{primal.cellZones[0].name, std::vector<label>(out.mesh.nCells()), {}};
+            std::iota(all.labels.begin(), all.labels.end(), 0);
+            out.mesh.cellZones.push_back(std::move(all));
+        }
+        return out;
+    }
     const label nCells = primal.nCells();
     const label nInternal = primal.nInternalFaces();
     std::vector<std::string> regionNames;

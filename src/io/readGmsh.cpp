@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <omp.h>
 #include <optional>
 #include <unordered_map>
@@ -514,7 +515,7 @@ class GmshReader
         if (et.dim == 3)
         {
             cellShape_.push_back(*et.shape);
-            cellTag_.push_back(elementTag);
+            addCellTag(elementTag);
             cellVertices_.appendRow(nodes, nodes + et.corners);
             cellPhysical_.push_back(physical);
             cellEntity_.push_back(entity);
@@ -636,6 +637,23 @@ class GmshReader
             }
         }
         in_.expect("$EndElements", "after the element blocks");
+    }
+
+    void addCellTag(std::uint64_t tag)
+    {
+        if (consecutiveCellTags_)
+        {
+            if (nCellTags_ == 0) firstCellTag_ = tag;
+            if (tag == firstCellTag_ + nCellTags_)
+            {
+                ++nCellTags_;
+                return;
+            }
+            consecutiveCellTags_ = false;
+            cellTag_.resize(nCellTags_);
+            std::iota(cellTag_.begin(), cellTag_.end(), firstCellTag_);
+        }
+        cellTag_.push_back(tag);
     }
 
     // ---- fast paths for msh 2.2 ASCII (see LineScanner) ----
@@ -815,7 +833,6 @@ class GmshReader
         cellVertices_.reserve(static_cast<label>(nCells), nCellVertices);
         boundaryFaces_.reserve(static_cast<label>(nFaces), nFaceVertices);
         cellShape_.reserve(nCells);
-        cellTag_.reserve(nCells);
         cellPhysical_.reserve(nCells);
         cellEntity_.reserve(nCells);
         boundaryPhysical_.reserve(nFaces);
@@ -833,7 +850,7 @@ class GmshReader
                 at += k;
             }
             cellShape_.insert(cellShape_.end(), c.cellShape.begin(), c.cellShape.end());
-            cellTag_.insert(cellTag_.end(), c.cellTag.begin(), c.cellTag.end());
+            for (std::uint64_t tag : c.cellTag) addCellTag(tag);
             cellPhysical_.insert(cellPhysical_.end(), c.cellPhysical.begin(), c.cellPhysical.end());
             cellEntity_.insert(cellEntity_.end(), c.cellEntity.begin(), c.cellEntity.end());
             at = 0;
@@ -860,6 +877,7 @@ class GmshReader
         mesh.points = std::move(points_);
         mesh.cellShape = std::move(cellShape_);
         mesh.cellTag = std::move(cellTag_);
+        mesh.firstCellTag = firstCellTag_;
         mesh.cellVertices = std::move(cellVertices_);
         mesh.boundaryFaces = std::move(boundaryFaces_);
 
@@ -940,7 +958,11 @@ class GmshReader
     std::vector<Vec3> points_;
     NodeTagMap tagToNode_;
     std::vector<CellShape> cellShape_;
+    // Volume element numbers, for messages: usually consecutive, then only the first is kept.
     std::vector<std::uint64_t> cellTag_;
+    std::uint64_t firstCellTag_ = 1;
+    std::size_t nCellTags_ = 0;
+    bool consecutiveCellTags_ = true;
     labelCompactList cellVertices_;
     std::vector<int> cellPhysical_, cellEntity_;
     labelCompactList boundaryFaces_;

@@ -4,7 +4,8 @@
 //   points             (nPoints)
 //   cellShape          (nCells)          tet, pyramid, prism or hex, Gmsh vertex order
 //   cellVertices       (nCells) CSR      corner vertices
-//   cellTag            (nCells or 0)     the element's number in the file, for messages (else c + 1)
+//   cellTag            (nCells or 0)     the element's number in the file, for messages (when empty:
+//                                        firstCellTag + c)
 //   cellRegion         (nCells)          index into regionNames, NO_INDEX when none
 //   boundaryFaces      (nElements) CSR   triangle / quad loops of the surface elements
 //   boundaryPatch      (nElements)       index into patchNames
@@ -33,6 +34,7 @@ struct ShapeMesh
     std::vector<CellShape> cellShape;
     labelCompactList cellVertices;
     std::vector<std::uint64_t> cellTag;
+    std::uint64_t firstCellTag = 1;
     std::vector<label> cellRegion;
     std::vector<std::string> regionNames;
     labelCompactList boundaryFaces;

@@ -53,6 +53,8 @@ double shapeVolume(CellShape shape, std::span<const label> v, const std::vector<
 // double precision for any practical purpose (Gmsh's worst slivers are above 1e-6).
 constexpr double degenerateVolume = 1e-13;
 
+double cube(double x) { return x * x * x; }
+
 double boxDiagonal(std::span<const label> v, const std::vector<Vec3>& points)
 {
     Vec3 lo = points[v[0]], hi = lo;
@@ -85,7 +87,7 @@ const char* shapeName(CellShape shape)
 std::string elementName(const ShapeMesh& shapes, label c)
 {
     const std::uint64_t tag =
-        shapes.cellTag.empty() ? static_cast<std::uint64_t>(c) + 1 : shapes.cellTag[c];
+        shapes.cellTag.empty() ? shapes.firstCellTag + static_cast<std::uint64_t>(c) : shapes.cellTag[c];
     return "element " + std::to_string(tag) + " (" + shapeName(shapes.cellShape[c]) + ")";
 }
 
@@ -100,25 +102,6 @@ std::string describeElement(const ShapeMesh& shapes, label c)
     std::snprintf(buffer, sizeof buffer, "centred at (%.6g %.6g %.6g)", centre.x, centre.y,
                   centre.z);
     return buffer;
-}
-
-// True if two occurrences of one face wind the same way: the cells are on the same side of
-// it, so they overlap (a duplicated or folded element).
-bool sameWinding(const ShapeMesh& shapes, label who0, label who1)
-{
-    auto loop = [&](label who, label* out)
-    {
-        const ShapeFaces& sf = shapeFaces(shapes.cellShape[who / 8]);
-        const auto v = shapes.cellVertices[who / 8];
-        for (int i = 0; i < sf.nVertices[who % 8]; ++i) out[i] = v[sf.vertex[who % 8][i]];
-        return sf.nVertices[who % 8];
-    };
-    label a[4], b[4];
-    const int n = loop(who0, a);
-    loop(who1, b);
-    int at = 0;
-    while (at < n && b[at] != a[0]) ++at;
-    return at < n && b[(at + 1) % n] == a[1];
 }
 
 // Reverses the orientation of an inverted element by a vertex permutation.
@@ -143,19 +126,25 @@ void flipShape(CellShape shape, std::span<label> v)
 
 // One face occurrence, bucketed by its lowest vertex; the other vertices sorted: the next two
 // packed in `rest01` (one integer compare instead of an array compare), the fourth in `rest2`
-// (NO_INDEX for triangles). `who` >= 0 is 8*cell + local face, < 0 is -1 - element.
+// (NO_INDEX for triangles). `who` >= 0 is 8*cell + local face, < 0 is -1 - element. Labels
+// are below 2^31, so bit 31 of rest01 is free: it holds the loop's winding (whether the
+// lowest vertex's successor is lower than its predecessor), which two occurrences of one face
+// share only when their cells lie on the same side of it (duplicated or folded elements).
+constexpr std::uint64_t windingBit = std::uint64_t{1} << 31;
 struct FaceKey
 {
     std::uint64_t rest01;
     label rest2;
     label who;
-    bool sameFace(const FaceKey& b) const { return rest01 == b.rest01 && rest2 == b.rest2; }
+    std::uint64_t vertices() const { return rest01 & ~windingBit; }
+    bool winding() const { return (rest01 & windingBit) != 0; }
+    bool sameFace(const FaceKey& b) const { return vertices() == b.vertices() && rest2 == b.rest2; }
 };
 
 // By the sorted vertices, then cells (who >= 0, higher first) before elements.
 inline bool faceKeyLess(const FaceKey& a, const FaceKey& b)
 {
-    if (a.rest01 != b.rest01) return a.rest01 < b.rest01;
+    if (a.vertices() != b.vertices()) return a.vertices() < b.vertices();
     if (a.rest2 != b.rest2) return a.rest2 < b.rest2;
     return a.who > b.who;
 }
@@ -167,6 +156,9 @@ struct FaceGroup
     label cellFace[2] = {NO_INDEX, NO_INDEX}; // first two `who` of cells
     label element = NO_INDEX;                 // first surface element
     int nElements = 0;
+    bool winding[2] = {false, false};         // of the first two cells' loops
+    // Two cells on the same side of their shared face.
+    bool overlapping() const { return nCellFaces == 2 && winding[0] == winding[1]; }
 };
 
 template <class It> FaceGroup readGroup(It first, It last)
@@ -176,7 +168,11 @@ template <class It> FaceGroup readGroup(It first, It last)
     {
         if (it->who >= 0)
         {
-            if (g.nCellFaces < 2) g.cellFace[g.nCellFaces] = it->who;
+            if (g.nCellFaces < 2)
+            {
+                g.cellFace[g.nCellFaces] = it->who;
+                g.winding[g.nCellFaces] = it->winding();
+            }
             ++g.nCellFaces;
         }
         else
@@ -250,7 +246,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     {
         auto v = shapes.cellVertices[c];
         const double volume = shapeVolume(shapes.cellShape[c], v, shapes.points);
-        if (std::abs(volume) <= degenerateVolume * std::pow(boxDiagonal(v, shapes.points), 3))
+        if (std::abs(volume) <= degenerateVolume * cube(boxDiagonal(v, shapes.points)))
             firstDegenerate = std::min(firstDegenerate, c);
         else if (volume < 0)
         {
@@ -306,9 +302,13 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
                 for (; j > 0 && sorted[j - 1] > v; --j) sorted[j] = sorted[j - 1];
                 sorted[j] = v;
             }
+            int lowest = 0;
+            for (int i = 1; i < n; ++i)
+                if (loop[i] < loop[lowest]) lowest = i;
+            const bool winding = loop[(lowest + 1) % n] < loop[(lowest + n - 1) % n];
             const std::uint64_t rest01 =
                 static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
-                static_cast<std::uint32_t>(sorted[2]);
+                static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
             keys[cursor[sorted[0]]++] = FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who};
         };
         for (label c = 0; c < nCells; ++c)
@@ -359,7 +359,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             const FaceGroup g = readGroup(it, groupEnd);
             it = groupEnd;
             if (g.nCellFaces > 2 ||
-                (g.nCellFaces == 2 && sameWinding(shapes, g.cellFace[0], g.cellFace[1])))
+                g.overlapping())
                 firstBad = std::min(firstBad, p);
             if (g.nCellFaces == 0 || g.nCellFaces > 2)
             {
@@ -398,7 +398,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
                                      std::to_string(g.nCellFaces) +
                                      " volume elements (expected at most 2: duplicated or "
                                      "overlapping elements)");
-            if (g.nCellFaces == 2 && sameWinding(shapes, g.cellFace[0], g.cellFace[1]))
+            if (g.overlapping())
                 throw InputError(
                     fileName, 0,
                     "overlapping elements: " + elementName(shapes, g.cellFace[1] / 8) + " and " +
