@@ -5,7 +5,7 @@ sphere of a second material inside a box, each at two sizes: checkMesh passes; t
 partition the cells, each zone's volume equals the primal zone's and the interface faceZone's
 area equals the primal interface's to 1e-12 relative; no dual cell straddles an interface;
 -regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh;
-NETGEN materials are regions too.
+NETGEN materials and OpenFOAM cellZones are regions too.
 Internal surfaces with fluid on both sides (a plate dividing a box; a square plate and a tilted
 disc with free edges inside the box): a faceZone with the primal surface's area, or with
 -baffles two wall patches of that area."""
@@ -128,6 +128,14 @@ class Regions(unittest.TestCase):
         self.assertTrue(((dual_region[dual.owner[zone[0]]] == 1) == (zone[1] == 1)).all())
         # More dual cells than primal points: one per region at interface points.
         self.assertGreater(dual.nCells, len(primal.points))
+        # The primal as an OpenFOAM polyMesh with cellZones gives the same dual.
+        again = case + "_from_polyMesh"
+        t.polyDual(primal_case, "-case", again, "-format", "ascii")
+        redone, redone_region, _ = self.regions_of(again, names)
+        self.assertEqual(redone.nCells, dual.nCells)
+        rv = cell_volumes(redone)
+        for i in range(len(names)):
+            self.assertLess(abs(rv[redone_region == i].sum() - dv[dual_region == i].sum()), 1e-12)
 
     def test_no_dual_cell_straddles_the_interface(self):
         # Two boxes: every point of a fluid cell has x <= 1, of a solid cell x >= 1.
