@@ -19,7 +19,7 @@ Vec3 tetCircumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
     const double det = 2.0 * dot(u, cross(v, w));
     const Vec3 centroid = (a + b + c + d) / 4.0;
     const double scale = magSqr(u) + magSqr(v) + magSqr(w);
-    if (std::abs(det) <= 1e-14 * std::pow(scale, 1.5)) return centroid;
+    if (std::abs(det) <= 1e-14 * scale * std::sqrt(scale)) return centroid; // scale^1.5, without pow
     const Vec3 x = (magSqr(u) * cross(v, w) + magSqr(v) * cross(w, u) + magSqr(w) * cross(u, v)) / det;
     return a + x;
 }
