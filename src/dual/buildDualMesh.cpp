@@ -3,6 +3,7 @@
 #include "dual/Sectors.hpp"
 
 #include "core/Error.hpp"
+#include "core/UnionFind.hpp"
 #include "dual/DualQuality.hpp"
 #include "geometry/Polygon.hpp"
 #include "mesh/orderFaces.hpp"
@@ -539,8 +540,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             }
     });
 
-    std::vector<Patch> patches;
-    for (const Patch& p : primal.patches) patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
+    std::vector<Patch> patches = emptyPatches(primal.patches);
     // Joining and ordering copy the faces: the primal's addressing goes first so they do not
     // add up (nothing above is used past this point; a repair round rebuilds what it needs).
     std::vector<Edge> edgeList; // the edges, for the origins (the primal's go now)
@@ -611,12 +611,8 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
     for (label f : primal.pointFaces()[p])
         if (f >= nInternal) boundary.push_back(f);
     // Union-find of the boundary faces across non-feature edges at p.
-    std::vector<int> parent(boundary.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
+    UnionFind sets(boundary.size());
+    auto find = [&](int x) { return static_cast<int>(sets.find(x)); };
     auto edgesAtP = [&](label f, label out[2]) {
         const auto face = faces[f];
         const label k = static_cast<label>(face.size());
@@ -631,7 +627,7 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
             edgesAtP(boundary[x], ex);
             edgesAtP(boundary[y], ey);
             for (label e : ex)
-                if ((e == ey[0] || e == ey[1]) && !(cls.edgeFlags[e] & featureEdge)) parent[find(int(x))] = find(int(y));
+                if ((e == ey[0] || e == ey[1]) && !(cls.edgeFlags[e] & featureEdge)) sets.unite(int(x), int(y));
         }
     std::vector<Vec3> normal(boundary.size());
     std::vector<bool> concave(boundary.size(), false);

@@ -1,5 +1,6 @@
 #include "dual/PartitionedDual.hpp"
 
+#include "core/UnionFind.hpp"
 #include "dual/RegionDual.hpp"
 #include "geometry/Polygon.hpp"
 #include "mesh/orderFaces.hpp"
@@ -14,10 +15,11 @@ namespace pd
 namespace
 {
 
-label findRoot(std::vector<label>& parent, label x)
+Zone zoneOfAllCells(const std::string& name, label nCells)
 {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
+    Zone all{name, std::vector<label>(nCells), {}};
+    std::iota(all.labels.begin(), all.labels.end(), 0);
+    return all;
 }
 
 // What a dual face between two parts is: nothing (same part), a region interface, or an
@@ -44,9 +46,7 @@ PolyMesh finishZones(PolyMesh dual, KindOf&& kindOf, std::vector<Zone> cellZones
     if (baffles)
     {
         // Each internal-surface face becomes two wall faces, one per side (OpenFOAM's baffles).
-        std::vector<Patch> patches;
-        for (const Patch& p : dual.patches)
-            patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
+        std::vector<Patch> patches = emptyPatches(dual.patches);
         std::map<std::string, label> masterPatch;
         FaceSet set;
         std::vector<label> loop;
@@ -117,9 +117,7 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         out.mesh = buildDualMesh(primal, options, report);
         if (partition.regions && primal.cellZones.size() == 1)
         {
-            Zone all{primal.cellZones[0].name, std::vector<label>(out.mesh.nCells()), {}};
-            std::iota(all.labels.begin(), all.labels.end(), 0);
-            out.mesh.cellZones.push_back(std::move(all));
+            out.mesh.cellZones.push_back(zoneOfAllCells(primal.cellZones[0].name, out.mesh.nCells()));
         }
         return out;
     }
@@ -142,21 +140,21 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
                     region[primal.owner[f]] == region[primal.neighbour[f]] &&
                     cutZone[f] == NO_INDEX)
                     cutZone[f] = static_cast<label>(z);
-    std::vector<label> parent(nCells);
+    UnionFind sets(nCells);
     std::vector<label> leakyZoneOfFace(nInternal, NO_INDEX); // surfaces with a free edge
     for (;;)
     {
-        std::iota(parent.begin(), parent.end(), 0);
+        sets.reset();
         for (label f = 0; f < nInternal; ++f)
         {
             const label o = primal.owner[f], n = primal.neighbour[f];
             if (region[o] == region[n] && cutZone[f] == NO_INDEX)
-                parent[findRoot(parent, o)] = findRoot(parent, n);
+                sets.unite(o, n);
         }
         std::vector<bool> leaky(primal.faceZones.size(), false);
         for (label f = 0; f < nInternal; ++f)
             if (cutZone[f] != NO_INDEX &&
-                findRoot(parent, primal.owner[f]) == findRoot(parent, primal.neighbour[f]))
+                sets.find(primal.owner[f]) == sets.find(primal.neighbour[f]))
                 leaky[cutZone[f]] = true;
         if (std::find(leaky.begin(), leaky.end(), true) == leaky.end()) break;
         for (label f = 0; f < nInternal; ++f)
@@ -182,7 +180,7 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         std::vector<label> partOfRoot(nCells, NO_INDEX);
         for (label c = 0; c < nCells; ++c)
         {
-            const label root = findRoot(parent, c);
+            const label root = sets.find(c);
             if (partOfRoot[root] == NO_INDEX)
             {
                 partOfRoot[root] = static_cast<label>(partRegion.size());
@@ -216,9 +214,7 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         std::vector<Zone> cellZones;
         if (!regionNames[0].empty())
         {
-            Zone all{regionNames[0], std::vector<label>(dual.nCells()), {}};
-            std::iota(all.labels.begin(), all.labels.end(), 0);
-            cellZones.push_back(std::move(all));
+            cellZones.push_back(zoneOfAllCells(regionNames[0], dual.nCells()));
         }
         if (!anyLeaky)
         {

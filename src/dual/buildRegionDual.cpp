@@ -264,9 +264,7 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
                                " interface faces have no partner on the other side (the two "
                                "regions' duals differ there)");
 
-    std::vector<Patch> patches;
-    for (const Patch& p : primal.patches)
-        patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
+    std::vector<Patch> patches = emptyPatches(primal.patches);
     out.merged = orderFaces(std::move(points), std::move(set), std::move(patches));
 
     // Zones: the regions' cells, and the faces between cells of different regions.

@@ -1,5 +1,6 @@
 #include "dual/Sectors.hpp"
 
+#include "core/UnionFind.hpp"
 #include "geometry/Polygon.hpp"
 
 #include <algorithm>
@@ -15,12 +16,6 @@ namespace pd
 namespace
 {
 
-label root(std::vector<label>& parent, label x)
-{
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-}
-
 // Groups of the cells around p (local indices into `cells`) joined across the faces at p that
 // are not cut; returns the number of groups, `side` the group of each cell.
 int groupCells(const PolyMesh& primal, std::span<const label> cells,
@@ -28,22 +23,21 @@ int groupCells(const PolyMesh& primal, std::span<const label> cells,
                std::vector<label>& side)
 {
     const label nInternal = primal.nInternalFaces();
-    std::vector<label> parent(cells.size());
-    std::iota(parent.begin(), parent.end(), 0);
+    UnionFind sets(cells.size());
     auto local = [&](label c)
     { return static_cast<label>(std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()); };
     for (std::size_t i = 0; i < faces.size(); ++i)
     {
         const label f = faces[i];
         if (f >= nInternal || cut[i]) continue;
-        parent[root(parent, local(primal.owner[f]))] = root(parent, local(primal.neighbour[f]));
+        sets.unite(local(primal.owner[f]), local(primal.neighbour[f]));
     }
     side.assign(cells.size(), NO_INDEX);
     std::vector<label> group(cells.size(), NO_INDEX);
     int n = 0;
     for (std::size_t c = 0; c < cells.size(); ++c)
     {
-        const label r = root(parent, static_cast<label>(c));
+        const label r = sets.find(static_cast<label>(c));
         if (group[r] == NO_INDEX) group[r] = n++;
         side[c] = group[r];
     }

@@ -31,6 +31,14 @@ struct Patch
     bool operator==(const Patch&) const = default;
 };
 
+// The same patches (names, types, groups, entries) with no faces yet: for a mesh being rebuilt.
+inline std::vector<Patch> emptyPatches(const std::vector<Patch>& patches)
+{
+    std::vector<Patch> out(patches);
+    for (Patch& p : out) p.start = p.size = 0;
+    return out;
+}
+
 struct Zone
 {
     std::string name;

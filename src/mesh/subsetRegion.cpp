@@ -30,9 +30,7 @@ RegionSubset subsetRegion(const PolyMesh& mesh, const std::vector<label>& cellRe
         if (ro != rn && (ro == region || rn == region))
             interfacePatch.try_emplace(ro == region ? rn : ro, 0);
     }
-    std::vector<Patch> patches;
-    for (const Patch& p : mesh.patches)
-        patches.push_back({p.name, p.type, 0, 0, p.inGroups, p.entries});
+    std::vector<Patch> patches = emptyPatches(mesh.patches);
     sub.interfaceRegion.assign(patches.size(), NO_INDEX);
     for (auto& [other, patch] : interfacePatch)
     {
