@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <utility>
 
 namespace pd
 {
@@ -60,44 +62,42 @@ solvers {}
 )foam";
 } // namespace
 
-int writeCaseSkeleton(const std::string& caseDir, const std::vector<std::string>& regions)
+namespace
 {
-    namespace fs = std::filesystem;
-    int written = 0;
-    // Multi-region tools (checkMesh -region r) read system/<r>/fvSchemes and fvSolution.
-    for (const std::string& region : regions)
-    {
-        const fs::path dir = fs::path(caseDir) / "system" / region;
-        std::error_code ec;
-        fs::create_directories(dir, ec);
-        if (ec) throw InputError(dir.string(), 0, "cannot create directory: " + ec.message());
-        for (const auto& [name, text] :
-             {std::pair{"fvSchemes", fvSchemesText}, std::pair{"fvSolution", fvSolutionText}})
-        {
-            const fs::path path = dir / name;
-            if (fs::exists(path)) continue;
-            std::ofstream out(path);
-            out << text;
-            if (!out) throw InputError(path.string(), 0, "cannot write file");
-            ++written;
-        }
-    }
-    const fs::path system = fs::path(caseDir) / "system";
+
+// Writes each (name, text) into dir unless the file exists; returns how many were written.
+int writeMissing(const std::filesystem::path& dir,
+                 std::initializer_list<std::pair<const char*, const char*>> files)
+{
     std::error_code ec;
-    fs::create_directories(system, ec);
-    if (ec) throw InputError(system.string(), 0, "cannot create directory: " + ec.message());
-    const std::pair<const char*, const char*> files[] = {{"controlDict", controlDictText},
-                                                         {"fvSchemes", fvSchemesText},
-                                                         {"fvSolution", fvSolutionText}};
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw InputError(dir.string(), 0, "cannot create directory: " + ec.message());
+    int written = 0;
     for (const auto& [name, text] : files)
     {
-        const fs::path path = system / name;
-        if (fs::exists(path)) continue;
+        const std::filesystem::path path = dir / name;
+        if (std::filesystem::exists(path)) continue;
         std::ofstream out(path);
         out << text;
         if (!out) throw InputError(path.string(), 0, "cannot write file");
         ++written;
     }
+    return written;
+}
+
+} // namespace
+
+int writeCaseSkeleton(const std::string& caseDir, const std::vector<std::string>& regions)
+{
+    const std::filesystem::path system = std::filesystem::path(caseDir) / "system";
+    int written = 0;
+    // Multi-region tools (checkMesh -region r) read system/<r>/fvSchemes and fvSolution.
+    for (const std::string& region : regions)
+        written += writeMissing(system / region,
+                                {{"fvSchemes", fvSchemesText}, {"fvSolution", fvSolutionText}});
+    written += writeMissing(system, {{"controlDict", controlDictText},
+                                     {"fvSchemes", fvSchemesText},
+                                     {"fvSolution", fvSolutionText}});
     return written;
 }
 

@@ -24,6 +24,24 @@ def mesh_files(case):
     return digests
 
 
+def renumber_nodes(text, tag_of):
+    """A msh 2.2 ASCII text with every node number n replaced by tag_of(n), in $Nodes and in the
+    elements' node lists alike."""
+    head, rest = text.split("$Nodes\n", 1)
+    nodes, after = rest.split("$EndNodes", 1)
+    nl = nodes.split("\n")
+    nl[1:] = [(" ".join([str(tag_of(int(l.split()[0])))] + l.split()[1:]) if l.strip() else l) for l in nl[1:]]
+    ehead, elines = after.split("$Elements\n", 1)
+    ebody, etail = elines.split("$EndElements", 1)
+    el = ebody.split("\n")
+    for i, line in enumerate(el[1:], 1):
+        v = line.split()
+        if len(v) > 3:
+            ntags = int(v[2])
+            el[i] = " ".join(v[:3 + ntags] + [str(tag_of(int(x))) for x in v[3 + ntags:]])
+    return head + "$Nodes\n" + "\n".join(nl) + "$EndNodes" + ehead + "$Elements\n" + "\n".join(el) + "$EndElements" + etail
+
+
 class OddInput(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -47,14 +65,8 @@ class OddInput(unittest.TestCase):
         for f in ("points", "faces", "owner", "neighbour", "boundary"):
             self.assertTrue(filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False), f)
 
-    def elements(self):
-        head, rest = self.text.split("$Elements\n", 1)
-        body, tail = rest.split("$EndElements", 1)
-        lines = body.split("\n")
-        return head, lines, tail
-
     def test_inverted_tets_are_reoriented_and_counted(self):
-        head, lines, tail = self.elements()
+        head, lines, tail = self.elements_of(self.text)
         flipped = 0
         for i, line in enumerate(lines[1:], 1):
             v = line.split()
@@ -75,38 +87,14 @@ class OddInput(unittest.TestCase):
     def test_node_numbers_with_gaps(self):
         # msh 2.2 allows any positive node numbers: renumber n -> 7n + 1000 (sparse, out of order
         # of magnitude of the count), in nodes and elements alike.
-        head, rest = self.text.split("$Nodes\n", 1)
-        nodes, after = rest.split("$EndNodes", 1)
-        nl = nodes.split("\n")
-        nl[1:] = [(" ".join([str(7 * int(l.split()[0]) + 1000)] + l.split()[1:]) if l.strip() else l) for l in nl[1:]]
-        ehead, elines = after.split("$Elements\n", 1)
-        ebody, etail = elines.split("$EndElements", 1)
-        el = ebody.split("\n")
-        for i, line in enumerate(el[1:], 1):
-            v = line.split()
-            if len(v) > 3:
-                ntags = int(v[2])
-                el[i] = " ".join(v[:3 + ntags] + [str(7 * int(x) + 1000) for x in v[3 + ntags:]])
-        text = head + "$Nodes\n" + "\n".join(nl) + "$EndNodes" + ehead + "$Elements\n" + "\n".join(el) + "$EndElements" + etail
+        text = renumber_nodes(self.text, lambda n: 7 * n + 1000)
         case, _ = self.convert("gaps", text)
         self.assertSameMesh(case)
 
     def test_huge_sparse_node_numbers(self):
         # Node 1 renumbered 1999999999: the tag table must not grow to 2e9 entries.
         big = "1999999999"
-        head, rest = self.text.split("$Nodes\n", 1)
-        nodes, after = rest.split("$EndNodes", 1)
-        nl = nodes.split("\n")
-        nl[1:] = [(" ".join([big] + l.split()[1:]) if l.split()[:1] == ["1"] else l) for l in nl[1:]]
-        ehead, elines = after.split("$Elements\n", 1)
-        ebody, etail = elines.split("$EndElements", 1)
-        el = ebody.split("\n")
-        for i, line in enumerate(el[1:], 1):
-            v = line.split()
-            if len(v) > 3:
-                ntags = int(v[2])
-                el[i] = " ".join(v[:3 + ntags] + [big if x == "1" else x for x in v[3 + ntags:]])
-        text = head + "$Nodes\n" + "\n".join(nl) + "$EndNodes" + ehead + "$Elements\n" + "\n".join(el) + "$EndElements" + etail
+        text = renumber_nodes(self.text, lambda n: int(big) if n == 1 else n)
         self.assertGreater(text.count(big), 3)  # the node and the elements that use it
         case, out = self.convert("sparse", text)
         self.assertSameMesh(case)

@@ -40,7 +40,8 @@ PolyMesh fromShapes(ShapeMesh shapes, bool tagBoundary)
                 for (int i = 0; i < sf.nVertices[f]; ++i) loop.push_back(v[sf.vertex[f][i]]);
                 const std::string plane = planeOf(shapes.points, loop);
                 if (plane == "other") continue;
-                auto [it, inserted] = patchIds.try_emplace(plane, static_cast<label>(shapes.patchNames.size()));
+                auto [it, inserted] =
+                    patchIds.try_emplace(plane, static_cast<label>(shapes.patchNames.size()));
                 if (inserted) shapes.patchNames.push_back(plane);
                 shapes.boundaryFaces.appendRow(loop.begin(), loop.end());
                 shapes.boundaryPatch.push_back(it->second);
@@ -80,7 +81,8 @@ PolyMesh cubeOfSixTets()
         for (int j = 0; j < 2; ++j)
             for (int i = 0; i < 2; ++i) s.points.push_back({double(i), double(j), double(k)});
     // Kuhn triangulation: the six tets around the diagonal 0-7.
-    const label tets[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7}, {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
+    const label tets[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7},
+                              {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
     for (const auto& t : tets)
     {
         s.cellShape.push_back(CellShape::tet);
@@ -92,20 +94,35 @@ PolyMesh cubeOfSixTets()
 PolyMesh hexBlock(int n)
 {
     ShapeMesh s;
-    auto id = [n](int i, int j, int k) { return static_cast<label>(i + (n + 1) * (j + (n + 1) * k)); };
+    auto id = [n](int i, int j, int k)
+    { return static_cast<label>(i + (n + 1) * (j + (n + 1) * k)); };
     for (int k = 0; k <= n; ++k)
         for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) s.points.push_back({double(i) / n, double(j) / n, double(k) / n});
+            for (int i = 0; i <= n; ++i)
+                s.points.push_back({double(i) / n, double(j) / n, double(k) / n});
     for (int k = 0; k < n; ++k)
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i)
             {
-                const label v[] = {id(i, j, k),     id(i + 1, j, k),     id(i + 1, j + 1, k),     id(i, j + 1, k),
-                                   id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
+                const label v[] = {id(i, j, k),
+                                   id(i + 1, j, k),
+                                   id(i + 1, j + 1, k),
+                                   id(i, j + 1, k),
+                                   id(i, j, k + 1),
+                                   id(i + 1, j, k + 1),
+                                   id(i + 1, j + 1, k + 1),
+                                   id(i, j + 1, k + 1)};
                 s.cellShape.push_back(CellShape::hex);
                 s.cellVertices.appendRow(std::begin(v), std::end(v));
             }
     return fromShapes(std::move(s));
+}
+
+std::vector<label> halvesInX(const PolyMesh& m)
+{
+    std::vector<label> region(m.nCells());
+    for (label c = 0; c < m.nCells(); ++c) region[c] = m.cellCentres()[c].x < 0.5 ? 0 : 1;
+    return region;
 }
 
 } // namespace pd::test

@@ -4,6 +4,7 @@
 #include "mesh/ShapeMesh.hpp"
 
 #include <string>
+#include <vector>
 
 namespace pd::test
 {
@@ -16,5 +17,8 @@ PolyMesh oneTet();
 PolyMesh twoTets();
 PolyMesh cubeOfSixTets();
 PolyMesh hexBlock(int n);
+
+// Region of each cell of a mesh: 0 where its centre has x < 0.5, else 1.
+std::vector<label> halvesInX(const PolyMesh& m);
 
 } // namespace pd::test

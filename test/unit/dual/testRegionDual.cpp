@@ -8,24 +8,12 @@
 
 using namespace pd;
 
-namespace
-{
-
-std::vector<label> halves(const PolyMesh& m)
-{
-    std::vector<label> region(m.nCells());
-    for (label c = 0; c < m.nCells(); ++c) region[c] = m.cellCentres()[c].x < 0.5 ? 0 : 1;
-    return region;
-}
-
-} // namespace
-
 TEST(buildRegionDual, twoHalvesOfAHexBlock)
 {
     const PolyMesh block = test::hexBlock(2);
     DualReport report;
     const RegionDual rd =
-        buildRegionDual(block, halves(block), {"left", "right"}, {}, report, true);
+        buildRegionDual(block, test::halvesInX(block), {"left", "right"}, {}, report, true);
     const PolyMesh& dual = rd.merged;
     // 27 points, the 9 on x = 0.5 with one dual cell per side.
     EXPECT_EQ(dual.nCells(), 36);

@@ -6,23 +6,10 @@
 
 using namespace pd;
 
-namespace
-{
-
-// Region of each cell of a mesh: 0 where the cell centre has x < 0.5, else 1.
-std::vector<label> halves(const PolyMesh& m)
-{
-    std::vector<label> region(m.nCells());
-    for (label c = 0; c < m.nCells(); ++c) region[c] = m.cellCentres()[c].x < 0.5 ? 0 : 1;
-    return region;
-}
-
-} // namespace
-
 TEST(subsetRegion, halfOfAHexBlockWithItsInterfacePatch)
 {
     const PolyMesh block = test::hexBlock(2); // 8 cells, the plane x = 0.5 between the halves
-    const RegionSubset sub = subsetRegion(block, halves(block), 0, {"left", "right"});
+    const RegionSubset sub = subsetRegion(block, test::halvesInX(block), 0, {"left", "right"});
     EXPECT_EQ(sub.mesh.nCells(), 4);
     EXPECT_EQ(sub.cellMap.size(), 4u);
     EXPECT_EQ(sub.mesh.nPoints(), 18); // 3 x 3 x 2 points
