@@ -1,4 +1,5 @@
 #include "dual/DualMesh.hpp"
+#include "core/Profile.hpp"
 
 #include "dual/Sectors.hpp"
 
@@ -12,6 +13,7 @@
 #include <tuple>
 #include <exception>
 #include <numeric>
+#include <optional>
 #include <string>
 
 namespace pd
@@ -111,6 +113,7 @@ template <class Body> void assembleInChunks(std::vector<FaceSet>& sets, Body&& b
 PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<bool>& insertFaceCentre,
                       const CellSplit& split, DualReport& report)
 {
+    PD_PROFILE("assemble dual");
     const label nCells = primal.nCells();
     const label nPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
@@ -187,6 +190,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     // into its own face set; the sets are joined in chunk order, so the result does not depend
     // on the number of threads. Errors are rethrown after the loop, the first chunk's first.
     std::vector<FaceSet> chunkSets(nChunks);
+    std::optional<ProfileScope> ringsScope(std::in_place, "edge rings");
     std::vector<label> chunkNonManifold(nChunks, 0);
 
     // Internal dual faces: the ring of cells around each primal edge a -> b, walked through
@@ -376,12 +380,14 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                 if (chains > 1) ++nonManifoldHere;
             }
     });
+    ringsScope.reset();
     for (label nm : chunkNonManifold) report.nonManifoldEdges += nm;
     for (label e = 0; e < nEdges; ++e)
         if (needsMidpoint[e]) midpointOf(e);
 
     // Kites and boundary faces go to their own sets; all are joined at the end, once the
     // primal's addressing is dropped.
+    std::optional<ProfileScope> boundaryScope(std::in_place, "kites and boundary faces");
     std::vector<FaceSet> kiteSets(1), boundarySets(nChunks);
     std::vector<label> loop;
     loop.reserve(64);
@@ -540,6 +546,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             }
     });
 
+    boundaryScope.reset();
+    std::optional<ProfileScope> joinScope(std::in_place, "join face sets");
     std::vector<Patch> patches = emptyPatches(primal.patches);
     // Joining and ordering copy the faces: the primal's addressing goes first so they do not
     // add up (nothing above is used past this point; a repair round rebuilds what it needs).
@@ -594,6 +602,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         for (label f = 0; f < static_cast<label>(faceCentrePoint.size()); ++f)
             if (faceCentrePoint[f] != NO_INDEX) origins[faceCentrePoint[f]] = {DualPointKind::faceCentre, f, NO_INDEX};
     }
+    joinScope.reset();
+    PD_PROFILE("order faces");
     return orderFaces(std::move(dualPoints), std::move(set), std::move(patches));
 }
 
@@ -738,12 +748,18 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
 {
     const label nPoints = primal.nPoints();
     DualInputs in;
-    in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, nullptr, &options.keepPoints});
+    {
+        PD_PROFILE("classify boundary");
+        in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, nullptr, &options.keepPoints});
+    }
     in.recordOrigins = options.recordPointOrigins;
     report.featureEdges = in.cls.nFeatureEdges;
     report.featurePoints = in.cls.nFeaturePoints;
     report.splitEdges = in.cls.nSplitEdges;
-    computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
+    {
+        PD_PROFILE("central points");
+        computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
+    }
 
     in.cutFaces = &options.cutFaces;
     CellSplit split = unsplit(nPoints);
@@ -765,6 +781,13 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
         in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
     }
+    // Made while the primal's edges are still built (the first assembly drops them).
+    std::vector<bool> pointHasConcaveEdge(nPoints, false);
+    {
+        const auto& edges = primal.edges();
+        for (label e = 0; e < static_cast<label>(edges.size()); ++e)
+            if (in.cls.concaveEdge[e]) pointHasConcaveEdge[edges[e].start] = pointHasConcaveEdge[edges[e].end] = true;
+    }
     // No face centres to insert (the usual first round): an empty list spares assembleDual a
     // per-face table.
     const bool anyInsert = std::find(insert.begin(), insert.end(), true) != insert.end();
@@ -780,14 +803,11 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     //    point become dual points, and hybrid/circumcentre points fall back to centroids.
     std::vector<bool> repaired(nPoints, false), triedSplit(nPoints, false);
     std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made on the first repair round
-    std::vector<bool> pointHasConcaveEdge(nPoints, false);
-    for (label e = 0; e < static_cast<label>(primal.edges().size()); ++e)
-        if (in.cls.concaveEdge[e]) pointHasConcaveEdge[primal.edges()[e].start] = pointHasConcaveEdge[primal.edges()[e].end] = true;
 
     // The primal's addressing is not needed to assess the dual: dropped here, it does not add
     // to the peak; a repair rebuilds what it uses.
     primal.releaseDerived();
-    CellQuality quality = assessCells(dual, options.limits);
+    CellQuality quality = [&] { PD_PROFILE("assess cells"); return assessCells(dual, options.limits); }();
     report.badCellsBeforeRepair = quality.nBad;
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {

@@ -11,30 +11,23 @@ void computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<V
                           std::vector<Vec3>& boundaryFaceCentres)
 {
     const label nCells = primal.nCells();
-    const auto& cellFaces = primal.cellFaces();
-    const auto& faces = primal.faces;
+    const auto& cellPoints = primal.cellPoints();
     const auto& points = primal.points;
+    const auto& faces = primal.faces;
     cellCentres.resize(nCells);
-    // Tets directly from their vertices; other cells take OpenFOAM's centroid, whose mesh-wide
-    // computation is only paid for when there are such cells.
+    // Tets (the cells on four points) directly from their vertices; other cells take
+    // OpenFOAM's centroid, whose mesh-wide computation is only paid for when there are such
+    // cells. The vertex order does not matter to the centre rules.
     std::vector<char> isTet(nCells);
     label nOther = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nOther)
     for (label c = 0; c < nCells; ++c)
     {
-        const auto cf = cellFaces[c];
-        bool tet = cf.size() == 4;
-        for (label f : cf) tet = tet && faces.rowSize(f) == 3;
-        label apex = NO_INDEX;
-        if (tet)
-            for (label v : faces[cf[1]])
-                if (std::find(faces[cf[0]].begin(), faces[cf[0]].end(), v) == faces[cf[0]].end()) apex = v;
-        tet = tet && apex != NO_INDEX; // four triangles on three points: not a tet (centroid)
+        const auto v = cellPoints[c];
+        const bool tet = v.size() == 4;
         isTet[c] = tet;
         nOther += tet ? 0 : 1;
-        if (!tet) continue;
-        const auto base = faces[cf[0]];
-        cellCentres[c] = tetCentre(points[base[0]], points[base[1]], points[base[2]], points[apex], rule);
+        if (tet) cellCentres[c] = tetCentre(points[v[0]], points[v[1]], points[v[2]], points[v[3]], rule);
     }
     if (nOther > 0)
     {

@@ -1,4 +1,5 @@
 #include "io/readMesh.hpp"
+#include "core/Profile.hpp"
 
 #include "core/Error.hpp"
 #include "io/foamMesh.hpp"
@@ -24,9 +25,10 @@ PolyMesh readMesh(const std::string& path, InputReport& report)
     if (ext == ".msh")
     {
         GmshInfo info;
-        ShapeMesh shapes = readGmsh(path, info);
+        ShapeMesh shapes = [&] { PD_PROFILE("parse Gmsh file"); return readGmsh(path, info); }();
         report.format = std::string("Gmsh ") + (info.version < 4 ? "2.2" : "4.1") + (info.binary ? " binary" : " ASCII");
         report.higherOrderElements = info.higherOrderElements;
+        PD_PROFILE("faces from elements");
         return polyMeshFromShapes(std::move(shapes), path, report.conversion);
     }
     if (ext == ".vol" || ext == ".neu")

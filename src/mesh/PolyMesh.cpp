@@ -1,4 +1,5 @@
 #include "mesh/PolyMesh.hpp"
+#include "core/Profile.hpp"
 
 #include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
@@ -41,6 +42,12 @@ void PolyMesh::clearDerived() { derived_.reset(); }
 
 void PolyMesh::releaseDerived() const { derived_.reset(); }
 
+void PolyMesh::primeCellPoints(labelCompactList cellPoints) const
+{
+    PD_ASSERT(cellPoints.size() == nCells());
+    derived().cellPoints = std::move(cellPoints);
+}
+
 label PolyMesh::nCells() const
 {
     auto& d = derived();
@@ -79,6 +86,7 @@ const std::vector<Edge>& PolyMesh::edges() const
     auto& d = derived();
     if (!d.edges)
     {
+        PD_PROFILE("edges");
         d.edges.emplace();
         d.faceEdges.emplace();
         buildEdges(faces, nPoints(), *d.edges, *d.faceEdges);
@@ -101,7 +109,11 @@ const labelCompactList& PolyMesh::faceEdges() const
 const labelCompactList& PolyMesh::edgeFaces() const
 {
     auto& d = derived();
-    if (!d.edgeFaces) d.edgeFaces = invertCompactList(faceEdges(), static_cast<label>(edges().size()));
+    if (!d.edgeFaces)
+    {
+        PD_PROFILE("edgeFaces");
+        d.edgeFaces = invertCompactList(faceEdges(), static_cast<label>(edges().size()));
+    }
     return *d.edgeFaces;
 }
 
@@ -115,28 +127,44 @@ const labelCompactList& PolyMesh::pointEdges() const
 const labelCompactList& PolyMesh::pointFaces() const
 {
     auto& d = derived();
-    if (!d.pointFaces) d.pointFaces = invertCompactList(faces, nPoints());
+    if (!d.pointFaces)
+    {
+        PD_PROFILE("pointFaces");
+        d.pointFaces = invertCompactList(faces, nPoints());
+    }
     return *d.pointFaces;
 }
 
 const labelCompactList& PolyMesh::pointCells() const
 {
     auto& d = derived();
-    if (!d.pointCells) d.pointCells = buildPointCells(cellFaces(), faces, nPoints());
+    if (!d.pointCells)
+    {
+        PD_PROFILE("pointCells");
+        d.pointCells = buildPointCells(cellFaces(), faces, nPoints());
+    }
     return *d.pointCells;
 }
 
 const labelCompactList& PolyMesh::cellFaces() const
 {
     auto& d = derived();
-    if (!d.cellFaces) d.cellFaces = buildCellFaces(owner, neighbour, nCells());
+    if (!d.cellFaces)
+    {
+        PD_PROFILE("cellFaces");
+        d.cellFaces = buildCellFaces(owner, neighbour, nCells());
+    }
     return *d.cellFaces;
 }
 
 const labelCompactList& PolyMesh::cellPoints() const
 {
     auto& d = derived();
-    if (!d.cellPoints) d.cellPoints = buildCellPoints(cellFaces(), faces, nPoints());
+    if (!d.cellPoints)
+    {
+        PD_PROFILE("cellPoints");
+        d.cellPoints = buildCellPoints(cellFaces(), faces, nPoints());
+    }
     return *d.cellPoints;
 }
 
@@ -145,6 +173,7 @@ const std::vector<Vec3>& PolyMesh::faceCentres() const
     auto& d = derived();
     if (!d.faceCentres)
     {
+        PD_PROFILE("face geometry");
         d.faceCentres.emplace();
         d.faceAreas.emplace();
         computeFaceGeometry(faces, points, *d.faceCentres, *d.faceAreas);
@@ -163,6 +192,7 @@ const std::vector<Vec3>& PolyMesh::cellCentres() const
     auto& d = derived();
     if (!d.cellCentres)
     {
+        PD_PROFILE("cell geometry");
         d.cellCentres.emplace();
         d.cellVolumes.emplace();
         computeCellGeometry(owner, cellFaces(), faceCentres(), faceAreas(), *d.cellCentres,

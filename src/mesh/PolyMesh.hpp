@@ -101,6 +101,10 @@ public:
     const std::vector<double>& cellVolumes() const;         // (nCells)
     double totalVolume() const;
 
+    // Sets the cellPoints cache from a source that already knows it (a mesh made from element
+    // shapes): each row sorted and unique, exactly what cellPoints() would build.
+    void primeCellPoints(labelCompactList cellPoints) const;
+
     // Drops every cached derived quantity (call after changing the primary arrays).
     void clearDerived();
     // Drops every cache; const because caches are not the mesh (they are rebuilt on demand).

@@ -2,15 +2,18 @@
 
 #include "mesh/Addressing.hpp"
 
+#include "core/Profile.hpp"
+
 #include "core/Error.hpp"
-#include "mesh/orderFaces.hpp"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 namespace pd
 {
@@ -228,6 +231,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             "the mesh has no volume elements (tetrahedra, hexahedra, prisms or pyramids)");
     if (nCells > labelMax / 8) throw InputError(fileName, 0, "too many cells for 32-bit labels");
 
+    std::optional<ProfileScope> scope(std::in_place, "compact points");
     // Drop points no cell uses, renumbering cells and boundary elements.
     const label nOldPoints = static_cast<label>(shapes.points.size());
     std::vector<label> newPoint = compactUsedPoints(shapes.points, shapes.cellVertices.values);
@@ -238,6 +242,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     for (label& v : shapes.boundaryFaces.values) v = newPoint[v];
     std::vector<label>().swap(newPoint);
 
+    scope.emplace("element volumes");
     // Inverted elements are turned the right way out; degenerate ones are an error, since the
     // dual of a flat element is not a mesh.
     label nInverted = 0, firstDegenerate = labelMax;
@@ -261,10 +266,20 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
                              "; remove or fix it (the dual of a degenerate element is not a mesh)");
     report.invertedCellsFixed = nInverted;
 
-    // Bucket all face occurrences (cell faces and surface elements) by lowest vertex.
+    scope.emplace("face keys");
+    // Every cell's local faces are slots, numbered cell by cell.
+    std::vector<label> slotStart(nCells + 1);
+    slotStart[0] = 0;
+    for (label c = 0; c < nCells; ++c) slotStart[c + 1] = slotStart[c] + shapeFaces(shapes.cellShape[c]).nFaces;
+
+    // Bucket all face occurrences (cell faces and surface elements) by lowest vertex. The
+    // buckets are filled in parallel in whatever order the threads reach them: each is sorted
+    // by a total order afterwards, so the result does not depend on the thread count.
     const label nElements = shapes.boundaryFaces.size();
     std::vector<label> bucketStart(nPoints + 1, 0);
     auto lowest = [](auto loop) { return *std::min_element(loop.begin(), loop.end()); };
+    auto increment = [](label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); };
+#pragma omp parallel for schedule(static)
     for (label c = 0; c < nCells; ++c)
     {
         const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
@@ -273,13 +288,15 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         {
             label m = v[sf.vertex[f][0]];
             for (int i = 1; i < sf.nVertices[f]; ++i) m = std::min(m, v[sf.vertex[f][i]]);
-            ++bucketStart[m + 1];
+            increment(bucketStart[m + 1]);
         }
     }
     std::vector<bool> elementValid(nElements, true);
     for (label e = 0; e < nElements; ++e)
     {
         const auto loop = shapes.boundaryFaces[e];
+        if (loop.size() != 3 && loop.size() != 4)
+            throw InputError(fileName, 0, "boundary element with " + std::to_string(loop.size()) + " vertices");
         if (std::find(loop.begin(), loop.end(), NO_INDEX) != loop.end())
         {
             elementValid[e] = false; // uses a point no cell uses
@@ -309,8 +326,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             const std::uint64_t rest01 =
                 static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
                 static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
-            keys[cursor[sorted[0]]++] = FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who};
+            keys[increment(cursor[sorted[0]])] = FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who};
         };
+#pragma omp parallel for schedule(static)
         for (label c = 0; c < nCells; ++c)
         {
             const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
@@ -323,61 +341,61 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             }
         }
         for (label e = 0; e < nElements; ++e)
-        {
-            if (!elementValid[e]) continue;
-            const auto loop = shapes.boundaryFaces[e];
-            if (loop.size() != 3 && loop.size() != 4)
-                throw InputError(fileName, 0,
-                                 "boundary element with " + std::to_string(loop.size()) +
-                                     " vertices");
-            put(loop.data(), static_cast<int>(loop.size()), -1 - e);
-        }
+            if (elementValid[e])
+                put(shapes.boundaryFaces[e].data(), static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
     }
 
+    scope.emplace("match faces");
     // Group equal keys: two cell faces make an internal face, one a boundary face (patch from
-    // a matching surface element, else defaultFaces). Buckets are independent, so they are
-    // sorted and grouped in parallel in two passes (count, then fill at prefix-summed
-    // positions): the faces come out in bucket order whatever the thread count.
+    // a matching surface element, else defaultFaces). Each slot learns what lies across it:
+    //   partner[slot] >= 0    8 * cell + local face of the cell on the other side
+    //   partner[slot] == NO_INDEX   a boundary face no surface element tags (defaultFaces)
+    //   partner[slot] <= -2   a boundary face tagged by surface element -2 - partner[slot]
+    // Buckets are independent and every slot is in exactly one group: sorted and matched in
+    // parallel.
     const label defaultPatch = static_cast<label>(shapes.patchNames.size());
+    auto slotOf = [&](label who) { return slotStart[who / 8] + who % 8; };
+    std::vector<label> partner(slotStart.back(), NO_INDEX);
     label nUnmatched = 0;
     for (label e = 0; e < nElements; ++e) nUnmatched += elementValid[e] ? 0 : 1;
-    std::vector<label> bucketFaces(nPoints + 1, 0), bucketSlots(nPoints + 1, 0);
     label firstBad = labelMax, nDefault = 0, nInternalElements = 0;
-    auto groupSize = [&](const FaceGroup& g)
-    { return shapeFaces(shapes.cellShape[g.cellFace[0] / 8]).nVertices[g.cellFace[0] % 8]; };
+    std::vector<label> taggedInternal; // surface elements on internal faces (internal surfaces)
 #pragma omp parallel for schedule(dynamic, 512) reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad)
     for (label p = 0; p < nPoints; ++p)
     {
         auto first = keys.begin() + bucketStart[p];
         auto last = keys.begin() + bucketStart[p + 1];
         std::sort(first, last, faceKeyLess);
-        label nFacesHere = 0, nSlotsHere = 0;
         for (auto it = first; it != last;)
         {
             auto groupEnd = it + 1;
             while (groupEnd != last && groupEnd->sameFace(*it)) ++groupEnd;
             const FaceGroup g = readGroup(it, groupEnd);
             it = groupEnd;
-            if (g.nCellFaces > 2 ||
-                g.overlapping())
-                firstBad = std::min(firstBad, p);
+            if (g.nCellFaces > 2 || g.overlapping()) firstBad = std::min(firstBad, p);
             if (g.nCellFaces == 0 || g.nCellFaces > 2)
             {
                 nUnmatched += g.nCellFaces == 0 ? g.nElements : 0;
                 continue;
             }
-            ++nFacesHere;
-            nSlotsHere += groupSize(g);
             if (g.nCellFaces == 2)
+            {
+                partner[slotOf(g.cellFace[0])] = g.cellFace[1];
+                partner[slotOf(g.cellFace[1])] = g.cellFace[0];
                 nInternalElements += g.nElements;
+                if (g.element != NO_INDEX)
+                {
+#pragma omp critical(taggedInternalFaces)
+                    taggedInternal.push_back(g.element);
+                }
+            }
             else
             {
+                partner[slotOf(g.cellFace[0])] = g.element == NO_INDEX ? NO_INDEX : -2 - g.element;
                 nDefault += g.element == NO_INDEX ? 1 : 0;
                 nUnmatched += g.nElements > 1 ? g.nElements - 1 : 0;
             }
         }
-        bucketFaces[p + 1] = nFacesHere;
-        bucketSlots[p + 1] = nSlotsHere;
     }
     if (firstBad != labelMax)
     {
@@ -410,58 +428,89 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     report.defaultFaces = nDefault;
     report.internalBoundaryElements = nInternalElements;
     report.unmatchedBoundaryElements = nUnmatched;
-    for (label p = 0; p < nPoints; ++p)
-    {
-        bucketFaces[p + 1] += bucketFaces[p];
-        bucketSlots[p + 1] += bucketSlots[p];
-    }
+    std::vector<FaceKey>().swap(keys);
+    std::vector<label>().swap(bucketStart);
 
-    std::vector<label> taggedInternal; // surface elements on internal faces (internal surfaces)
-    FaceSet set;
-    const label nFaces = bucketFaces.back();
-    set.faces.offsets.resize(nFaces + 1);
-    set.faces.offsets[0] = 0;
-    set.faces.values.resize(bucketSlots.back());
-    set.backCell.resize(nFaces);
-    set.frontCell.resize(nFaces);
-    set.patch.resize(nFaces);
-#pragma omp parallel for schedule(dynamic, 512)
-    for (label p = 0; p < nPoints; ++p)
+    scope.emplace("order faces");
+    // The faces straight in OpenFOAM order, no reordering copy: internal faces cell by cell,
+    // each cell's faces towards higher cells by neighbour (upper-triangular), the loop as the
+    // owner sees it (outward, towards the neighbour); then boundary faces by patch, in cell
+    // order. faceWho[i] is the owner's 8 * cell + local face of face i.
+    auto ownsFace = [&](label c, label s) {
+        const label across = partner[s];
+        if (across < 0) return false;
+        const label other = across / 8;
+        return other > c || (other == c && slotOf(across) > s); // a cell facing itself: once
+    };
+    std::vector<label> ownedStart(nCells + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
     {
-        auto first = keys.begin() + bucketStart[p];
-        auto last = keys.begin() + bucketStart[p + 1];
-        label face = bucketFaces[p];
-        label slot = bucketSlots[p];
-        for (auto it = first; it != last;)
-        {
-            auto groupEnd = it + 1;
-            while (groupEnd != last && groupEnd->sameFace(*it)) ++groupEnd;
-            const FaceGroup g = readGroup(it, groupEnd);
-            it = groupEnd;
-            if (g.nCellFaces == 0) continue;
-            // The loop as the first cell sees it (outward from that cell).
-            const label c0 = g.cellFace[0] / 8;
-            const int f0 = g.cellFace[0] % 8;
-            const ShapeFaces& sf = shapeFaces(shapes.cellShape[c0]);
-            const auto v = shapes.cellVertices[c0];
-            for (int i = 0; i < sf.nVertices[f0]; ++i)
-                set.faces.values[slot++] = v[sf.vertex[f0][i]];
-            set.faces.offsets[face + 1] = slot;
-            set.backCell[face] = c0;
-            set.frontCell[face] = g.nCellFaces == 2 ? g.cellFace[1] / 8 : NO_INDEX;
-            set.patch[face] = g.nCellFaces == 2       ? NO_INDEX
-                              : g.element != NO_INDEX ? shapes.boundaryPatch[g.element]
-                                                      : defaultPatch;
-            if (g.nCellFaces == 2 && g.element != NO_INDEX)
-            {
-#pragma omp critical(taggedInternalFaces)
-                taggedInternal.push_back(g.element);
-            }
-            ++face;
-        }
+        label n = 0;
+        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s) n += ownsFace(c, s) ? 1 : 0;
+        ownedStart[c + 1] = n;
     }
+    for (label c = 0; c < nCells; ++c) ownedStart[c + 1] += ownedStart[c];
+    const label nInternal = ownedStart.back();
+    const label nPatches = defaultPatch + 1;
+    auto patchOfSlot = [&](label s) { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
+    std::vector<label> patchStart(nPatches + 1, 0);
+    for (label s = 0; s < slotStart.back(); ++s)
+        if (partner[s] < 0) ++patchStart[patchOfSlot(s) + 1];
+    patchStart[0] = nInternal;
+    for (label q = 0; q < nPatches; ++q) patchStart[q + 1] += patchStart[q];
+    const label nFaces = patchStart.back();
+    std::vector<label> faceWho(nFaces);
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        label* first = faceWho.data() + ownedStart[c];
+        label* last = first;
+        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
+            if (ownsFace(c, s))
+            {
+                // Insertion by neighbour (a handful of faces per cell).
+                const label who = 8 * c + (s - slotStart[c]);
+                const label key = partner[s] / 8;
+                label* j = last++;
+                for (; j > first && partner[slotOf(j[-1])] / 8 > key; --j) *j = j[-1];
+                *j = who;
+            }
+    }
+    {
+        std::vector<label> cursor(patchStart.begin(), patchStart.end() - 1);
+        for (label c = 0; c < nCells; ++c)
+            for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
+                if (partner[s] < 0) faceWho[cursor[patchOfSlot(s)]++] = 8 * c + (s - slotStart[c]);
+    }
+    auto faceSize = [&](label who) { return shapeFaces(shapes.cellShape[who / 8]).nVertices[who % 8]; };
+    PolyMesh mesh;
+    mesh.faces.offsets.resize(nFaces + 1);
+    mesh.faces.offsets[0] = 0;
+    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] = mesh.faces.offsets[i] + faceSize(faceWho[i]);
+    mesh.faces.values.resize(mesh.faces.offsets.back());
+    mesh.owner.resize(nFaces);
+    mesh.neighbour.resize(nInternal);
+#pragma omp parallel for schedule(static)
+    for (label i = 0; i < nFaces; ++i)
+    {
+        const label who = faceWho[i];
+        const label c = who / 8;
+        const int f = who % 8;
+        const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
+        const auto v = shapes.cellVertices[c];
+        label* out = mesh.faces.values.data() + mesh.faces.offsets[i];
+        for (int k = 0; k < sf.nVertices[f]; ++k) out[k] = v[sf.vertex[f][k]];
+        mesh.owner[i] = c;
+        if (i < nInternal) mesh.neighbour[i] = partner[slotOf(who)] / 8;
+    }
+    std::vector<label>().swap(faceWho);
+    std::vector<label>().swap(partner);
+    std::vector<label>().swap(slotStart);
+    std::vector<label>().swap(ownedStart);
+
     // Internal surfaces (surface elements on internal faces: embedded surfaces, interfaces):
-    // their loops, to find their faces once ordered.
+    // their loops, to find their faces.
     std::sort(taggedInternal.begin(), taggedInternal.end());
     std::map<std::vector<label>, std::pair<std::vector<label>, label>> internalSurface; // sorted loop -> (loop, patch)
     for (label e : taggedInternal)
@@ -471,21 +520,36 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         std::sort(sorted.begin(), sorted.end());
         internalSurface.try_emplace(std::move(sorted), std::vector<label>(loop.begin(), loop.end()), shapes.boundaryPatch[e]);
     }
-    // The element lists are no longer needed: free them before orderFaces makes its copy.
-    std::vector<FaceKey>().swap(keys);
-    std::vector<label>().swap(bucketStart);
-    std::vector<label>().swap(bucketFaces);
-    std::vector<label>().swap(bucketSlots);
+    // The elements know their points: the cellPoints cache comes for free (the central points
+    // of the dual read it; building it from the faces costs several random reads per cell).
+    {
+        labelCompactList cellPoints;
+        cellPoints.offsets = std::move(shapes.cellVertices.offsets);
+        cellPoints.values = std::move(shapes.cellVertices.values);
+        bool repeated = false; // collapsed elements (a hex with a repeated vertex): build it then
+#pragma omp parallel for schedule(static) reduction(|| : repeated)
+        for (label c = 0; c < nCells; ++c)
+        {
+            auto row = cellPoints[c];
+            std::sort(row.begin(), row.end());
+            repeated = repeated || std::adjacent_find(row.begin(), row.end()) != row.end();
+        }
+        if (!repeated) mesh.primeCellPoints(std::move(cellPoints));
+    }
     shapes.cellVertices = labelCompactList{};
     shapes.boundaryFaces = labelCompactList{};
     std::vector<CellShape>().swap(shapes.cellShape);
     std::vector<label>().swap(shapes.boundaryPatch);
 
-    std::vector<Patch> patches;
-    for (const auto& name : shapes.patchNames) patches.push_back({name, "patch", 0, 0, {}, {}});
-    patches.push_back({"defaultFaces", "patch", 0, 0, {}, {}});
-    PolyMesh mesh = orderFaces(std::move(shapes.points), std::move(set), std::move(patches));
-
+    mesh.points = std::move(shapes.points);
+    for (const auto& name : shapes.patchNames) mesh.patches.push_back({name, "patch", 0, 0, {}, {}});
+    mesh.patches.push_back({"defaultFaces", "patch", 0, 0, {}, {}});
+    for (label q = 0; q < nPatches; ++q)
+    {
+        mesh.patches[q].start = patchStart[q];
+        mesh.patches[q].size = patchStart[q + 1] - patchStart[q];
+    }
+    scope.reset();
     // One faceZone per internal surface (named after its physical surface), flipMap true where
     // the face's normal opposes the surface elements'.
     if (!internalSurface.empty())
