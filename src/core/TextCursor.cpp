@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -63,33 +64,67 @@ std::vector<char> readGzip(const std::string& path)
 
 } // namespace
 
-std::vector<char> readFileBytes(const std::string& path)
+FileBytes& FileBytes::operator=(FileBytes&& other) noexcept
 {
-    if (endsWith(path, ".gz")) return readGzip(path);
+    if (this == &other) return *this;
+    if (mapped_) ::munmap(const_cast<char*>(data_), size_);
+    owned_ = std::move(other.owned_);
+    mapped_ = other.mapped_;
+    size_ = other.size_;
+    data_ = mapped_ ? other.data_ : owned_.data();
+    other.data_ = nullptr;
+    other.size_ = 0;
+    other.mapped_ = false;
+    return *this;
+}
+
+FileBytes::~FileBytes()
+{
+    if (mapped_) ::munmap(const_cast<char*>(data_), size_);
+}
+
+FileBytes readFileBytes(const std::string& path)
+{
+    if (endsWith(path, ".gz")) return FileBytes(readGzip(path));
     const int fd = ::open(path.c_str(), O_RDONLY);
     if (fd < 0) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
     struct stat st
     {
     };
-    if (fstat(fd, &st) != 0 || S_ISDIR(st.st_mode))
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
     {
         ::close(fd);
         throw InputError(path, 0, "not a regular file");
     }
-    std::vector<char> data(static_cast<std::size_t>(st.st_size));
-    std::size_t done = 0;
-    while (done < data.size())
+    const auto size = static_cast<std::size_t>(st.st_size);
+    if (size == 0)
     {
-        const ssize_t got = ::read(fd, data.data() + done, data.size() - done);
-        if (got <= 0)
+        ::close(fd);
+        return FileBytes{};
+    }
+    // Populated up front: one call maps the cached pages instead of a fault per page.
+    void* mapped = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    if (mapped == MAP_FAILED)
+    {
+        // Some file systems cannot map: read it instead.
+        std::vector<char> data(size);
+        std::size_t done = 0;
+        while (done < data.size())
         {
-            ::close(fd);
-            throw InputError(path, 0, "read error");
+            const ssize_t got = ::read(fd, data.data() + done, data.size() - done);
+            if (got <= 0)
+            {
+                ::close(fd);
+                throw InputError(path, 0, "read error");
+            }
+            done += static_cast<std::size_t>(got);
         }
-        done += static_cast<std::size_t>(got);
+        ::close(fd);
+        return FileBytes(std::move(data));
     }
     ::close(fd);
-    return data;
+    ::madvise(mapped, size, MADV_SEQUENTIAL);
+    return FileBytes(static_cast<const char*>(mapped), size);
 }
 
 void TextCursor::skipSpaceAndComments()

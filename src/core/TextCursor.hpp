@@ -15,8 +15,31 @@
 namespace pd
 {
 
-// Reads a whole file (transparently gunzipping *.gz) into memory; throws InputError.
-std::vector<char> readFileBytes(const std::string& path);
+// The bytes of a whole file: a regular file is memory-mapped (read straight from the page
+// cache: no zero-filled buffer, no copy), a *.gz file is decompressed into memory.
+class FileBytes
+{
+  public:
+    FileBytes() = default;
+    explicit FileBytes(std::vector<char> bytes) : owned_(std::move(bytes)), data_(owned_.data()), size_(owned_.size()) {}
+    FileBytes(const char* mapped, std::size_t size) : data_(mapped), size_(size), mapped_(true) {}
+    FileBytes(FileBytes&& other) noexcept { *this = std::move(other); }
+    FileBytes& operator=(FileBytes&& other) noexcept;
+    FileBytes(const FileBytes&) = delete;
+    FileBytes& operator=(const FileBytes&) = delete;
+    ~FileBytes();
+    const char* data() const { return data_; }
+    std::size_t size() const { return size_; }
+
+  private:
+    std::vector<char> owned_;
+    const char* data_ = nullptr;
+    std::size_t size_ = 0;
+    bool mapped_ = false;
+};
+
+// Reads a whole file (transparently gunzipping *.gz); throws InputError.
+FileBytes readFileBytes(const std::string& path);
 
 class TextCursor
 {

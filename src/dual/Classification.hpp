@@ -41,7 +41,4 @@ struct Classification
 
 Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOptions& options);
 
-// The boundary faces of edge e (ids into mesh faces), at most `capacity` written; returns the count.
-int boundaryFacesOfEdge(const PolyMesh& mesh, label e, label* out, int capacity);
-
 } // namespace pd

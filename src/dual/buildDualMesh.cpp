@@ -3,10 +3,13 @@
 
 #include "dual/Sectors.hpp"
 
+#include "dual/EdgeLinks.hpp"
+
 #include "core/Error.hpp"
 #include "core/UnionFind.hpp"
 #include "dual/DualQuality.hpp"
 #include "geometry/Polygon.hpp"
+#include "mesh/Addressing.hpp"
 #include "mesh/orderFaces.hpp"
 
 #include <algorithm>
@@ -123,10 +126,13 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     const auto& neighbour = primal.neighbour;
     const auto& edges = primal.edges();
     const label nEdges = static_cast<label>(edges.size());
-    const auto& edgeFaces = primal.edgeFaces();
     const auto& faceEdges = primal.faceEdges();
     // Point-cell addressing only when some dual cell is split (it is costly to build).
     const bool anySplit = split.cellStart.back() != nPoints;
+    // No dual cell split and no face centre inserted (the first round on most meshes): every
+    // edge's ring is one face between the dual cells of its two points, walked from the edge
+    // links alone. Otherwise the general walk, which needs the faces themselves.
+    const bool simpleRings = !anySplit && insertFaceCentre.empty();
     const labelCompactList* pointCells = anySplit ? &primal.pointCells() : nullptr;
     const std::vector<label> facePatch = primal.boundaryFacePatch();
     for (label b = 0; b < nBoundary; ++b)
@@ -196,6 +202,93 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     // Internal dual faces: the ring of cells around each primal edge a -> b, walked through
     // face/cell adjacency in the right-hand sense about the edge, so the normal runs a -> b.
     // ringFaces[i] is crossed before ringCells[i]; a boundary chain ends with one more face.
+    if (simpleRings)
+    {
+        const EdgeLinks links = buildEdgeLinks(primal);
+        assembleInChunks(chunkSets, [&](int chunk, std::vector<label>& loop, auto& emit) {
+            label& nonManifoldHere = chunkNonManifold[chunk];
+            const label first = static_cast<label>(static_cast<long>(nEdges) * chunk / nChunks);
+            const label last = static_cast<label>(static_cast<long>(nEdges) * (chunk + 1) / nChunks);
+            {
+                FaceSet& out = chunkSets[chunk];
+                const std::size_t n = static_cast<std::size_t>(last - first) + 16;
+                out.faces.reserve(static_cast<label>(n), 7 * n);
+                out.backCell.reserve(n);
+                out.frontCell.reserve(n);
+                out.patch.reserve(n);
+            }
+            std::vector<std::size_t> starts;
+            for (label e = first; e < last; ++e)
+            {
+                const label a = edges[e].start, b = edges[e].end;
+                const EdgeLink* row = links.links.data() + links.offsets[e];
+                const int m = static_cast<int>(links.offsets[e + 1] - links.offsets[e]);
+                // The link that leaves `cell`, or -1.
+                auto leaving = [&](label cell) {
+                    for (int j = 0; j < m; ++j)
+                        if (row[j].before == cell) return j;
+                    return -1;
+                };
+                if (!(cls.edgeFlags[e] & boundaryEdge))
+                {
+                    // Cyclic ring, started at its lowest cell so the face does not depend on
+                    // the order the links were filled in.
+                    int start = 0;
+                    for (int j = 1; j < m; ++j)
+                        if (row[j].after < row[start].after) start = j;
+                    if (m < 3 || isOutside(row[start].after)) nonManifold("fewer than 3 cells", e, a, b);
+                    loop.clear();
+                    int j = start;
+                    for (int step = 0; step < m; ++step)
+                    {
+                        const label cell = row[j].after;
+                        loop.push_back(cell);
+                        j = leaving(cell);
+                        if (j < 0) nonManifold("open cell fan", e, a, b);
+                        if (j == start) break;
+                    }
+                    if (j != start || static_cast<int>(loop.size()) != m) nonManifold("several cell fans", e, a, b);
+                    emit(a, b, NO_INDEX);
+                    continue;
+                }
+                // Boundary edge: one chain per boundary face the walk enters the mesh through,
+                // in the order of those faces.
+                starts.clear();
+                for (int j = 0; j < m; ++j)
+                    if (isOutside(row[j].before)) starts.push_back(static_cast<std::size_t>(j));
+                std::sort(starts.begin(), starts.end(), [&](std::size_t x, std::size_t y) { return row[x].before > row[y].before; });
+                int visited = 0;
+                for (std::size_t s : starts)
+                {
+                    loop.assign({boundaryFaceBase + outsideFace(row[s].before)});
+                    int j = static_cast<int>(s);
+                    ++visited;
+                    for (int step = 0;; ++step)
+                    {
+                        const label cell = row[j].after;
+                        if (isOutside(cell) || step == m) nonManifold("open cell fan", e, a, b);
+                        loop.push_back(cell);
+                        j = leaving(cell);
+                        if (j < 0) nonManifold("open cell fan", e, a, b);
+                        ++visited;
+                        if (isOutside(row[j].after))
+                        {
+                            loop.push_back(boundaryFaceBase + outsideFace(row[j].after));
+                            break;
+                        }
+                    }
+                    if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
+                    emit(a, b, NO_INDEX);
+                }
+                if (starts.empty()) nonManifold("no boundary face starts a fan", e, a, b);
+                if (visited != m) nonManifold("several cell fans", e, a, b);
+                if (starts.size() > 1) ++nonManifoldHere;
+            }
+        });
+    }
+    else
+    {
+    const auto& edgeFaces = primal.edgeFaces();
     assembleInChunks(chunkSets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             auto midpointOf = [&](label e) {
                 if (edgeMidpoint[e] != NO_INDEX) return edgeMidpoint[e];
@@ -380,6 +473,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                 if (chains > 1) ++nonManifoldHere;
             }
     });
+    }
     ringsScope.reset();
     for (label nm : chunkNonManifold) report.nonManifoldEdges += nm;
     for (label e = 0; e < nEdges; ++e)
@@ -403,10 +497,10 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         bool surface;                          // on an internal surface (not chained with others)
     };
     std::vector<Kite> kites;
-    const auto& pointFaces = primal.pointFaces();
-    for (label p = 0; p < nPoints; ++p)
+    for (label p = 0; p < nPoints && !split.sector.values.empty(); ++p)
     {
         if (split.sector[p].empty()) continue;
+        const auto& pointFaces = primal.pointFaces();
         kites.clear();
         for (label f : pointFaces[p])
         {
@@ -480,6 +574,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         label nextEdge; // edge from p to the face's next vertex (the wedge side it starts at)
         label prevEdge; // edge from the previous vertex to p (the side it ends at)
     };
+    // Only the boundary faces around each point (the whole pointFaces is not needed here).
+    const labelCompactList pointBoundaryFaces = invertCompactList(faces, nPoints, nInternal, primal.nFaces());
     assembleInChunks(boundarySets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             std::vector<Corner> corners;
             std::vector<bool> visited;
@@ -488,9 +584,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             for (label p = first; p < last; ++p)
             {
                 corners.clear();
-                for (label f : pointFaces[p])
+                for (label f : pointBoundaryFaces[p])
                 {
-                    if (f < nInternal) continue;
                     const auto face = faces[f];
                     const label k = static_cast<label>(face.size());
                     const label i = static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());

@@ -1,5 +1,6 @@
 #include "dual/Classification.hpp"
 
+#include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
 
 #include <algorithm>
@@ -8,19 +9,6 @@
 
 namespace pd
 {
-
-int boundaryFacesOfEdge(const PolyMesh& mesh, label e, label* out, int capacity)
-{
-    int n = 0;
-    const label nInternal = mesh.nInternalFaces();
-    for (label f : mesh.edgeFaces()[e])
-        if (f >= nInternal)
-        {
-            if (n < capacity) out[n] = f;
-            ++n;
-        }
-    return n;
-}
 
 Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOptions& options)
 {
@@ -41,13 +29,16 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
 
     cls.edgeFlags.assign(nEdges, 0);
     cls.concaveEdge.assign(nEdges, 0);
-    mesh.edgeFaces(); // built once, before the parallel loop reads it
+    // The boundary faces of each edge and point: all this needs of edgeFaces and pointFaces,
+    // at a fraction of their cost.
+    const labelCompactList edgeBoundaryFaces = invertCompactList(mesh.faceEdges(), nEdges, nInternal, mesh.nFaces());
+    const labelCompactList pointBoundaryFaces = invertCompactList(mesh.faces, nPoints, nInternal, mesh.nFaces());
     label nFeatureEdges = 0, nSplitEdges = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nFeatureEdges, nSplitEdges)
     for (label e = 0; e < nEdges; ++e)
     {
-        label bf[3];
-        const int n = boundaryFacesOfEdge(mesh, e, bf, 3);
+        const auto bf = edgeBoundaryFaces[e];
+        const int n = static_cast<int>(bf.size());
         if (n == 0) continue;
         std::uint8_t flags = boundaryEdge;
         if (n != 2) flags |= featureEdge; // non-manifold (or an open surface)
@@ -80,7 +71,6 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
     cls.featurePoint.assign(nPoints, 0);
     cls.keepPoint.assign(nPoints, 0);
     const auto& pointEdges = mesh.pointEdges();
-    const auto& pointFaces = mesh.pointFaces();
     const auto& points = mesh.points;
     label nFeaturePoints = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nFeaturePoints)
@@ -112,9 +102,8 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
         }
         label patches[3];
         int nPatches = 0;
-        for (label f : pointFaces[p])
+        for (label f : pointBoundaryFaces[p])
         {
-            if (f < nInternal) continue;
             const label patch = facePatch[f - nInternal];
             if (std::find(patches, patches + nPatches, patch) == patches + nPatches && nPatches < 3) patches[nPatches++] = patch;
         }

@@ -171,7 +171,7 @@ class FoamFile
     }
 
   private:
-    std::vector<char> bytes_;
+    FileBytes bytes_;
     TextCursor in_;
     std::map<std::string, std::string> header_;
     bool binary_ = false;

@@ -218,7 +218,7 @@ class NodeTagMap
 class GmshReader
 {
   public:
-    GmshReader(const std::string& path, std::vector<char>&& bytes, GmshInfo& info)
+    GmshReader(const std::string& path, FileBytes&& bytes, GmshInfo& info)
         : path_(path), bytes_(std::move(bytes)),
           in_(path, bytes_.data(), bytes_.data() + bytes_.size()), info_(info)
     {
@@ -625,6 +625,11 @@ class GmshReader
             rec.resize(1 + et.nodes);
             const char* p =
                 bin ? in_.binary(n * rec.size() * sizeof(std::size_t), "element data") : nullptr;
+            if (bin && et.dim == 3)
+            {
+                volumeBlock4(p, n, et, physical, entity);
+                continue;
+            }
             for (std::size_t e = 0; e < n; ++e)
             {
                 if (bin)
@@ -637,6 +642,42 @@ class GmshReader
             }
         }
         in_.expect("$EndElements", "after the element blocks");
+    }
+
+    // A binary volume block (the biggest block of a tet mesh): fixed-size records, converted in
+    // parallel straight into the cell arrays.
+    void volumeBlock4(const char* p, std::size_t n, const ElementType& et, int physical, int entity)
+    {
+        const std::size_t words = 1 + static_cast<std::size_t>(et.nodes);
+        const std::size_t c0 = cellShape_.size();
+        const std::size_t v0 = cellVertices_.values.size();
+        const std::size_t corners = static_cast<std::size_t>(et.corners);
+        cellShape_.resize(c0 + n, *et.shape);
+        cellPhysical_.resize(c0 + n, physical);
+        cellEntity_.resize(c0 + n, entity);
+        cellVertices_.values.resize(v0 + n * corners);
+        cellVertices_.offsets.resize(c0 + n + 1);
+        auto word = [&](std::size_t e, std::size_t k) {
+            std::uint64_t x;
+            std::memcpy(&x, p + (e * words + k) * sizeof x, sizeof x);
+            return x;
+        };
+        std::size_t firstBad = n;
+#pragma omp parallel for schedule(static) reduction(min : firstBad)
+        for (std::size_t e = 0; e < n; ++e)
+        {
+            cellVertices_.offsets[c0 + e + 1] = static_cast<label>(v0 + (e + 1) * corners);
+            for (std::size_t k = 0; k < static_cast<std::size_t>(et.nodes); ++k)
+            {
+                const label index = tagToNode_.find(word(e, 1 + k));
+                if (index == NO_INDEX) firstBad = std::min(firstBad, e);
+                if (k < corners) cellVertices_.values[v0 + e * corners + k] = index;
+            }
+        }
+        if (firstBad < n)
+            for (std::size_t k = 0; k < static_cast<std::size_t>(et.nodes); ++k) node(word(firstBad, 1 + k), word(firstBad, 0));
+        for (std::size_t e = 0; e < n; ++e) addCellTag(word(e, 0));
+        if (et.higherOrder) info_.higherOrderElements += static_cast<label>(n);
     }
 
     void addCellTag(std::uint64_t tag)
@@ -949,7 +990,7 @@ class GmshReader
     }
 
     std::string path_;
-    std::vector<char> bytes_;
+    FileBytes bytes_;
     TextCursor in_;
     GmshInfo& info_;
     std::map<std::pair<int, int>, std::string> physicalNames_;

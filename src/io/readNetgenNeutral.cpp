@@ -17,7 +17,7 @@ namespace
 class NeutralReader
 {
   public:
-    NeutralReader(const std::string& path, std::vector<char>&& bytes, NetgenInfo& info)
+    NeutralReader(const std::string& path, FileBytes&& bytes, NetgenInfo& info)
         : bytes_(std::move(bytes)), in_(path, bytes_.data(), bytes_.data() + bytes_.size()),
           info_(info)
     {
@@ -188,7 +188,7 @@ class NeutralReader
         throw InputError(in_.file(), lineNumber_, what);
     }
 
-    std::vector<char> bytes_;
+    FileBytes bytes_;
     TextCursor in_;
     NetgenInfo& info_;
     long lineNumber_ = 0;

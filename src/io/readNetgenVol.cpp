@@ -22,7 +22,7 @@ std::string foamWord(std::string name)
 class VolReader
 {
   public:
-    VolReader(const std::string& path, std::vector<char>&& bytes, NetgenInfo& info)
+    VolReader(const std::string& path, FileBytes&& bytes, NetgenInfo& info)
         : bytes_(std::move(bytes)), in_(path, bytes_.data(), bytes_.data() + bytes_.size()),
           info_(info)
     {
@@ -290,7 +290,7 @@ class VolReader
         return mesh;
     }
 
-    std::vector<char> bytes_;
+    FileBytes bytes_;
     TextCursor in_;
     NetgenInfo& info_;
     std::vector<Vec3> points_;

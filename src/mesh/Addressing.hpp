@@ -28,6 +28,9 @@ label countEdges(const labelCompactList& faces, label nPoints);
 // Inverts a CSR relation: for rows r of `list` containing value v, result[v] holds r
 // (rows ascending). nTargets is the number of distinct values.
 labelCompactList invertCompactList(const labelCompactList& list, label nTargets);
+// The same for rows [firstRow, lastRow) only (e.g. the boundary faces: result[v] holds the
+// boundary faces using point or edge v).
+labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow, label lastRow);
 
 // pointEdges (nPoints): edges at each point, ascending.
 labelCompactList buildPointEdges(const std::vector<Edge>& edges, label nPoints);

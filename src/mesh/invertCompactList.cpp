@@ -5,12 +5,16 @@ namespace pd
 
 labelCompactList invertCompactList(const labelCompactList& list, label nTargets)
 {
+    return invertCompactList(list, nTargets, 0, list.size());
+}
+
+labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow, label lastRow)
+{
     CompactListBuilder<label> builder(nTargets);
-    const label nRows = list.size();
-    for (label r = 0; r < nRows; ++r)
+    for (label r = firstRow; r < lastRow; ++r)
         for (label v : list[r]) builder.count(v);
     builder.startFill();
-    for (label r = 0; r < nRows; ++r)
+    for (label r = firstRow; r < lastRow; ++r)
         for (label v : list[r]) builder.fill(v, r);
     return builder.finish();
 }

@@ -3,6 +3,7 @@
 #include "mesh/Addressing.hpp"
 
 #include "core/Profile.hpp"
+#include "core/RawVector.hpp"
 
 #include "core/Error.hpp"
 
@@ -306,7 +307,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     }
     for (label p = 0; p < nPoints; ++p) bucketStart[p + 1] += bucketStart[p];
 
-    std::vector<FaceKey> keys(bucketStart.back());
+    RawVector<FaceKey> keys(bucketStart.back());
     {
         std::vector<label> cursor(bucketStart.begin(), bucketStart.end() - 1);
         auto put = [&](const label* loop, int n, label who)
@@ -428,7 +429,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     report.defaultFaces = nDefault;
     report.internalBoundaryElements = nInternalElements;
     report.unmatchedBoundaryElements = nUnmatched;
-    std::vector<FaceKey>().swap(keys);
+    RawVector<FaceKey>().swap(keys);
     std::vector<label>().swap(bucketStart);
 
     scope.emplace("order faces");

@@ -1,0 +1,37 @@
+#pragma once
+// EdgeLinks: around every primal edge a -> b, each face's crossing in the right-hand sense
+// about the edge: the cell the walk leaves (`before`) and the one it enters (`after`).
+//   offsets  (nEdges+1)   row of edge e: links[offsets[e] .. offsets[e+1])
+//   links    (sum of the edges' face counts)
+// A boundary face b (b = f - nInternalFaces) stands for the outside as -2 - b, so the ring
+// of cells around an edge is a chain of links read from one contiguous row: no face loops,
+// owners or neighbours are looked up while the rings are walked. Rows are in no particular
+// order (they are filled in parallel); walkers must not depend on it.
+#include "core/Label.hpp"
+#include "core/RawVector.hpp"
+#include "mesh/PolyMesh.hpp"
+
+#include <vector>
+
+namespace pd
+{
+
+struct EdgeLink
+{
+    label before, after;
+};
+
+struct EdgeLinks
+{
+    std::vector<label> offsets;
+    RawVector<EdgeLink> links;
+};
+
+// The code of boundary face b in a link, and back.
+constexpr label outsideCode(label b) { return -2 - b; }
+constexpr bool isOutside(label x) { return x <= -2; }
+constexpr label outsideFace(label x) { return -2 - x; }
+
+EdgeLinks buildEdgeLinks(const PolyMesh& mesh);
+
+} // namespace pd
