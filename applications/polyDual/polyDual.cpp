@@ -33,9 +33,11 @@ struct Counts
 
 // Thesis table 5.1 counts. The primal's edges are built anyway (the dual needs them); the
 // dual's are only counted.
-Counts countEntities(const PolyMesh& mesh, bool edgesBuilt)
+Counts countEntities(const PolyMesh& mesh, bool edgesBuilt, bool countThem = true)
 {
-    const long nEdges = edgesBuilt ? static_cast<long>(mesh.edges().size()) : countEdges(mesh.faces, mesh.nPoints());
+    const long nEdges = edgesBuilt  ? static_cast<long>(mesh.edges().size())
+                        : countThem ? countEdges(mesh.faces, mesh.nPoints())
+                                    : 0;
     return {mesh.nPoints(), nEdges, mesh.nFaces(), mesh.nCells()};
 }
 
@@ -273,7 +275,20 @@ int main(int argc, char** argv)
                    primalCounts.faces, primalCounts.solids);
         if (!noDual)
         {
-            const Counts d = countEntities(result, false);
+            Counts d = countEntities(result, false, false);
+            // The dual is a cell complex of the primal's domain, so both have the same Euler
+            // characteristic V - E + F - C and the dual's edge count follows from the other
+            // counts (counting edges outright costs as much as building them). Not when the
+            // dual changes the domain's topology: baffles cut it open along surfaces, split
+            // regions are separate meshes, non-manifold primal edges are pulled apart.
+            const bool sameTopology = !baffles && regionMeshes.empty() && dualReport.nonManifoldEdges == 0;
+            if (sameTopology)
+            {
+                const long euler = primalCounts.vertices - primalCounts.edges + primalCounts.faces - primalCounts.solids;
+                d.edges = d.vertices + d.faces - d.solids - euler;
+            }
+            else
+                d = countEntities(result, false, true);
             fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "dual", d.vertices, d.edges, d.faces, d.solids);
             fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges, dualReport.featurePoints);
             if (dualReport.surfacePoints > 0)

@@ -104,6 +104,9 @@ class Dual(unittest.TestCase):
         self.assertNotIn("defaultFaces", [p[0] for p in D.patches])
         # The summary reports the thesis' table 5.1 counts.
         self.assertRegex(out, r"primal\s+%d\s+%d\s+%d\s+%d" % (len(P.points), len(edges), P.nFaces, P.nCells))
+        # The dual's edges are not counted but follow from Euler's formula: they must match the
+        # edges of the written mesh.
+        self.assertRegex(out, r"dual\s+%d\s+%d\s+%d\s+%d" % (len(D.points), len(primal_edges(D)), D.nFaces, D.nCells))
 
     def test_smooth_boundary_changes_volume_as_the_thesis_describes(self):
         changes = []

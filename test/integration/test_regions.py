@@ -49,6 +49,21 @@ def read_zones(case, kind):
     return zones
 
 
+def edge_count(mesh):
+    pairs = set()
+    for f in range(mesh.nFaces):
+        face = mesh.face(f)
+        for i in range(len(face)):
+            a, b = int(face[i]), int(face[(i + 1) % len(face)])
+            pairs.add((min(a, b), max(a, b)))
+    return len(pairs)
+
+
+def summary_dual_row(mesh):
+    """The summary's dual row (points, edges, faces, cells): its edges come from Euler's formula."""
+    return r"dual\s+%d\s+%d\s+%d\s+%d" % (len(mesh.points), edge_count(mesh), mesh.nFaces, mesh.nCells)
+
+
 def cell_volumes(mesh):
     S, C = mesh.face_geometry()
     v = np.einsum("ij,ij->i", S, C) / 3.0
@@ -126,6 +141,7 @@ class Regions(unittest.TestCase):
         self.assertEqual(sorted(zone[0].tolist()), between.tolist())
         # flipMap is false exactly where the normal runs from the first region to the second.
         self.assertTrue(((dual_region[dual.owner[zone[0]]] == 1) == (zone[1] == 1)).all())
+        self.assertRegex(out, summary_dual_row(dual))
         # More dual cells than primal points: one per region at interface points.
         self.assertGreater(dual.nCells, len(primal.points))
         # The primal as an OpenFOAM polyMesh with cellZones gives the same dual.
@@ -237,6 +253,7 @@ class Regions(unittest.TestCase):
                     self.assertTrue(r["ok"], r["text"][-3000:])
                     dual = t.PolyMeshData(case)
                     self.assertEqual(dual.nCells, len(primal.points) + on_surface)  # two sides per surface point
+                    self.assertRegex(out, summary_dual_row(dual))
                     self.assertLess(dual.cell_openness().max(), 1e-12)
                     labels, flip = read_zones(case, "faceZones")[name]
                     S, C = dual.face_geometry()
