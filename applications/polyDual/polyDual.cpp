@@ -191,7 +191,8 @@ int main(int argc, char** argv)
             if (const label dropped = removeUnusedPoints(primal); dropped > 0 && !quiet)
                 fmt::print("  note: {} points used by no face dropped\n", dropped);
         timer.start("primal addressing");
-        const Counts primalCounts = countEntities(primal, true);
+        // Primal edges are counted where they are built: by the dual (with its edge links), else here.
+        Counts primalCounts = countEntities(primal, false, false);
         const double primalVolume = volumeFromBoundary(primal.faces, primal.nInternalFaces(), primal.points);
         timer.stop();
 
@@ -200,7 +201,11 @@ int main(int argc, char** argv)
         std::vector<PolyMesh> regionMeshes; // -regions split
         std::vector<std::string> regionMeshNames;
         std::vector<std::string> partitionNotes;
-        if (noDual) result = std::move(primal);
+        if (noDual)
+        {
+            primalCounts.edges = static_cast<long>(primal.edges().size());
+            result = std::move(primal);
+        }
         else
         {
             timer.start("dual");
@@ -229,6 +234,7 @@ int main(int argc, char** argv)
                 const std::string what = e.what();
                 throw InputError(input, 0, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
             }
+            primalCounts.edges = dualReport.primalEdges > 0 ? dualReport.primalEdges : static_cast<long>(primal.edges().size());
             primal = PolyMesh{};
             timer.stop();
             if (baffles && !partitionNotes.empty()) throw InputError(input, 0, "cannot make baffles: " + partitionNotes.front());

@@ -57,6 +57,7 @@ struct DualReport
     label splitEdges = 0;  // boundary edges that contribute a midpoint
     label keptPoints = 0;  // primal points that are dual points
     label nonManifoldEdges = 0;
+    label primalEdges = 0; // edges of the primal mesh (for the summary)
     // Repair (cells are dual cells = primal points):
     label badCellsBeforeRepair = 0;
     label badCellsAfterRepair = 0;

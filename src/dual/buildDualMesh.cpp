@@ -53,6 +53,7 @@ struct DualInputs
     const std::vector<std::uint8_t>* cutFaces = nullptr; // internal surfaces (DualOptions::cutFaces)
     std::vector<Vec3> cellCentres;     // (nCells) central points
     std::vector<Vec3> boundaryCentres; // (nBoundaryFaces) central points
+    const EdgeLinks* links = nullptr;  // made with the edges, for the first assembly's rings
 };
 
 // Which dual cell each (primal point, primal cell around it) pair belongs to: one per point,
@@ -126,7 +127,6 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     const auto& neighbour = primal.neighbour;
     const auto& edges = primal.edges();
     const label nEdges = static_cast<label>(edges.size());
-    const auto& faceEdges = primal.faceEdges();
     // Point-cell addressing only when some dual cell is split (it is costly to build).
     const bool anySplit = split.cellStart.back() != nPoints;
     // No dual cell split and no face centre inserted (the first round on most meshes): every
@@ -204,7 +204,9 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     // ringFaces[i] is crossed before ringCells[i]; a boundary chain ends with one more face.
     if (simpleRings)
     {
-        const EdgeLinks links = buildEdgeLinks(primal);
+        std::optional<EdgeLinks> ownLinks;
+        if (!in.links) ownLinks = buildEdgeLinks(primal);
+        const EdgeLinks& links = in.links ? *in.links : *ownLinks;
         assembleInChunks(chunkSets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             label& nonManifoldHere = chunkNonManifold[chunk];
             const label first = static_cast<label>(static_cast<long>(nEdges) * chunk / nChunks);
@@ -510,7 +512,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             const auto face = faces[f];
             const label k = static_cast<label>(face.size());
             const label i = static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
-            const auto fe = faceEdges[f];
+            const auto fe = primal.faceEdges()[f];
             PD_ASSERT(!faceCentrePoint.empty() && faceCentrePoint[f] != NO_INDEX);
             label start = midpointOf(fe[i]), end = midpointOf(fe[(i + k - 1) % k]);
             if (back > front) std::swap(back, front), std::swap(start, end);
@@ -576,6 +578,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     };
     // Only the boundary faces around each point (the whole pointFaces is not needed here).
     const labelCompactList pointBoundaryFaces = invertCompactList(faces, nPoints, nInternal, primal.nFaces());
+    const labelCompactList boundaryFaceEdges = buildBoundaryFaceEdges(faces, nInternal, edges, nPoints);
     assembleInChunks(boundarySets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             std::vector<Corner> corners;
             std::vector<bool> visited;
@@ -589,7 +592,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                     const auto face = faces[f];
                     const label k = static_cast<label>(face.size());
                     const label i = static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
-                    const auto fe = faceEdges[f];
+                    const auto fe = boundaryFaceEdges[f - nInternal];
                     corners.push_back({f, fe[i], fe[(i + k - 1) % k]});
                 }
                 if (corners.empty()) continue;
@@ -843,6 +846,12 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
 {
     const label nPoints = primal.nPoints();
     DualInputs in;
+    // The first assembly's rings need the edge links; made first, they come with the edges
+    // (one sort of the face sides for both).
+    std::optional<EdgeLinks> links;
+    if (options.cutFaces.empty()) links = buildEdgeLinks(primal);
+    in.links = links ? &*links : nullptr;
+    report.primalEdges = static_cast<label>(primal.edges().size());
     {
         PD_PROFILE("classify boundary");
         in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, nullptr, &options.keepPoints});
@@ -887,6 +896,8 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     // per-face table.
     const bool anyInsert = std::find(insert.begin(), insert.end(), true) != insert.end();
     PolyMesh dual = assembleDual(primal, in, anyInsert ? insert : std::vector<bool>{}, split, report);
+    links.reset();
+    in.links = nullptr;
     if (options.recordPointOrigins) report.cellStart = split.cellStart;
     report.surfacePoints = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
     if (!options.repair) return dual;

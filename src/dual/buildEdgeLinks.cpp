@@ -1,24 +1,31 @@
 #include "dual/EdgeLinks.hpp"
 
 #include "core/Profile.hpp"
+#include "core/RawVector.hpp"
 
+#include <algorithm>
 #include <atomic>
 
 namespace pd
 {
 
-EdgeLinks buildEdgeLinks(const PolyMesh& mesh)
+namespace
 {
-    PD_PROFILE("edge links");
+
+label bump(label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); }
+
+// The crossing of face f's side v_i -> v_i+1 about its edge (lower point -> higher): the face
+// runs with the edge when v_i is the lower, and then the walk crosses from back to front.
+EdgeLink crossing(bool along, label back, label front) { return along ? EdgeLink{back, front} : EdgeLink{front, back}; }
+
+// From the cached faceEdges: each face's sides scattered into their edges' rows.
+EdgeLinks linksFromFaceEdges(const PolyMesh& mesh)
+{
     const auto& faces = mesh.faces;
     const auto& faceEdges = mesh.faceEdges();
     const label nEdges = static_cast<label>(mesh.edges().size());
     const label nFaces = mesh.nFaces();
     const label nInternal = mesh.nInternalFaces();
-    const auto& owner = mesh.owner;
-    const auto& neighbour = mesh.neighbour;
-    auto bump = [](label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); };
-
     EdgeLinks result;
     result.offsets.assign(nEdges + 1, 0);
 #pragma omp parallel for schedule(static)
@@ -26,25 +33,107 @@ EdgeLinks buildEdgeLinks(const PolyMesh& mesh)
         for (label e : faceEdges[f]) bump(result.offsets[e + 1]);
     for (label e = 0; e < nEdges; ++e) result.offsets[e + 1] += result.offsets[e];
     result.links.resize(result.offsets.back());
-
     std::vector<label> cursor(result.offsets.begin(), result.offsets.end() - 1);
 #pragma omp parallel for schedule(static)
     for (label f = 0; f < nFaces; ++f)
     {
         const auto loop = faces[f];
         const auto fe = faceEdges[f];
-        const label back = owner[f];
-        const label front = f < nInternal ? neighbour[f] : outsideCode(f - nInternal);
+        const label back = mesh.owner[f];
+        const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
         const std::size_t k = loop.size();
         for (std::size_t i = 0; i < k; ++i)
+            result.links[bump(cursor[fe[i]])] = crossing(loop[i] < loop[i + 1 < k ? i + 1 : 0], back, front);
+    }
+    return result;
+}
+
+// Edges and links in one pass, as buildEdges does it: every face side goes to its lower
+// point's bucket carrying its upper point and its crossing; each bucket sorted by upper point
+// gives the point's edges in order and, side by side, each edge's row of links.
+EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
+{
+    struct Side
+    {
+        label upper;
+        EdgeLink link;
+    };
+    const auto& faces = mesh.faces;
+    const label nPoints = mesh.nPoints();
+    const label nFaces = mesh.nFaces();
+    const label nInternal = mesh.nInternalFaces();
+    std::vector<label> bucketStart(nPoints + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (label f = 0; f < nFaces; ++f)
+    {
+        const auto face = faces[f];
+        const std::size_t k = face.size();
+        for (std::size_t i = 0; i < k; ++i) bump(bucketStart[std::min(face[i], face[i + 1 < k ? i + 1 : 0]) + 1]);
+    }
+    for (label p = 0; p < nPoints; ++p) bucketStart[p + 1] += bucketStart[p];
+    RawVector<Side> sides(bucketStart.back());
+    {
+        std::vector<label> cursor(bucketStart.begin(), bucketStart.end() - 1);
+#pragma omp parallel for schedule(static)
+        for (label f = 0; f < nFaces; ++f)
         {
-            // Edges run from the lower point to the higher: the face's side v_i -> v_i+1 runs
-            // with its edge when v_i is the lower, and then the walk crosses from back to front.
-            const bool along = loop[i] < loop[i + 1 < k ? i + 1 : 0];
-            result.links[bump(cursor[fe[i]])] = along ? EdgeLink{back, front} : EdgeLink{front, back};
+            const auto face = faces[f];
+            const label back = mesh.owner[f];
+            const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
+            const std::size_t k = face.size();
+            for (std::size_t i = 0; i < k; ++i)
+            {
+                const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
+                sides[bump(cursor[std::min(a, b)])] = Side{std::max(a, b), crossing(a < b, back, front)};
+            }
+        }
+    }
+    // Sides of one edge may come in any order (the walk does not depend on it); the edges
+    // themselves are numbered in (start, end) order whatever the thread count.
+    std::vector<label> edgeStart(nPoints + 1, 0);
+#pragma omp parallel for schedule(dynamic, 1024)
+    for (label p = 0; p < nPoints; ++p)
+    {
+        Side* first = sides.data() + bucketStart[p];
+        Side* last = sides.data() + bucketStart[p + 1];
+        std::sort(first, last, [](const Side& x, const Side& y) { return x.upper < y.upper; });
+        label n = 0;
+        for (Side* it = first; it != last; ++it) n += (it == first || it->upper != it[-1].upper) ? 1 : 0;
+        edgeStart[p + 1] = n;
+    }
+    for (label p = 0; p < nPoints; ++p) edgeStart[p + 1] += edgeStart[p];
+    EdgeLinks result;
+    edges.resize(edgeStart.back());
+    result.offsets.resize(edgeStart.back() + 1);
+    result.offsets.back() = bucketStart.back();
+    result.links.resize(bucketStart.back());
+#pragma omp parallel for schedule(dynamic, 1024)
+    for (label p = 0; p < nPoints; ++p)
+    {
+        label e = edgeStart[p] - 1;
+        for (label s = bucketStart[p]; s < bucketStart[p + 1]; ++s)
+        {
+            if (s == bucketStart[p] || sides[s].upper != sides[s - 1].upper)
+            {
+                edges[++e] = {p, sides[s].upper};
+                result.offsets[e] = s;
+            }
+            result.links[s] = sides[s].link;
         }
     }
     return result;
+}
+
+} // namespace
+
+EdgeLinks buildEdgeLinks(const PolyMesh& mesh)
+{
+    PD_PROFILE("edge links");
+    if (mesh.hasEdges()) return linksFromFaceEdges(mesh);
+    std::vector<Edge> edges;
+    EdgeLinks links = edgesAndLinks(mesh, edges);
+    mesh.primeEdges(std::move(edges));
+    return links;
 }
 
 } // namespace pd

@@ -31,7 +31,9 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
     cls.concaveEdge.assign(nEdges, 0);
     // The boundary faces of each edge and point: all this needs of edgeFaces and pointFaces,
     // at a fraction of their cost.
-    const labelCompactList edgeBoundaryFaces = invertCompactList(mesh.faceEdges(), nEdges, nInternal, mesh.nFaces());
+    const labelCompactList boundaryFaceEdges = buildBoundaryFaceEdges(mesh.faces, nInternal, edges, nPoints);
+    labelCompactList edgeBoundaryFaces = invertCompactList(boundaryFaceEdges, nEdges);
+    for (label& f : edgeBoundaryFaces.values) f += nInternal;
     const labelCompactList pointBoundaryFaces = invertCompactList(mesh.faces, nPoints, nInternal, mesh.nFaces());
     label nFeatureEdges = 0, nSplitEdges = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nFeatureEdges, nSplitEdges)

@@ -15,6 +15,12 @@ namespace pd
 void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>& edges,
                 labelCompactList& faceEdges);
 
+// faceEdges of the boundary faces only (nBoundaryFaces, same layout as their loops), by lookup
+// in the sorted edge list: for the users that need no more (the dual's boundary), without
+// building faceEdges for every face.
+labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nInternalFaces,
+                                        const std::vector<Edge>& edges, label nPoints);
+
 // Keeps only the points some label of `vertexLabels` names, in their order; returns the new
 // label of every old point (NO_INDEX for the dropped ones).
 std::vector<label> compactUsedPoints(std::vector<Vec3>& points, const std::vector<label>& vertexLabels);

@@ -42,6 +42,14 @@ void PolyMesh::clearDerived() { derived_.reset(); }
 
 void PolyMesh::releaseDerived() const { derived_.reset(); }
 
+void PolyMesh::primeEdges(std::vector<Edge> edges) const
+{
+    PD_ASSERT(!derived().edges);
+    derived().edges = std::move(edges);
+}
+
+bool PolyMesh::hasEdges() const { return derived().edges.has_value(); }
+
 void PolyMesh::primeCellPoints(labelCompactList cellPoints) const
 {
     PD_ASSERT(cellPoints.size() == nCells());
@@ -99,9 +107,12 @@ const labelCompactList& PolyMesh::faceEdges() const
     auto& d = derived();
     if (!d.faceEdges)
     {
-        d.edges.emplace();
+        // Edges already built (or primed) stay: references to them must not dangle.
+        PD_PROFILE("faceEdges");
+        std::vector<Edge> edges;
         d.faceEdges.emplace();
-        buildEdges(faces, nPoints(), *d.edges, *d.faceEdges);
+        buildEdges(faces, nPoints(), edges, *d.faceEdges);
+        if (!d.edges) d.edges = std::move(edges);
     }
     return *d.faceEdges;
 }

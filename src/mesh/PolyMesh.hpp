@@ -104,6 +104,9 @@ public:
     // Sets the cellPoints cache from a source that already knows it (a mesh made from element
     // shapes): each row sorted and unique, exactly what cellPoints() would build.
     void primeCellPoints(labelCompactList cellPoints) const;
+    // The same for the edges (a builder that sorts the face sides anyway, see buildEdgeLinks).
+    void primeEdges(std::vector<Edge> edges) const;
+    bool hasEdges() const;
 
     // Drops every cached derived quantity (call after changing the primary arrays).
     void clearDerived();
