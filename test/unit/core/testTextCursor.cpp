@@ -1,6 +1,7 @@
 #include "core/TextCursor.hpp"
 
 #include <gtest/gtest.h>
+#include <cstdio>
 #include <string>
 
 using namespace pd;
@@ -39,4 +40,27 @@ TEST(TextCursor, emptyBufferIsSafe)
     in.skipSpaceAndComments();
     EXPECT_EQ(in.token(), "");
     EXPECT_THROW(in.checkCount(1, 1, "items"), InputError);
+}
+
+// A regular file is mapped: the bytes are the file's; an empty file is an empty buffer.
+TEST(TextCursor, fileBytesMapsRegularFiles)
+{
+    const std::string path = ::testing::TempDir() + "fileBytes.txt";
+    const std::string content = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+    {
+        std::FILE* f = std::fopen(path.c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        std::fwrite(content.data(), 1, content.size(), f);
+        std::fclose(f);
+    }
+    FileBytes bytes = readFileBytes(path);
+    ASSERT_EQ(bytes.size(), content.size());
+    EXPECT_EQ(std::string(bytes.data(), bytes.size()), content);
+    FileBytes moved = std::move(bytes);
+    EXPECT_EQ(bytes.size(), 0u);
+    EXPECT_EQ(std::string(moved.data(), moved.size()), content);
+    std::fclose(std::fopen(path.c_str(), "wb"));
+    EXPECT_EQ(readFileBytes(path).size(), 0u);
+    EXPECT_THROW(readFileBytes(::testing::TempDir()), InputError);
+    std::remove(path.c_str());
 }
