@@ -185,7 +185,9 @@ def main():
     out.append("- OMP_NUM_THREADS: %s" % threads)
     out.append("- polyDual build: %s (commit %s%s)" % (polydual, commit, ", with uncommitted changes in src/" if dirty else ""))
     out.append("- Medians of %d runs (OpenFOAM: %d), run round-robin; wall, user and peak resident memory "
-               "from `/usr/bin/time -v`; stages are polyDual's own timers (wall)." % (args.repeat, ofRepeat))
+               "from `/usr/bin/time -v`; stages are polyDual's own timers (wall): read = parse + faces from elements, primal addr. = what "
+               "polyDual does before the dual (the primal's edges are built by the dual stage, together with its "
+               "edge links), dual = edges, classification, central points, assembly and quality assessment." % (args.repeat, ofRepeat))
     out.append("- OpenFOAM: gmshToFoam then `polyDualMesh 60 -overwrite`, writeFormat binary, reading the "
                ".msh 2.2 ASCII file; memory is the larger of the two peaks.\n")
     out.append("| mesh | tets | run | wall s | user s | peak MB | read | primal addr. | dual | write | "
