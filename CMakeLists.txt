@@ -28,6 +28,17 @@ if(POLYDUAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Link-time optimisation for Release: the per-cell and per-face geometry (tet centres, face
+# centres, skewness) lives in other translation units than the loops that call it; measured
+# 4-5 % less CPU time at 2.2M tets.
+option(POLYDUAL_LTO "Link-time optimisation in Release builds" ON)
+if(POLYDUAL_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT POLYDUAL_SANITIZE)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT ipoSupported OUTPUT ipoOutput)
+  if(ipoSupported)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  endif()
+endif()
 if(POLYDUAL_ASSERT_LEVEL STREQUAL "")
   if(CMAKE_BUILD_TYPE STREQUAL "Debug")
     set(POLYDUAL_ASSERT_LEVEL 1)
