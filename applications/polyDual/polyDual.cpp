@@ -1,6 +1,7 @@
 // polyDual: converts a tetrahedral (or mixed, or polyhedral) mesh into its polyhedral dual,
 // one polyhedron around every primal vertex, and writes it as an OpenFOAM polyMesh.
 #include "core/Error.hpp"
+#include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
 #include "dual/DualMesh.hpp"
 #include "io/caseSkeleton.hpp"
@@ -188,7 +189,7 @@ int main(int argc, char** argv)
 
         if (!noDual && inputReport.format == "OpenFOAM polyMesh") checkPrimalTopology(primal, input);
         if (!noDual)
-            if (const label dropped = removeUnusedPoints(primal); dropped > 0 && !quiet)
+            if (const label dropped = [&] { PD_PROFILE("remove unused points"); return removeUnusedPoints(primal); }(); dropped > 0 && !quiet)
                 fmt::print("  note: {} points used by no face dropped\n", dropped);
         timer.start("primal addressing");
         // Primal edges are counted where they are built: by the dual (with its edge links), else here.
@@ -245,7 +246,11 @@ int main(int argc, char** argv)
         FoamWriteOptions writeOptions;
         writeOptions.format = format == "ascii" ? FoamFormat::ascii : FoamFormat::binary;
         writeOptions.compress = compress;
-        if (regionMeshes.empty()) writeFoamMesh(result, caseDir, writeOptions);
+        if (regionMeshes.empty())
+        {
+            PD_PROFILE("write polyMesh");
+            writeFoamMesh(result, caseDir, writeOptions);
+        }
         else
             for (std::size_t r = 0; r < regionMeshes.size(); ++r)
             {

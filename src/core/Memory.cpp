@@ -8,16 +8,27 @@
 // uses them. The replacement operator new keeps malloc/free semantics (operator delete is
 // the default one, which calls free). Sanitizer builds keep the stock allocator, whose
 // new/delete bookkeeping they check.
+//
+// glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
+// mmap'd block freed so far, after which blocks of tens of MB come from the heap and stay
+// resident once freed (the stages free and allocate arrays of many sizes). Measured at 2.2M
+// tets: peak 590 -> 529 MB, same time.
 #include "core/Stopwatch.hpp"
 
 #include <cstdint>
 #include <cstdlib>
+#include <malloc.h>
 #include <new>
 #include <sys/mman.h>
 #include <sys/resource.h>
 
 namespace pd
 {
+
+namespace
+{
+const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 16 << 20) == 1; }();
+} // namespace
 
 std::size_t peakResidentBytes()
 {

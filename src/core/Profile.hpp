@@ -1,6 +1,7 @@
 #pragma once
 // Sub-stage timers for profiling: with POLYDUAL_PROFILE set in the environment, each scope
-// prints its name and wall time to stderr when it ends (nested scopes indented). Costs one
+// prints its name, wall time and process CPU time (cpu/wall near the core count = parallel,
+// near 1 = serial) to stderr when it ends (nested scopes indented). Costs one
 // branch per scope otherwise; meant for the few dozen big passes, not for inner loops.
 #include <chrono>
 
@@ -20,6 +21,7 @@ public:
 private:
     const char* name_;
     std::chrono::steady_clock::time_point begin_;
+    double cpuBegin_ = 0;
 };
 
 } // namespace pd

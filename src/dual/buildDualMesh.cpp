@@ -118,6 +118,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                       const CellSplit& split, DualReport& report)
 {
     PD_PROFILE("assemble dual");
+    std::optional<ProfileScope> setupScope(std::in_place, "dual points");
     const label nCells = primal.nCells();
     const label nPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
@@ -195,6 +196,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     // Edges (and, below, points) are assembled in a fixed number of chunks, in parallel, each
     // into its own face set; the sets are joined in chunk order, so the result does not depend
     // on the number of threads. Errors are rethrown after the loop, the first chunk's first.
+    setupScope.reset();
     std::vector<FaceSet> chunkSets(nChunks);
     std::optional<ProfileScope> ringsScope(std::in_place, "edge rings");
     std::vector<label> chunkNonManifold(nChunks, 0);
@@ -862,6 +864,10 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     report.splitEdges = in.cls.nSplitEdges;
     {
         PD_PROFILE("central points");
+        // The cell centres become the dual's first points and the assembly appends the rest:
+        // room for all of them up front spares it a reallocation of the whole array.
+        const auto nKept = std::count_if(in.cls.keepPoint.begin(), in.cls.keepPoint.end(), [](std::uint8_t k) { return k != 0; });
+        in.cellCentres.reserve(static_cast<std::size_t>(primal.nCells() + primal.nBoundaryFaces() + in.cls.nSplitEdges + nKept));
         computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
     }
 
