@@ -2,8 +2,11 @@
 // CompactList<T>: a list of variable-length rows stored flat (CSR).
 //   offsets: (nRows+1), offsets[0] = 0;  values: (offsets[nRows]).
 // Row i is values[offsets[i] .. offsets[i+1]). Built by count-then-fill (see CompactListBuilder).
+// Both arrays are RawVectors: resize() leaves new entries unset (every builder writes them all),
+// so the big lists are first touched by the (parallel) passes that fill them.
 #include "core/Assert.hpp"
 #include "core/Label.hpp"
+#include "core/RawVector.hpp"
 
 #include <span>
 #include <vector>
@@ -14,11 +17,11 @@ namespace pd
 template <class T> class CompactList
 {
 public:
-    std::vector<label> offsets{0};
-    std::vector<T> values;
+    RawVector<label> offsets{0};
+    RawVector<T> values;
 
     CompactList() = default;
-    CompactList(std::vector<label> offs, std::vector<T> vals)
+    CompactList(RawVector<label> offs, RawVector<T> vals)
         : offsets(std::move(offs)), values(std::move(vals))
     {
         PD_ASSERT(!offsets.empty() && offsets.front() == 0);
@@ -72,7 +75,7 @@ public:
     {
         for (std::size_t i = 1; i < counts_.size(); ++i) counts_[i] += counts_[i - 1];
         list_.values.resize(counts_.back());
-        list_.offsets = counts_;
+        list_.offsets.assign(counts_.begin(), counts_.end());
         cursor_.assign(counts_.begin(), counts_.end() - 1);
         counts_.clear();
         counts_.shrink_to_fit();

@@ -84,7 +84,7 @@ class FoamFile
     }
 
     // A list of labels: ASCII "N(a b c)", uniform "N{a}", or binary "N(<bytes>)".
-    std::vector<label> labelList(const char* what)
+    template <class Labels = std::vector<label>> Labels labelList(const char* what)
     {
         const long n = listSize(what);
         in_.skipSpaceAndComments();
@@ -93,7 +93,7 @@ class FoamFile
             in_.fail(std::string("list of ") + what + " too long for 32-bit labels");
         if (!uniform)
             in_.checkCount(static_cast<std::uint64_t>(n), binary_ ? labelBytes_ : 2, what);
-        std::vector<label> result(n);
+        Labels result(n);
         if (uniform)
         {
             in_.advance();
@@ -198,8 +198,8 @@ labelCompactList readFaces(const std::string& path)
     labelCompactList faces;
     if (cls == "faceCompactList")
     {
-        faces.offsets = file.labelList("face offsets");
-        faces.values = file.labelList("face vertices");
+        faces.offsets = file.labelList<RawVector<label>>("face offsets");
+        faces.values = file.labelList<RawVector<label>>("face vertices");
         if (faces.offsets.empty()) faces.offsets.push_back(0);
         if (faces.offsets.front() != 0 ||
             static_cast<std::size_t>(faces.offsets.back()) != faces.values.size())

@@ -862,49 +862,59 @@ class GmshReader
             total += c.elements;
         }
         if (total != n) return false;
-        // Concatenate in file order.
-        std::size_t nCells = 0, nCellVertices = 0, nFaces = 0, nFaceVertices = 0;
-        for (const Chunk& c : chunks)
+        // Concatenate in file order: every chunk's place is known from the counts, so the
+        // chunks are copied in parallel (cell tags, whose run is checked in order, serially).
+        const std::size_t nChunkList = chunks.size();
+        std::vector<std::size_t> cellAt(nChunkList + 1, 0), cellValueAt(nChunkList + 1, 0), faceAt(nChunkList + 1, 0),
+            faceValueAt(nChunkList + 1, 0);
+        for (std::size_t k = 0; k < nChunkList; ++k)
         {
-            nCells += c.cellShape.size();
-            nCellVertices += c.cellVertices.size();
-            nFaces += c.faceSize.size();
-            nFaceVertices += c.faceVertices.size();
+            cellAt[k + 1] = cellAt[k] + chunks[k].cellShape.size();
+            cellValueAt[k + 1] = cellValueAt[k] + chunks[k].cellVertices.size();
+            faceAt[k + 1] = faceAt[k] + chunks[k].faceSize.size();
+            faceValueAt[k + 1] = faceValueAt[k] + chunks[k].faceVertices.size();
+            info_.higherOrderElements += chunks[k].higherOrder;
         }
-        cellVertices_.reserve(static_cast<label>(nCells), nCellVertices);
-        boundaryFaces_.reserve(static_cast<label>(nFaces), nFaceVertices);
-        cellShape_.reserve(nCells);
-        cellPhysical_.reserve(nCells);
-        cellEntity_.reserve(nCells);
-        boundaryPhysical_.reserve(nFaces);
-        boundaryEntity_.reserve(nFaces);
+        const std::size_t c0 = cellShape_.size(), cv0 = cellVertices_.values.size();
+        const std::size_t f0 = boundaryFaces_.size(), fv0 = boundaryFaces_.values.size();
+        cellShape_.resize(c0 + cellAt.back());
+        cellPhysical_.resize(c0 + cellAt.back());
+        cellEntity_.resize(c0 + cellAt.back());
+        cellVertices_.values.resize(cv0 + cellValueAt.back());
+        cellVertices_.offsets.resize(c0 + cellAt.back() + 1);
+        boundaryPhysical_.resize(f0 + faceAt.back());
+        boundaryEntity_.resize(f0 + faceAt.back());
+        boundaryFaces_.values.resize(fv0 + faceValueAt.back());
+        boundaryFaces_.offsets.resize(f0 + faceAt.back() + 1);
+#pragma omp parallel for schedule(dynamic, 1)
+        for (std::size_t k = 0; k < nChunkList; ++k)
+        {
+            const Chunk& c = chunks[k];
+            std::copy(c.cellShape.begin(), c.cellShape.end(), cellShape_.begin() + static_cast<std::ptrdiff_t>(c0 + cellAt[k]));
+            std::copy(c.cellPhysical.begin(), c.cellPhysical.end(), cellPhysical_.begin() + static_cast<std::ptrdiff_t>(c0 + cellAt[k]));
+            std::copy(c.cellEntity.begin(), c.cellEntity.end(), cellEntity_.begin() + static_cast<std::ptrdiff_t>(c0 + cellAt[k]));
+            std::copy(c.cellVertices.begin(), c.cellVertices.end(),
+                      cellVertices_.values.begin() + static_cast<std::ptrdiff_t>(cv0 + cellValueAt[k]));
+            std::size_t at = cv0 + cellValueAt[k];
+            for (std::size_t i = 0; i < c.cellShape.size(); ++i)
+            {
+                at += static_cast<std::size_t>(shapeVertexCount(c.cellShape[i]));
+                cellVertices_.offsets[c0 + cellAt[k] + i + 1] = static_cast<label>(at);
+            }
+            std::copy(c.facePhysical.begin(), c.facePhysical.end(), boundaryPhysical_.begin() + static_cast<std::ptrdiff_t>(f0 + faceAt[k]));
+            std::copy(c.faceEntity.begin(), c.faceEntity.end(), boundaryEntity_.begin() + static_cast<std::ptrdiff_t>(f0 + faceAt[k]));
+            std::copy(c.faceVertices.begin(), c.faceVertices.end(),
+                      boundaryFaces_.values.begin() + static_cast<std::ptrdiff_t>(fv0 + faceValueAt[k]));
+            at = fv0 + faceValueAt[k];
+            for (std::size_t i = 0; i < c.faceSize.size(); ++i)
+            {
+                at += c.faceSize[i];
+                boundaryFaces_.offsets[f0 + faceAt[k] + i + 1] = static_cast<label>(at);
+            }
+        }
         for (Chunk& c : chunks)
         {
-            info_.higherOrderElements += c.higherOrder;
-            std::size_t at = 0;
-            for (CellShape shape : c.cellShape)
-            {
-                const auto k = static_cast<std::size_t>(shapeVertexCount(shape));
-                cellVertices_.appendRow(c.cellVertices.begin() + static_cast<std::ptrdiff_t>(at),
-                                        c.cellVertices.begin() +
-                                            static_cast<std::ptrdiff_t>(at + k));
-                at += k;
-            }
-            cellShape_.insert(cellShape_.end(), c.cellShape.begin(), c.cellShape.end());
             for (std::uint64_t tag : c.cellTag) addCellTag(tag);
-            cellPhysical_.insert(cellPhysical_.end(), c.cellPhysical.begin(), c.cellPhysical.end());
-            cellEntity_.insert(cellEntity_.end(), c.cellEntity.begin(), c.cellEntity.end());
-            at = 0;
-            for (std::uint8_t k : c.faceSize)
-            {
-                boundaryFaces_.appendRow(c.faceVertices.begin() + static_cast<std::ptrdiff_t>(at),
-                                         c.faceVertices.begin() +
-                                             static_cast<std::ptrdiff_t>(at + k));
-                at += k;
-            }
-            boundaryPhysical_.insert(boundaryPhysical_.end(), c.facePhysical.begin(),
-                                     c.facePhysical.end());
-            boundaryEntity_.insert(boundaryEntity_.end(), c.faceEntity.begin(), c.faceEntity.end());
             c = Chunk{};
         }
         in_.jump(end, 1 + n);

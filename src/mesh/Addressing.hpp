@@ -23,7 +23,7 @@ labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nIn
 
 // Keeps only the points some label of `vertexLabels` names, in their order; returns the new
 // label of every old point (NO_INDEX for the dropped ones).
-std::vector<label> compactUsedPoints(std::vector<Vec3>& points, const std::vector<label>& vertexLabels);
+std::vector<label> compactUsedPoints(std::vector<Vec3>& points, std::span<const label> vertexLabels);
 
 // Drops the points no face uses (renumbering faces); returns how many were dropped.
 label removeUnusedPoints(PolyMesh& mesh);

@@ -244,8 +244,16 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     std::vector<label>().swap(newPoint);
 
     scope.emplace("element volumes");
+    // Bucket all face occurrences (cell faces and surface elements) by lowest vertex. The
+    // buckets are filled in parallel in whatever order the threads reach them: each is sorted
+    // by a total order afterwards, so the result does not depend on the thread count.
+    const label nElements = shapes.boundaryFaces.size();
+    std::vector<label> bucketStart(nPoints + 1, 0);
+    auto lowest = [](auto loop) { return *std::min_element(loop.begin(), loop.end()); };
+    auto increment = [](label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); };
     // Inverted elements are turned the right way out; degenerate ones are an error, since the
-    // dual of a flat element is not a mesh.
+    // dual of a flat element is not a mesh. The same pass counts the cells' faces into their
+    // buckets (a face's lowest vertex does not depend on the cell's orientation).
     label nInverted = 0, firstDegenerate = labelMax;
 #pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate)
     for (label c = 0; c < nCells; ++c)
@@ -258,6 +266,13 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         {
             flipShape(shapes.cellShape[c], v);
             ++nInverted;
+        }
+        const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
+        for (int f = 0; f < sf.nFaces; ++f)
+        {
+            label m = v[sf.vertex[f][0]];
+            for (int i = 1; i < sf.nVertices[f]; ++i) m = std::min(m, v[sf.vertex[f][i]]);
+            increment(bucketStart[m + 1]);
         }
     }
     if (firstDegenerate != labelMax)
@@ -273,25 +288,6 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     slotStart[0] = 0;
     for (label c = 0; c < nCells; ++c) slotStart[c + 1] = slotStart[c] + shapeFaces(shapes.cellShape[c]).nFaces;
 
-    // Bucket all face occurrences (cell faces and surface elements) by lowest vertex. The
-    // buckets are filled in parallel in whatever order the threads reach them: each is sorted
-    // by a total order afterwards, so the result does not depend on the thread count.
-    const label nElements = shapes.boundaryFaces.size();
-    std::vector<label> bucketStart(nPoints + 1, 0);
-    auto lowest = [](auto loop) { return *std::min_element(loop.begin(), loop.end()); };
-    auto increment = [](label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); };
-#pragma omp parallel for schedule(static)
-    for (label c = 0; c < nCells; ++c)
-    {
-        const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
-        const auto v = shapes.cellVertices[c];
-        for (int f = 0; f < sf.nFaces; ++f)
-        {
-            label m = v[sf.vertex[f][0]];
-            for (int i = 1; i < sf.nVertices[f]; ++i) m = std::min(m, v[sf.vertex[f][i]]);
-            increment(bucketStart[m + 1]);
-        }
-    }
     std::vector<bool> elementValid(nElements, true);
     for (label e = 0; e < nElements; ++e)
     {

@@ -3,7 +3,7 @@
 namespace pd
 {
 
-std::vector<label> compactUsedPoints(std::vector<Vec3>& points, const std::vector<label>& vertexLabels)
+std::vector<label> compactUsedPoints(std::vector<Vec3>& points, std::span<const label> vertexLabels)
 {
     const label nPoints = static_cast<label>(points.size());
     std::vector<label> newPoint(nPoints, NO_INDEX);
