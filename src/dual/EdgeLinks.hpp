@@ -5,8 +5,8 @@
 //   links    (sum of the edges' face counts)
 // A boundary face b (b = f - nInternalFaces) stands for the outside as -2 - b, so the ring
 // of cells around an edge is a chain of links read from one contiguous row: no face loops,
-// owners or neighbours are looked up while the rings are walked. Rows are in no particular
-// order (they are filled in parallel); walkers must not depend on it.
+// owners or neighbours are looked up while the rings are walked. A row lists the edge's faces
+// in face order, but walkers do not rely on any order (a ring starts at its lowest cell).
 #include "core/Label.hpp"
 #include "core/RawVector.hpp"
 #include "mesh/PolyMesh.hpp"

@@ -1,18 +1,16 @@
 #include "dual/EdgeLinks.hpp"
 
 #include "core/Profile.hpp"
+#include "core/BucketScatter.hpp"
 #include "core/RawVector.hpp"
 
 #include <algorithm>
-#include <atomic>
 
 namespace pd
 {
 
 namespace
 {
-
-label bump(label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); }
 
 // The crossing of face f's side v_i -> v_i+1 about its edge (lower point -> higher): the face
 // runs with the edge when v_i is the lower, and then the walk crosses from back to front.
@@ -27,24 +25,17 @@ EdgeLinks linksFromFaceEdges(const PolyMesh& mesh)
     const label nFaces = mesh.nFaces();
     const label nInternal = mesh.nInternalFaces();
     EdgeLinks result;
-    result.offsets.assign(nEdges + 1, 0);
-#pragma omp parallel for schedule(static)
-    for (label f = 0; f < nFaces; ++f)
-        for (label e : faceEdges[f]) bump(result.offsets[e + 1]);
-    for (label e = 0; e < nEdges; ++e) result.offsets[e + 1] += result.offsets[e];
-    result.links.resize(result.offsets.back());
-    std::vector<label> cursor(result.offsets.begin(), result.offsets.end() - 1);
-#pragma omp parallel for schedule(static)
-    for (label f = 0; f < nFaces; ++f)
-    {
-        const auto loop = faces[f];
-        const auto fe = faceEdges[f];
-        const label back = mesh.owner[f];
-        const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
-        const std::size_t k = loop.size();
-        for (std::size_t i = 0; i < k; ++i)
-            result.links[bump(cursor[fe[i]])] = crossing(loop[i] < loop[i + 1 < k ? i + 1 : 0], back, front);
-    }
+    bucketScatter<EdgeLink>(nEdges, nFaces,
+                            [&](label f, auto&& emit) {
+                                const auto loop = faces[f];
+                                const auto fe = faceEdges[f];
+                                const label back = mesh.owner[f];
+                                const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
+                                const std::size_t k = loop.size();
+                                for (std::size_t i = 0; i < k; ++i)
+                                    emit(fe[i], crossing(loop[i] < loop[i + 1 < k ? i + 1 : 0], back, front));
+                            },
+                            result.offsets, result.links);
     return result;
 }
 
@@ -62,34 +53,23 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
     const label nPoints = mesh.nPoints();
     const label nFaces = mesh.nFaces();
     const label nInternal = mesh.nInternalFaces();
-    std::vector<label> bucketStart(nPoints + 1, 0);
-#pragma omp parallel for schedule(static)
-    for (label f = 0; f < nFaces; ++f)
-    {
-        const auto face = faces[f];
-        const std::size_t k = face.size();
-        for (std::size_t i = 0; i < k; ++i) bump(bucketStart[std::min(face[i], face[i + 1 < k ? i + 1 : 0]) + 1]);
-    }
-    for (label p = 0; p < nPoints; ++p) bucketStart[p + 1] += bucketStart[p];
-    RawVector<Side> sides(bucketStart.back());
-    {
-        std::vector<label> cursor(bucketStart.begin(), bucketStart.end() - 1);
-#pragma omp parallel for schedule(static)
-        for (label f = 0; f < nFaces; ++f)
-        {
-            const auto face = faces[f];
-            const label back = mesh.owner[f];
-            const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
-            const std::size_t k = face.size();
-            for (std::size_t i = 0; i < k; ++i)
-            {
-                const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
-                sides[bump(cursor[std::min(a, b)])] = Side{std::max(a, b), crossing(a < b, back, front)};
-            }
-        }
-    }
-    // Sides of one edge may come in any order (the walk does not depend on it); the edges
-    // themselves are numbered in (start, end) order whatever the thread count.
+    std::vector<label> bucketStart;
+    RawVector<Side> sides;
+    bucketScatter<Side>(nPoints, nFaces,
+                        [&](label f, auto&& emit) {
+                            const auto face = faces[f];
+                            const label back = mesh.owner[f];
+                            const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
+                            const std::size_t k = face.size();
+                            for (std::size_t i = 0; i < k; ++i)
+                            {
+                                const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
+                                emit(std::min(a, b), Side{std::max(a, b), crossing(a < b, back, front)});
+                            }
+                        },
+                        bucketStart, sides);
+    // Sides of one edge come in face order (the walk does not depend on it anyway); the edges
+    // are numbered in (start, end) order.
     std::vector<label> edgeStart(nPoints + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1024)
     for (label p = 0; p < nPoints; ++p)

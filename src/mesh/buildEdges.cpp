@@ -1,9 +1,9 @@
 #include "mesh/Addressing.hpp"
 
+#include "core/BucketScatter.hpp"
 #include "core/RawVector.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cstdint>
 
 namespace pd
@@ -13,40 +13,26 @@ void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>&
                 labelCompactList& faceEdges)
 {
     // Bucket every face side (slot) by its lower point, then sort each small bucket by the
-    // upper point: edges come out in lexicographic order without a global sort. Sides reach
-    // their buckets in parallel, in any order: the sort below fixes it.
+    // upper point: edges come out in lexicographic order without a global sort.
     const label nSlots = static_cast<label>(faces.values.size());
-    std::vector<label> bucketStart(nPoints + 1, 0);
     const label nFaces = faces.size();
-    auto bump = [](label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); };
-#pragma omp parallel for schedule(static)
-    for (label f = 0; f < nFaces; ++f)
-    {
-        const auto face = faces[f];
-        const std::size_t k = face.size();
-        for (std::size_t i = 0; i < k; ++i) bump(bucketStart[std::min(face[i], face[i + 1 < k ? i + 1 : 0]) + 1]);
-    }
-    for (label p = 0; p < nPoints; ++p) bucketStart[p + 1] += bucketStart[p];
-
+    std::vector<label> bucketStart;
+    RawVector<std::uint64_t> sides;
     // A side is (upper point, slot) packed in one 64-bit key: sorting plain integers is much
     // faster than sorting pairs with a comparator, and the order is the same.
-    RawVector<std::uint64_t> sides(nSlots);
-    {
-        std::vector<label> cursor(bucketStart.begin(), bucketStart.end() - 1);
-#pragma omp parallel for schedule(static)
-        for (label f = 0; f < nFaces; ++f)
-        {
-            const label base = faces.offsets[f];
-            const auto face = faces[f];
-            const std::size_t k = face.size();
-            for (std::size_t i = 0; i < k; ++i)
-            {
-                const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
-                sides[bump(cursor[std::min(a, b)])] =
-                    static_cast<std::uint64_t>(std::max(a, b)) << 32 | static_cast<std::uint32_t>(base + static_cast<label>(i));
-            }
-        }
-    }
+    bucketScatter<std::uint64_t>(nPoints, nFaces,
+                                 [&](label f, auto&& emit) {
+                                     const label base = faces.offsets[f];
+                                     const auto face = faces[f];
+                                     const std::size_t k = face.size();
+                                     for (std::size_t i = 0; i < k; ++i)
+                                     {
+                                         const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
+                                         emit(std::min(a, b), static_cast<std::uint64_t>(std::max(a, b)) << 32 |
+                                                                  static_cast<std::uint32_t>(base + static_cast<label>(i)));
+                                     }
+                                 },
+                                 bucketStart, sides);
 
     // Buckets are independent: sort each and count its distinct upper points in parallel,
     // then number the edges by a prefix sum and fill in parallel; the result does not depend

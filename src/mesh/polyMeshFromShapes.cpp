@@ -3,13 +3,13 @@
 #include "mesh/Addressing.hpp"
 
 #include "core/Profile.hpp"
+#include "core/BucketScatter.hpp"
 #include "core/RawVector.hpp"
 
 #include "core/Error.hpp"
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -244,16 +244,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     std::vector<label>().swap(newPoint);
 
     scope.emplace("element volumes");
-    // Bucket all face occurrences (cell faces and surface elements) by lowest vertex. The
-    // buckets are filled in parallel in whatever order the threads reach them: each is sorted
-    // by a total order afterwards, so the result does not depend on the thread count.
     const label nElements = shapes.boundaryFaces.size();
-    std::vector<label> bucketStart(nPoints + 1, 0);
-    auto lowest = [](auto loop) { return *std::min_element(loop.begin(), loop.end()); };
-    auto increment = [](label& x) { return std::atomic_ref<label>(x).fetch_add(1, std::memory_order_relaxed); };
     // Inverted elements are turned the right way out; degenerate ones are an error, since the
-    // dual of a flat element is not a mesh. The same pass counts the cells' faces into their
-    // buckets (a face's lowest vertex does not depend on the cell's orientation).
+    // dual of a flat element is not a mesh.
     label nInverted = 0, firstDegenerate = labelMax;
 #pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate)
     for (label c = 0; c < nCells; ++c)
@@ -266,13 +259,6 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         {
             flipShape(shapes.cellShape[c], v);
             ++nInverted;
-        }
-        const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
-        for (int f = 0; f < sf.nFaces; ++f)
-        {
-            label m = v[sf.vertex[f][0]];
-            for (int i = 1; i < sf.nVertices[f]; ++i) m = std::min(m, v[sf.vertex[f][i]]);
-            increment(bucketStart[m + 1]);
         }
     }
     if (firstDegenerate != labelMax)
@@ -294,53 +280,53 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         const auto loop = shapes.boundaryFaces[e];
         if (loop.size() != 3 && loop.size() != 4)
             throw InputError(fileName, 0, "boundary element with " + std::to_string(loop.size()) + " vertices");
-        if (std::find(loop.begin(), loop.end(), NO_INDEX) != loop.end())
-        {
-            elementValid[e] = false; // uses a point no cell uses
-            continue;
-        }
-        ++bucketStart[lowest(loop) + 1];
+        if (std::find(loop.begin(), loop.end(), NO_INDEX) != loop.end()) elementValid[e] = false; // uses a point no cell uses
     }
-    for (label p = 0; p < nPoints; ++p) bucketStart[p + 1] += bucketStart[p];
 
-    RawVector<FaceKey> keys(bucketStart.back());
+    // Bucket all face occurrences (cell faces, then surface elements) by lowest vertex; each
+    // bucket is sorted by a total order afterwards.
+    auto keyOf = [](const label* loop, int n, label who)
     {
-        std::vector<label> cursor(bucketStart.begin(), bucketStart.end() - 1);
-        auto put = [&](const label* loop, int n, label who)
+        label sorted[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+        for (int i = 0; i < n; ++i) // insertion sort of 3 or 4 labels
         {
-            label sorted[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
-            for (int i = 0; i < n; ++i) // insertion sort of 3 or 4 labels
-            {
-                label v = loop[i];
-                int j = i;
-                for (; j > 0 && sorted[j - 1] > v; --j) sorted[j] = sorted[j - 1];
-                sorted[j] = v;
-            }
-            int lowest = 0;
-            for (int i = 1; i < n; ++i)
-                if (loop[i] < loop[lowest]) lowest = i;
-            const bool winding = loop[(lowest + 1) % n] < loop[(lowest + n - 1) % n];
-            const std::uint64_t rest01 =
-                static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
-                static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
-            keys[increment(cursor[sorted[0]])] = FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who};
-        };
-#pragma omp parallel for schedule(static)
-        for (label c = 0; c < nCells; ++c)
-        {
-            const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
-            const auto v = shapes.cellVertices[c];
-            for (int f = 0; f < sf.nFaces; ++f)
-            {
-                label loop[4];
-                for (int i = 0; i < sf.nVertices[f]; ++i) loop[i] = v[sf.vertex[f][i]];
-                put(loop, sf.nVertices[f], 8 * c + f);
-            }
+            label v = loop[i];
+            int j = i;
+            for (; j > 0 && sorted[j - 1] > v; --j) sorted[j] = sorted[j - 1];
+            sorted[j] = v;
         }
-        for (label e = 0; e < nElements; ++e)
-            if (elementValid[e])
-                put(shapes.boundaryFaces[e].data(), static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
-    }
+        int lowest = 0;
+        for (int i = 1; i < n; ++i)
+            if (loop[i] < loop[lowest]) lowest = i;
+        const bool winding = loop[(lowest + 1) % n] < loop[(lowest + n - 1) % n];
+        const std::uint64_t rest01 = static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
+                                     static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
+        return std::pair{sorted[0], FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who}};
+    };
+    std::vector<label> bucketStart;
+    RawVector<FaceKey> keys;
+    bucketScatter<FaceKey>(
+        nPoints, nCells + nElements,
+        [&](label s, auto&& emit) {
+            if (s < nCells)
+            {
+                const ShapeFaces& sf = shapeFaces(shapes.cellShape[s]);
+                const auto v = shapes.cellVertices[s];
+                for (int f = 0; f < sf.nFaces; ++f)
+                {
+                    label loop[4];
+                    for (int i = 0; i < sf.nVertices[f]; ++i) loop[i] = v[sf.vertex[f][i]];
+                    const auto [bucket, key] = keyOf(loop, sf.nVertices[f], 8 * s + f);
+                    emit(bucket, key);
+                }
+                return;
+            }
+            const label e = s - nCells;
+            if (!elementValid[e]) return;
+            const auto [bucket, key] = keyOf(shapes.boundaryFaces[e].data(), static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
+            emit(bucket, key);
+        },
+        bucketStart, keys);
 
     scope.emplace("match faces");
     // Group equal keys: two cell faces make an internal face, one a boundary face (patch from
