@@ -348,7 +348,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     {
         auto first = keys.begin() + bucketStart[p];
         auto last = keys.begin() + bucketStart[p + 1];
-        std::sort(first, last, faceKeyLess);
+        std::sort(first, last, [](const FaceKey& a, const FaceKey& b) { return faceKeyLess(a, b); }); // a lambda inlines, a function pointer does not
         for (auto it = first; it != last;)
         {
             auto groupEnd = it + 1;
