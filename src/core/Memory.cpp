@@ -9,10 +9,12 @@
 // the default one, which calls free). Sanitizer builds keep the stock allocator, whose
 // new/delete bookkeeping they check.
 //
-// glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
+// glibc's mmap threshold is fixed at 4 MB: by default it rises to the size of the largest
 // mmap'd block freed so far, after which blocks of tens of MB come from the heap and stay
-// resident once freed (the stages free and allocate arrays of many sizes). Measured at 2.2M
-// tets: peak 590 -> 529 MB, same time.
+// resident once freed (the stages free and allocate arrays of many sizes). Measured peaks
+// (default / 16 MB / 4 MB / 1 MB): 2.2M tets 590-606 / 533-568 / 517-520 / 505 MB, 300k tets
+// 88-98 / 90-98 / 87 / 81 MB; 1 MB was ~10 % slower (each freed block faults in again), 4 MB
+// and above as fast as the default.
 #include "core/Stopwatch.hpp"
 
 #include <cstdint>
@@ -27,7 +29,7 @@ namespace pd
 
 namespace
 {
-const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 16 << 20) == 1; }();
+const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 4 << 20) == 1; }();
 } // namespace
 
 std::size_t peakResidentBytes()
