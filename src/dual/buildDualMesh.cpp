@@ -75,6 +75,19 @@ CellSplit unsplit(label nPoints)
 
 constexpr int nChunks = 64;
 
+// First item of chunk k of n items.
+label chunkBegin(label n, int k) { return static_cast<label>(static_cast<long>(n) * k / nChunks); }
+
+// About one face of ~6 vertices per edge: the chunk's set grows once, not per face.
+void reserveForEdgeRings(FaceSet& out, label nEdgesHere)
+{
+    const std::size_t n = static_cast<std::size_t>(nEdgesHere) + 16;
+    out.faces.reserve(static_cast<label>(n), 7 * n);
+    out.backCell.reserve(n);
+    out.frontCell.reserve(n);
+    out.patch.reserve(n);
+}
+
 void appendFace(FaceSet& out, const std::vector<label>& loop, label back, label front, label patch)
 {
     out.faces.appendRow(loop.begin(), loop.end());
@@ -211,16 +224,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         const EdgeLinks& links = in.links ? *in.links : *ownLinks;
         assembleInChunks(chunkSets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             label& nonManifoldHere = chunkNonManifold[chunk];
-            const label first = static_cast<label>(static_cast<long>(nEdges) * chunk / nChunks);
-            const label last = static_cast<label>(static_cast<long>(nEdges) * (chunk + 1) / nChunks);
-            {
-                FaceSet& out = chunkSets[chunk];
-                const std::size_t n = static_cast<std::size_t>(last - first) + 16;
-                out.faces.reserve(static_cast<label>(n), 7 * n);
-                out.backCell.reserve(n);
-                out.frontCell.reserve(n);
-                out.patch.reserve(n);
-            }
+            const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
+            reserveForEdgeRings(chunkSets[chunk], last - first);
             std::vector<std::size_t> starts;
             for (label e = first; e < last; ++e)
             {
@@ -303,17 +308,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             std::vector<signed char> direction;
             std::vector<char> used;
             std::vector<label> ringFaces, ringCells;
-            const label first = static_cast<label>(static_cast<long>(nEdges) * chunk / nChunks);
-            const label last = static_cast<label>(static_cast<long>(nEdges) * (chunk + 1) / nChunks);
-            {
-                // About one face of ~6 vertices per edge: grow once, not per face.
-                FaceSet& out = chunkSets[chunk];
-                const std::size_t n = static_cast<std::size_t>(last - first) + 16;
-                out.faces.reserve(static_cast<label>(n), 7 * n);
-                out.backCell.reserve(n);
-                out.frontCell.reserve(n);
-                out.patch.reserve(n);
-            }
+            const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
+            reserveForEdgeRings(chunkSets[chunk], last - first);
             for (label e = first; e < last; ++e)
             {
                 const label a = edges[e].start, b = edges[e].end;
@@ -584,8 +580,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     assembleInChunks(boundarySets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             std::vector<Corner> corners;
             std::vector<bool> visited;
-            const label first = static_cast<label>(static_cast<long>(nPoints) * chunk / nChunks);
-            const label last = static_cast<label>(static_cast<long>(nPoints) * (chunk + 1) / nChunks);
+            const label first = chunkBegin(nPoints, chunk), last = chunkBegin(nPoints, chunk + 1);
             for (label p = first; p < last; ++p)
             {
                 corners.clear();
