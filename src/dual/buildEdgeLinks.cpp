@@ -3,6 +3,7 @@
 #include "core/Profile.hpp"
 #include "core/BucketScatter.hpp"
 #include "core/RawVector.hpp"
+#include "mesh/Addressing.hpp"
 
 #include <algorithm>
 
@@ -51,23 +52,16 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
     };
     const auto& faces = mesh.faces;
     const label nPoints = mesh.nPoints();
-    const label nFaces = mesh.nFaces();
     const label nInternal = mesh.nInternalFaces();
     std::vector<label> bucketStart;
     RawVector<Side> sides;
-    bucketScatter<Side>(nPoints, nFaces,
-                        [&](label f, auto&& emit) {
-                            const auto face = faces[f];
-                            const label back = mesh.owner[f];
-                            const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
-                            const std::size_t k = face.size();
-                            for (std::size_t i = 0; i < k; ++i)
-                            {
-                                const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
-                                emit(std::min(a, b), Side{std::max(a, b), crossing(a < b, back, front)});
-                            }
-                        },
-                        bucketStart, sides);
+    bucketFaceSides<Side>(
+        faces, nPoints,
+        [&](label f, std::size_t, label a, label b) {
+            const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
+            return Side{std::max(a, b), crossing(a < b, mesh.owner[f], front)};
+        },
+        bucketStart, sides);
     // Sides of one edge come in face order (the walk does not depend on it anyway); the edges
     // are numbered in (start, end) order.
     std::vector<label> edgeStart(nPoints + 1, 0);

@@ -2,6 +2,7 @@
 // Builders of derived addressing, one relation per source file, each count-then-fill on flat
 // arrays. PolyMesh caches their results; they are free functions so other layers (the dual
 // builder) can run them on partial data.
+#include "core/BucketScatter.hpp"
 #include "core/CompactList.hpp"
 #include "mesh/PolyMesh.hpp"
 
@@ -20,6 +21,27 @@ void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>&
 // building faceEdges for every face.
 labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nInternalFaces,
                                         const std::vector<Edge>& edges, label nPoints);
+
+// Every side v_i -> v_i+1 of every face, bucketed by its lower point (see bucketScatter):
+// item(f, i, v_i, v_i+1) makes the side's item. bucketStart (nPoints+1); items in face order
+// within each bucket. The edges are the distinct upper points of each bucket.
+template <class Item, class MakeItem>
+void bucketFaceSides(const labelCompactList& faces, label nPoints, MakeItem&& item, std::vector<label>& bucketStart,
+                     RawVector<Item>& items)
+{
+    bucketScatter<Item>(
+        nPoints, faces.size(),
+        [&](label f, auto&& emit) {
+            const auto face = faces[f];
+            const std::size_t k = face.size();
+            for (std::size_t i = 0; i < k; ++i)
+            {
+                const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
+                emit(a < b ? a : b, item(f, i, a, b));
+            }
+        },
+        bucketStart, items);
+}
 
 // Keeps only the points some label of `vertexLabels` names, in their order; returns the new
 // label of every old point (NO_INDEX for the dropped ones).

@@ -1,6 +1,5 @@
 #include "mesh/Addressing.hpp"
 
-#include "core/BucketScatter.hpp"
 #include "core/RawVector.hpp"
 
 #include <algorithm>
@@ -15,24 +14,16 @@ void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>&
     // Bucket every face side (slot) by its lower point, then sort each small bucket by the
     // upper point: edges come out in lexicographic order without a global sort.
     const label nSlots = static_cast<label>(faces.values.size());
-    const label nFaces = faces.size();
     std::vector<label> bucketStart;
     RawVector<std::uint64_t> sides;
     // A side is (upper point, slot) packed in one 64-bit key: sorting plain integers is much
     // faster than sorting pairs with a comparator, and the order is the same.
-    bucketScatter<std::uint64_t>(nPoints, nFaces,
-                                 [&](label f, auto&& emit) {
-                                     const label base = faces.offsets[f];
-                                     const auto face = faces[f];
-                                     const std::size_t k = face.size();
-                                     for (std::size_t i = 0; i < k; ++i)
-                                     {
-                                         const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
-                                         emit(std::min(a, b), static_cast<std::uint64_t>(std::max(a, b)) << 32 |
-                                                                  static_cast<std::uint32_t>(base + static_cast<label>(i)));
-                                     }
-                                 },
-                                 bucketStart, sides);
+    bucketFaceSides<std::uint64_t>(
+        faces, nPoints,
+        [&](label f, std::size_t i, label a, label b) {
+            return static_cast<std::uint64_t>(std::max(a, b)) << 32 | static_cast<std::uint32_t>(faces.offsets[f] + static_cast<label>(i));
+        },
+        bucketStart, sides);
 
     // Buckets are independent: sort each and count its distinct upper points in parallel,
     // then number the edges by a prefix sum and fill in parallel; the result does not depend

@@ -1,7 +1,6 @@
 #include "mesh/Addressing.hpp"
 
 #include "core/Profile.hpp"
-#include "core/BucketScatter.hpp"
 #include "core/RawVector.hpp"
 
 #include <algorithm>
@@ -14,20 +13,9 @@ label countEdges(const labelCompactList& faces, label nPoints)
     PD_PROFILE("count edges");
     // As buildEdges, but only the count: each face side's upper point in its lower point's
     // bucket, buckets sorted and their distinct values counted.
-    const label nFaces = faces.size();
     std::vector<label> start;
     RawVector<label> upper;
-    bucketScatter<label>(nPoints, nFaces,
-                         [&](label f, auto&& emit) {
-                             const auto face = faces[f];
-                             const std::size_t k = face.size();
-                             for (std::size_t i = 0; i < k; ++i)
-                             {
-                                 const label a = face[i], b = face[i + 1 < k ? i + 1 : 0];
-                                 emit(std::min(a, b), std::max(a, b));
-                             }
-                         },
-                         start, upper);
+    bucketFaceSides<label>(faces, nPoints, [](label, std::size_t, label a, label b) { return std::max(a, b); }, start, upper);
     long nEdges = 0;
 #pragma omp parallel for schedule(dynamic, 4096) reduction(+ : nEdges)
     for (label p = 0; p < nPoints; ++p)
