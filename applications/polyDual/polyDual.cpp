@@ -32,13 +32,11 @@ struct Counts
     long vertices, edges, faces, solids;
 };
 
-// Thesis table 5.1 counts. The primal's edges are built anyway (the dual needs them); the
-// dual's are only counted.
-Counts countEntities(const PolyMesh& mesh, bool edgesBuilt, bool countThem = true)
+// Thesis table 5.1 counts. Edges only when asked: the primal's come from the dual's build,
+// the dual's mostly from Euler's formula (see the summary).
+Counts countEntities(const PolyMesh& mesh, bool countTheEdges)
 {
-    const long nEdges = edgesBuilt  ? static_cast<long>(mesh.edges().size())
-                        : countThem ? countEdges(mesh.faces, mesh.nPoints())
-                                    : 0;
+    const long nEdges = countTheEdges ? countEdges(mesh.faces, mesh.nPoints()) : 0;
     return {mesh.nPoints(), nEdges, mesh.nFaces(), mesh.nCells()};
 }
 
@@ -193,7 +191,7 @@ int main(int argc, char** argv)
                 fmt::print("  note: {} points used by no face dropped\n", dropped);
         timer.start("primal addressing");
         // Primal edges are counted where they are built: by the dual (with its edge links), else here.
-        Counts primalCounts = countEntities(primal, false, false);
+        Counts primalCounts = countEntities(primal, false);
         const double primalVolume = volumeFromBoundary(primal.faces, primal.nInternalFaces(), primal.points);
         timer.stop();
 
@@ -286,7 +284,7 @@ int main(int argc, char** argv)
                    primalCounts.faces, primalCounts.solids);
         if (!noDual)
         {
-            Counts d = countEntities(result, false, false);
+            Counts d = countEntities(result, false);
             // The dual is a cell complex of the primal's domain, so both have the same Euler
             // characteristic V - E + F - C and the dual's edge count follows from the other
             // counts (counting edges outright costs as much as building them). Not when the
@@ -299,7 +297,7 @@ int main(int argc, char** argv)
                 d.edges = d.vertices + d.faces - d.solids - euler;
             }
             else
-                d = countEntities(result, false, true);
+                d = countEntities(result, true);
             fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "dual", d.vertices, d.edges, d.faces, d.solids);
             fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges, dualReport.featurePoints);
             if (dualReport.surfacePoints > 0)

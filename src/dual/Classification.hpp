@@ -34,6 +34,9 @@ struct Classification
     std::vector<std::uint8_t> featurePoint; // (nPoints) corners: feature lines end, branch, turn or 3+ patches
     std::vector<std::uint8_t> keepPoint;    // (nPoints) the primal point itself is a dual point
     std::vector<std::uint8_t> concaveEdge;  // (nEdges) feature edges where the boundary is re-entrant
+    // The boundary addressing the classification reads and the dual's boundary faces reuse.
+    labelCompactList pointBoundaryFaces; // (nPoints) boundary faces (mesh face ids) at each point
+    labelCompactList boundaryFaceEdges;  // (nBoundaryFaces) the edge of side i of each boundary face
     label nFeatureEdges = 0;
     label nFeaturePoints = 0;
     label nSplitEdges = 0;

@@ -574,9 +574,9 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         label nextEdge; // edge from p to the face's next vertex (the wedge side it starts at)
         label prevEdge; // edge from the previous vertex to p (the side it ends at)
     };
-    // Only the boundary faces around each point (the whole pointFaces is not needed here).
-    const labelCompactList pointBoundaryFaces = invertCompactList(faces, nPoints, nInternal, primal.nFaces());
-    const labelCompactList boundaryFaceEdges = buildBoundaryFaceEdges(faces, nInternal, edges, nPoints);
+    // Only the boundary faces around each point and their edges (the classification made them).
+    const labelCompactList& pointBoundaryFaces = cls.pointBoundaryFaces;
+    const labelCompactList& boundaryFaceEdges = cls.boundaryFaceEdges;
     assembleInChunks(boundarySets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             std::vector<Corner> corners;
             std::vector<bool> visited;

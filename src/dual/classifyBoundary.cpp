@@ -31,10 +31,11 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
     cls.concaveEdge.assign(nEdges, 0);
     // The boundary faces of each edge and point: all this needs of edgeFaces and pointFaces,
     // at a fraction of their cost.
-    const labelCompactList boundaryFaceEdges = buildBoundaryFaceEdges(mesh.faces, nInternal, edges, nPoints);
-    labelCompactList edgeBoundaryFaces = invertCompactList(boundaryFaceEdges, nEdges);
+    cls.boundaryFaceEdges = buildBoundaryFaceEdges(mesh.faces, nInternal, edges, nPoints);
+    labelCompactList edgeBoundaryFaces = invertCompactList(cls.boundaryFaceEdges, nEdges);
     for (label& f : edgeBoundaryFaces.values) f += nInternal;
-    const labelCompactList pointBoundaryFaces = invertCompactList(mesh.faces, nPoints, nInternal, mesh.nFaces());
+    cls.pointBoundaryFaces = invertCompactList(mesh.faces, nPoints, nInternal, mesh.nFaces());
+    const labelCompactList& pointBoundaryFaces = cls.pointBoundaryFaces;
     label nFeatureEdges = 0, nSplitEdges = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nFeatureEdges, nSplitEdges)
     for (label e = 0; e < nEdges; ++e)
