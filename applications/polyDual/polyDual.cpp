@@ -74,7 +74,7 @@ std::vector<std::string> dictionaryArguments(const std::string& caseDir)
 
 int main(int argc, char** argv)
 {
-    std::string input, caseDir, format, centre, boundary, regionsMode;
+    std::string input, caseDir, format, centre, boundary, regionsMode, numbering;
     double featureAngle = 30;
     bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;
     std::string dolfynName, vtkFile;
@@ -107,6 +107,10 @@ int main(int argc, char** argv)
         ("baffles", po::bool_switch(&baffles),
          "internal surfaces (Gmsh physical surfaces inside a volume) become pairs of wall patches "
          "<name>_master / <name>_slave, as OpenFOAM's createBaffles makes them (default: a faceZone <name>)")
+        ("numbering", po::value(&numbering)->default_value("spatial"),
+         "Gmsh/NETGEN input: spatial = nodes along a space-filling curve and elements by their lowest node "
+         "(fast, and the dual's cells come out in a compact, solver-friendly order) | input = dual cell i is "
+         "the i-th used node of the file")
         ("noRepair", po::bool_switch(&noRepair),
          "do not repair dual cells that fail the quality limits (for studying the raw dual)")
         ("dolfyn", po::value(&dolfynName), "also write DOLFYN files NAME.dge (and NAME.vrt/.cel/.bnd/.inp for "
@@ -140,6 +144,7 @@ int main(int argc, char** argv)
         if (centre != "centroid" && centre != "circumcentre" && centre != "hybrid")
             throw UsageError("-centre must be centroid, circumcentre or hybrid");
         if (boundary != "preserve" && boundary != "smooth") throw UsageError("-boundary must be preserve or smooth");
+        if (numbering != "spatial" && numbering != "input") throw UsageError("-numbering must be spatial or input");
         if (regionsMode != "zones" && regionsMode != "split" && regionsMode != "ignore")
             throw UsageError("-regions must be zones, split or ignore");
         if (regionsMode == "split" && noDual) throw UsageError("-regions split needs the dual (not -noDual)");
@@ -167,7 +172,7 @@ int main(int argc, char** argv)
         if (!quiet) fmt::print("polyDual: {} -> {}/constant/polyMesh\n", input, caseDir);
         timer.start("read");
         InputReport inputReport;
-        PolyMesh primal = readMesh(input, inputReport);
+        PolyMesh primal = readMesh(input, inputReport, numbering == "input" ? MeshOrder::input : MeshOrder::spatial);
         timer.stop();
         if (!quiet)
         {

@@ -13,7 +13,7 @@ namespace pd
 
 namespace fs = std::filesystem;
 
-PolyMesh readMesh(const std::string& path, InputReport& report)
+PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order)
 {
     if (!fs::exists(path)) throw InputError(path, 0, "no such file or directory");
     if (fs::is_directory(path))
@@ -29,7 +29,7 @@ PolyMesh readMesh(const std::string& path, InputReport& report)
         report.format = std::string("Gmsh ") + (info.version < 4 ? "2.2" : "4.1") + (info.binary ? " binary" : " ASCII");
         report.higherOrderElements = info.higherOrderElements;
         PD_PROFILE("faces from elements");
-        return polyMeshFromShapes(std::move(shapes), path, report.conversion);
+        return polyMeshFromShapes(std::move(shapes), path, report.conversion, order);
     }
     if (ext == ".vol" || ext == ".neu")
     {
@@ -37,7 +37,7 @@ PolyMesh readMesh(const std::string& path, InputReport& report)
         ShapeMesh shapes = ext == ".vol" ? readNetgenVol(path, info) : readNetgenNeutral(path, info);
         report.format = ext == ".vol" ? "NETGEN .vol" : "NETGEN neutral";
         report.higherOrderElements = info.higherOrderElements;
-        return polyMeshFromShapes(std::move(shapes), path, report.conversion);
+        return polyMeshFromShapes(std::move(shapes), path, report.conversion, order);
     }
     throw InputError(path, 0, "unknown input format '" + ext + "': expected .msh, .vol, .neu or an OpenFOAM case directory");
 }

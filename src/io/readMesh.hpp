@@ -16,6 +16,7 @@ struct InputReport
     ConversionReport conversion;
 };
 
-PolyMesh readMesh(const std::string& path, InputReport& report);
+// order: how a Gmsh or NETGEN mesh's points and cells are numbered (an OpenFOAM mesh keeps its own).
+PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order = MeshOrder::input);
 
 } // namespace pd

@@ -52,11 +52,22 @@ struct ConversionReport
     label internalBoundaryElements = 0;  // surface elements on internal faces (ignored)
 };
 
+// How the conversion numbers points and cells. input: as the file lists them (unused points
+// dropped). spatial: points along a Z-order curve, cells by their lowest point (in input
+// order for the same lowest point); the file order is unrelated to space, and the passes
+// that follow (faces, edges, the dual, its quality) run up to twice as fast in this one.
+enum class MeshOrder
+{
+    input,
+    spatial
+};
+
 // Converts to OpenFOAM face addressing: faces found by sorting the cells' faces (bucketed by
 // lowest vertex), boundary faces matched to surface elements the same way; unused points
 // dropped; patch "defaultFaces" appended when needed; empty patches dropped; one cellZone per
 // region. Throws InputError(fileName) for non-conforming meshes.
-PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, ConversionReport& report);
+PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, ConversionReport& report,
+                            MeshOrder order = MeshOrder::input);
 
 // Outward-oriented local faces of each shape, in Gmsh vertex numbering.
 struct ShapeFaces

@@ -90,6 +90,33 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
 
     PolyMesh mesh;
     mesh.points = std::move(points);
+    // The dual builder emits its internal faces in order already (edge by edge, edges sorted
+    // by their points): then only the boundary faces move, and the loops are not copied.
+    bool internalInPlace = true;
+#pragma omp parallel for schedule(static) reduction(&& : internalInPlace)
+    for (label i = 0; i < nInternal; ++i) internalInPlace = internalInPlace && order[i] == i;
+    if (internalInPlace)
+    {
+        const label firstValue = set.faces.offsets[nInternal];
+        const RawVector<label> tail(set.faces.values.begin() + firstValue, set.faces.values.end());
+        const RawVector<label> tailOffsets(set.faces.offsets.begin() + nInternal, set.faces.offsets.end());
+        const std::vector<label> tailOwner(set.backCell.begin() + nInternal, set.backCell.end());
+        label at = firstValue;
+        for (label i = nInternal; i < nFaces; ++i)
+        {
+            const label f = order[i] - nInternal;
+            for (label k = tailOffsets[f]; k < tailOffsets[f + 1]; ++k) set.faces.values[at++] = tail[k - firstValue];
+            set.faces.offsets[i + 1] = at;
+            set.backCell[i] = tailOwner[f];
+        }
+        mesh.faces = std::move(set.faces);
+        mesh.owner = std::move(set.backCell);
+        mesh.neighbour = std::move(set.frontCell);
+        mesh.neighbour.resize(nInternal);
+        mesh.patches = std::move(patches);
+        set = FaceSet{};
+        return mesh;
+    }
     mesh.faces.offsets.resize(nFaces + 1);
     mesh.faces.offsets[0] = 0;
     for (label i = 0; i < nFaces; ++i)

@@ -1,6 +1,7 @@
 #include "mesh/ShapeMesh.hpp"
 
 #include "mesh/Addressing.hpp"
+#include "mesh/SpatialOrder.hpp"
 
 #include "core/Profile.hpp"
 #include "core/BucketScatter.hpp"
@@ -87,11 +88,13 @@ const char* shapeName(CellShape shape)
     return "hexahedron";
 }
 
-// "element 12 (tetrahedron)": the number the file gives the element.
-std::string elementName(const ShapeMesh& shapes, label c)
+// "element 12 (tetrahedron)": the number the file gives the element (inputCell: the cells'
+// input positions when they have been renumbered, else empty).
+std::string elementName(const ShapeMesh& shapes, const std::vector<label>& inputCell, label c)
 {
+    const label input = inputCell.empty() ? c : inputCell[c];
     const std::uint64_t tag =
-        shapes.cellTag.empty() ? shapes.firstCellTag + static_cast<std::uint64_t>(c) : shapes.cellTag[c];
+        shapes.cellTag.empty() ? shapes.firstCellTag + static_cast<std::uint64_t>(input) : shapes.cellTag[input];
     return "element " + std::to_string(tag) + " (" + shapeName(shapes.cellShape[c]) + ")";
 }
 
@@ -188,6 +191,71 @@ template <class It> FaceGroup readGroup(It first, It last)
     return g;
 }
 
+// old -> new point labels (NO_INDEX for dropped points), applied to vertex lists in place.
+void remapVertices(RawVector<label>& vertices, const std::vector<label>& newPoint)
+{
+    const std::size_t n = vertices.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+        if (vertices[i] != NO_INDEX) vertices[i] = newPoint[vertices[i]];
+}
+
+// Points along the Z-order curve; newPoint (input -> compact label) composed with the order.
+void sortPointsSpatially(std::vector<Vec3>& points, std::vector<label>& newPoint)
+{
+    const std::vector<label> curve = mortonOrder(points);
+    const label n = static_cast<label>(points.size());
+    std::vector<label> rank(n);
+    std::vector<Vec3> sorted(n);
+    for (label k = 0; k < n; ++k)
+    {
+        rank[curve[k]] = k;
+        sorted[k] = points[curve[k]];
+    }
+    points = std::move(sorted);
+    for (label& p : newPoint)
+        if (p != NO_INDEX) p = rank[p];
+}
+
+// Cells reordered by their lowest point (a counting sort, input order within a point), so
+// cells that share points sit together. Returns new -> input cell.
+std::vector<label> sortCellsByLowestPoint(ShapeMesh& shapes, label nPoints)
+{
+    const label nCells = static_cast<label>(shapes.cellShape.size());
+    std::vector<label> bucketStart;
+    RawVector<label> sorted;
+    bucketScatter<label>(
+        nPoints, nCells,
+        [&](label c, auto&& emit) {
+            const auto v = shapes.cellVertices[c];
+            emit(*std::min_element(v.begin(), v.end()), c);
+        },
+        bucketStart, sorted);
+    std::vector<label> inputCell(sorted.begin(), sorted.end());
+    RawVector<label>().swap(sorted);
+    labelCompactList vertices;
+    vertices.offsets.resize(nCells + 1);
+    vertices.offsets[0] = 0;
+    for (label c = 0; c < nCells; ++c) vertices.offsets[c + 1] = vertices.offsets[c] + shapes.cellVertices.rowSize(inputCell[c]);
+    vertices.values.resize(vertices.offsets.back());
+    std::vector<CellShape> shape(nCells);
+    const bool hasRegions = shapes.cellRegion.size() == static_cast<std::size_t>(nCells);
+    std::vector<label> region(hasRegions ? nCells : 0);
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        const label from = inputCell[c];
+        const auto v = shapes.cellVertices[from];
+        std::copy(v.begin(), v.end(), vertices.values.begin() + vertices.offsets[c]);
+        shape[c] = shapes.cellShape[from];
+        if (hasRegions) region[c] = shapes.cellRegion[from];
+    }
+    shapes.cellVertices = std::move(vertices);
+    shapes.cellShape = std::move(shape);
+    if (hasRegions) shapes.cellRegion = std::move(region);
+    return inputCell;
+}
+
 } // namespace
 
 const ShapeFaces& shapeFaces(CellShape shape)
@@ -223,7 +291,7 @@ int shapeVertexCount(CellShape shape)
 }
 
 PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
-                            ConversionReport& report)
+                            ConversionReport& report, MeshOrder order)
 {
     const label nCells = static_cast<label>(shapes.cellShape.size());
     if (nCells == 0)
@@ -239,8 +307,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     const label nPoints = static_cast<label>(shapes.points.size());
     report.unusedPointsDropped = nOldPoints - nPoints;
     shapes.points.shrink_to_fit();
-    for (label& v : shapes.cellVertices.values) v = newPoint[v];
-    for (label& v : shapes.boundaryFaces.values) v = newPoint[v];
+    if (order == MeshOrder::spatial) sortPointsSpatially(shapes.points, newPoint);
+    remapVertices(shapes.cellVertices.values, newPoint);
+    remapVertices(shapes.boundaryFaces.values, newPoint);
     std::vector<label>().swap(newPoint);
 
     scope.emplace("element volumes");
@@ -263,10 +332,17 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     }
     if (firstDegenerate != labelMax)
         throw InputError(fileName, 0,
-                         elementName(shapes, firstDegenerate) +
+                         elementName(shapes, {}, firstDegenerate) +
                              " has zero volume: " + describeElement(shapes, firstDegenerate) +
                              "; remove or fix it (the dual of a degenerate element is not a mesh)");
     report.invertedCellsFixed = nInverted;
+
+    std::vector<label> inputCell; // the cells' input positions, when renumbered
+    if (order == MeshOrder::spatial)
+    {
+        scope.emplace("order cells");
+        inputCell = sortCellsByLowestPoint(shapes, nPoints);
+    }
 
     scope.emplace("face keys");
     // Every cell's local faces are slots, numbered cell by cell.
@@ -394,7 +470,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             if (g.nCellFaces > 2)
                 throw InputError(fileName, 0,
                                  "non-conforming mesh: a face of " +
-                                     elementName(shapes, g.cellFace[0] / 8) + " " +
+                                     elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
                                      describeElement(shapes, g.cellFace[0] / 8) + " is shared by " +
                                      std::to_string(g.nCellFaces) +
                                      " volume elements (expected at most 2: duplicated or "
@@ -402,8 +478,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             if (g.overlapping())
                 throw InputError(
                     fileName, 0,
-                    "overlapping elements: " + elementName(shapes, g.cellFace[1] / 8) + " and " +
-                        elementName(shapes, g.cellFace[0] / 8) + " " +
+                    "overlapping elements: " + elementName(shapes, inputCell, g.cellFace[1] / 8) + " and " +
+                        elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
                         describeElement(shapes, g.cellFace[0] / 8) +
                         " lie on the same side of a shared face (a duplicated or folded element)");
         }

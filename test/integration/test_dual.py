@@ -168,12 +168,81 @@ class Dual(unittest.TestCase):
         self.assertTrue(r["ok"], r["text"][-3000:])
         self.assertEqual(r["cells"], n)
 
+    def test_numbering_input_keeps_the_files_node_order(self):
+        """-numbering input: dual cell i is the file's i-th node (its cell holds the node); the
+        default (spatial) gives the same cells in a compact order: neighbouring cells' numbers
+        are closer (smaller mean |neighbour - owner|, the solver's matrix bandwidth)."""
+        msh = primal_mesh("sphere_in_box", "coarse")
+        nodes, used = msh22_nodes_and_used(msh)
+        meshes = {}
+        for numbering in ("input", "spatial"):
+            case = os.path.join(self.work, "numbering_" + numbering)
+            t.polyDual(msh, "-case", case, "-numbering", numbering)
+            r = t.checkMesh(case)
+            self.assertTrue(r["ok"], r["text"][-3000:])
+            meshes[numbering] = t.PolyMeshData(case)
+        I, S = meshes["input"], meshes["spatial"]
+        kept = nodes[used]
+        self.assertEqual(I.nCells, len(kept))
+        self.assertEqual(S.nCells, len(kept))
+        self.assertEqual(len(I.neighbour), len(S.neighbour))
+        inside = {k: holds_node(D, kept) for k, D in meshes.items()}
+        self.assertTrue(inside["input"].all(), np.flatnonzero(~inside["input"])[:10])
+        self.assertLess(inside["spatial"].mean(), 0.5)  # a different order: the check can fail
+        vi, vs = np.sort(cell_volumes(I)), np.sort(cell_volumes(S))
+        self.assertLess(np.abs(vi - vs).max(), 1e-9 * vi.max())
+        bandwidth = {k: np.abs(D.neighbour - D.owner[:len(D.neighbour)]).mean() for k, D in meshes.items()}
+        self.assertLess(bandwidth["spatial"], 0.5 * bandwidth["input"], bandwidth)
+
     def test_centre_rules_all_valid_on_cube(self):
         for rule in ("centroid", "hybrid"):
             with self.subTest(rule=rule):
                 _, D, case, _ = self.convert("cube", "coarse", "-centre", rule)
                 self.assertTrue(t.checkMesh(case)["ok"])
                 self.assertLess(D.cell_openness().max(), 1e-12)
+
+
+def msh22_nodes_and_used(path):
+    """The nodes of an ASCII .msh 2.2 file in file order, and which of them volume elements use."""
+    lines = open(path).read().split("\n")
+    i = lines.index("$Nodes")
+    n = int(lines[i + 1])
+    nodes = np.array([l.split()[1:4] for l in lines[i + 2:i + 2 + n]], dtype=float)
+    tags = [int(l.split()[0]) for l in lines[i + 2:i + 2 + n]]
+    index = {tag: k for k, tag in enumerate(tags)}
+    used = np.zeros(n, dtype=bool)
+    j = lines.index("$Elements")
+    for l in lines[j + 2:j + 2 + int(lines[j + 1])]:
+        a = l.split()
+        if a[1] in ("4", "5", "6", "7"):  # tet, hex, prism, pyramid
+            for tag in a[3 + int(a[2]):]:
+                used[index[int(tag)]] = True
+    return nodes, used
+
+
+def holds_node(D, nodes):
+    """Per dual cell c: node c lies in the bounding box of the cell's points."""
+    sizes = np.diff(D.offsets)
+    owner_of_value = np.repeat(D.owner, sizes)
+    nI = len(D.neighbour)
+    internal_values = D.values[:D.offsets[nI]]
+    lo = np.full((D.nCells, 3), np.inf)
+    hi = np.full((D.nCells, 3), -np.inf)
+    for cells, values in ((owner_of_value, D.values), (np.repeat(D.neighbour, sizes[:nI]), internal_values)):
+        np.minimum.at(lo, cells, D.points[values])
+        np.maximum.at(hi, cells, D.points[values])
+    tol = 1e-12
+    return np.all((nodes >= lo - tol) & (nodes <= hi + tol), axis=1)
+
+
+def cell_volumes(D):
+    S, C = D.face_geometry()
+    nI = len(D.neighbour)
+    flux = np.einsum("ij,ij->i", S, C) / 3.0
+    V = np.zeros(D.nCells)
+    np.add.at(V, D.owner, flux)
+    np.add.at(V, D.neighbour, -flux[:nI])
+    return V
 
 
 def primal_edges(P):
