@@ -15,7 +15,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <functional>
 #include <optional>
+#include <span>
 
 namespace pd
 {
@@ -90,7 +92,7 @@ const char* shapeName(CellShape shape)
 
 // "element 12 (tetrahedron)": the number the file gives the element (inputCell: the cells'
 // input positions when they have been renumbered, else empty).
-std::string elementName(const ShapeMesh& shapes, const std::vector<label>& inputCell, label c)
+std::string elementName(const ShapeMesh& shapes, std::span<const label> inputCell, label c)
 {
     const label input = inputCell.empty() ? c : inputCell[c];
     const std::uint64_t tag =
@@ -217,22 +219,61 @@ void sortPointsSpatially(std::vector<Vec3>& points, std::vector<label>& newPoint
         if (p != NO_INDEX) p = rank[p];
 }
 
-// Cells reordered by their lowest point (a counting sort, input order within a point), so
-// cells that share points sit together. Returns new -> input cell.
-std::vector<label> sortCellsByLowestPoint(ShapeMesh& shapes, label nPoints)
+// One shape throughout (a tet mesh, a hex mesh): whole rows, with the region and the input
+// position, go through the counting sort and come out in place; the row offsets stay.
+template <int K>
+RawVector<label> sortUniformCells(ShapeMesh& shapes, label nPoints, const RawVector<label>& lowest)
 {
     const label nCells = static_cast<label>(shapes.cellShape.size());
+    const bool hasRegions = shapes.cellRegion.size() == static_cast<std::size_t>(nCells);
+    struct Row
+    {
+        label vertex[K];
+        label region, input;
+    };
     std::vector<label> bucketStart;
-    RawVector<label> sorted;
-    bucketScatter<label>(
+    RawVector<Row> rows;
+    bucketScatter<Row>(
         nPoints, nCells,
         [&](label c, auto&& emit) {
-            const auto v = shapes.cellVertices[c];
-            emit(*std::min_element(v.begin(), v.end()), c);
+            Row r;
+            std::copy_n(shapes.cellVertices.values.data() + static_cast<std::size_t>(K) * c, K, r.vertex);
+            r.region = hasRegions ? shapes.cellRegion[c] : NO_INDEX;
+            r.input = c;
+            emit(lowest[c], r);
         },
-        bucketStart, sorted);
-    std::vector<label> inputCell(sorted.begin(), sorted.end());
-    RawVector<label>().swap(sorted);
+        bucketStart, rows);
+    RawVector<label> inputCell(nCells);
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        std::copy_n(rows[c].vertex, K, shapes.cellVertices.values.data() + static_cast<std::size_t>(K) * c);
+        if (hasRegions) shapes.cellRegion[c] = rows[c].region;
+        inputCell[c] = rows[c].input;
+    }
+    return inputCell;
+}
+
+// Cells reordered by their lowest point (a counting sort, input order within a point), so
+// cells that share points sit together. Returns new -> input cell.
+RawVector<label> sortCellsByLowestPoint(ShapeMesh& shapes, label nPoints)
+{
+    const label nCells = static_cast<label>(shapes.cellShape.size());
+    RawVector<label> lowest(nCells);
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        const auto v = shapes.cellVertices[c];
+        lowest[c] = *std::min_element(v.begin(), v.end());
+    }
+    const bool oneShape = std::adjacent_find(shapes.cellShape.begin(), shapes.cellShape.end(), std::not_equal_to<>()) ==
+                          shapes.cellShape.end();
+    if (oneShape && shapes.cellShape[0] == CellShape::tet) return sortUniformCells<4>(shapes, nPoints, lowest);
+    if (oneShape && shapes.cellShape[0] == CellShape::hex) return sortUniformCells<8>(shapes, nPoints, lowest);
+    std::vector<label> bucketStart;
+    RawVector<label> inputCell;
+    bucketScatter<label>(nPoints, nCells, [&](label c, auto&& emit) { emit(lowest[c], c); }, bucketStart, inputCell);
+    RawVector<label>().swap(lowest);
     labelCompactList vertices;
     vertices.offsets.resize(nCells + 1);
     vertices.offsets[0] = 0;
@@ -312,10 +353,19 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     remapVertices(shapes.boundaryFaces.values, newPoint);
     std::vector<label>().swap(newPoint);
 
+    RawVector<label> inputCell; // the cells' input positions, when renumbered
+    if (order == MeshOrder::spatial)
+    {
+        scope.emplace("order cells");
+        inputCell = sortCellsByLowestPoint(shapes, nPoints);
+    }
+
     scope.emplace("element volumes");
     const label nElements = shapes.boundaryFaces.size();
     // Inverted elements are turned the right way out; degenerate ones are an error, since the
-    // dual of a flat element is not a mesh.
+    // dual of a flat element is not a mesh. After the renumbering, which gives these reads of
+    // points their locality; the error names the file's first degenerate element.
+    auto inputOf = [&](label c) { return inputCell.empty() ? c : inputCell[c]; };
     label nInverted = 0, firstDegenerate = labelMax;
 #pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate)
     for (label c = 0; c < nCells; ++c)
@@ -323,7 +373,7 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         auto v = shapes.cellVertices[c];
         const double volume = shapeVolume(shapes.cellShape[c], v, shapes.points);
         if (std::abs(volume) <= degenerateVolume * cube(boxDiagonal(v, shapes.points)))
-            firstDegenerate = std::min(firstDegenerate, c);
+            firstDegenerate = std::min(firstDegenerate, inputOf(c));
         else if (volume < 0)
         {
             flipShape(shapes.cellShape[c], v);
@@ -331,18 +381,15 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         }
     }
     if (firstDegenerate != labelMax)
-        throw InputError(fileName, 0,
-                         elementName(shapes, {}, firstDegenerate) +
-                             " has zero volume: " + describeElement(shapes, firstDegenerate) +
-                             "; remove or fix it (the dual of a degenerate element is not a mesh)");
-    report.invertedCellsFixed = nInverted;
-
-    std::vector<label> inputCell; // the cells' input positions, when renumbered
-    if (order == MeshOrder::spatial)
     {
-        scope.emplace("order cells");
-        inputCell = sortCellsByLowestPoint(shapes, nPoints);
+        label c = firstDegenerate;
+        if (!inputCell.empty()) c = static_cast<label>(std::find(inputCell.begin(), inputCell.end(), firstDegenerate) - inputCell.begin());
+        throw InputError(fileName, 0,
+                         elementName(shapes, inputCell, c) +
+                             " has zero volume: " + describeElement(shapes, c) +
+                             "; remove or fix it (the dual of a degenerate element is not a mesh)");
     }
+    report.invertedCellsFixed = nInverted;
 
     scope.emplace("face keys");
     // Every cell's local faces are slots, numbered cell by cell.
@@ -501,21 +548,39 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         const label other = across / 8;
         return other > c || (other == c && slotOf(across) > s); // a cell facing itself: once
     };
-    std::vector<label> ownedStart(nCells + 1, 0);
+    // Per cell, its owned internal faces and its boundary faces: counted in parallel, so the
+    // boundary faces are listed in cell order without a serial scan of every slot.
+    std::vector<label> ownedStart(nCells + 1, 0), boundaryStart(nCells + 1, 0);
 #pragma omp parallel for schedule(static)
     for (label c = 0; c < nCells; ++c)
     {
-        label n = 0;
-        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s) n += ownsFace(c, s) ? 1 : 0;
+        label n = 0, nb = 0;
+        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
+        {
+            n += ownsFace(c, s) ? 1 : 0;
+            nb += partner[s] < 0 ? 1 : 0;
+        }
         ownedStart[c + 1] = n;
+        boundaryStart[c + 1] = nb;
     }
-    for (label c = 0; c < nCells; ++c) ownedStart[c + 1] += ownedStart[c];
+    for (label c = 0; c < nCells; ++c)
+    {
+        ownedStart[c + 1] += ownedStart[c];
+        boundaryStart[c + 1] += boundaryStart[c];
+    }
     const label nInternal = ownedStart.back();
     const label nPatches = defaultPatch + 1;
     auto patchOfSlot = [&](label s) { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
+    std::vector<label> boundaryWho(boundaryStart.back()); // 8 * cell + local face, in cell order
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        label at = boundaryStart[c];
+        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
+            if (partner[s] < 0) boundaryWho[at++] = 8 * c + (s - slotStart[c]);
+    }
     std::vector<label> patchStart(nPatches + 1, 0);
-    for (label s = 0; s < slotStart.back(); ++s)
-        if (partner[s] < 0) ++patchStart[patchOfSlot(s) + 1];
+    for (label who : boundaryWho) ++patchStart[patchOfSlot(slotOf(who)) + 1];
     patchStart[0] = nInternal;
     for (label q = 0; q < nPatches; ++q) patchStart[q + 1] += patchStart[q];
     const label nFaces = patchStart.back();
@@ -538,15 +603,16 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     }
     {
         std::vector<label> cursor(patchStart.begin(), patchStart.end() - 1);
-        for (label c = 0; c < nCells; ++c)
-            for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
-                if (partner[s] < 0) faceWho[cursor[patchOfSlot(s)]++] = 8 * c + (s - slotStart[c]);
+        for (label who : boundaryWho) faceWho[cursor[patchOfSlot(slotOf(who))]++] = who;
     }
+    std::vector<label>().swap(boundaryWho);
     auto faceSize = [&](label who) { return shapeFaces(shapes.cellShape[who / 8]).nVertices[who % 8]; };
     PolyMesh mesh;
     mesh.faces.offsets.resize(nFaces + 1);
     mesh.faces.offsets[0] = 0;
-    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] = mesh.faces.offsets[i] + faceSize(faceWho[i]);
+#pragma omp parallel for schedule(static)
+    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] = faceSize(faceWho[i]);
+    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] += mesh.faces.offsets[i];
     mesh.faces.values.resize(mesh.faces.offsets.back());
     mesh.owner.resize(nFaces);
     mesh.neighbour.resize(nInternal);
