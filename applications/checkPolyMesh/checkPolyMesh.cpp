@@ -3,6 +3,7 @@
 // cannot be read, 2 on bad usage.
 #include "check/meshCheckReport.hpp"
 #include "core/Error.hpp"
+#include "core/Memory.hpp"
 #include "io/foamMesh.hpp"
 
 #include <boost/program_options.hpp>
@@ -17,6 +18,7 @@ namespace fs = std::filesystem;
 
 int main(int argc, char* argv[])
 {
+    pd::reexecWithHugePages(argv);
     std::string caseDir = ".", jsonFile;
     bool allGeometry = false, allTopology = false, writeSets = false;
     po::options_description options(

@@ -1,6 +1,7 @@
 // polyDual: converts a tetrahedral (or mixed, or polyhedral) mesh into its polyhedral dual,
 // one polyhedron around every primal vertex, and writes it as an OpenFOAM polyMesh.
 #include "core/Error.hpp"
+#include "core/Memory.hpp"
 #include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
 #include "dual/DualMesh.hpp"
@@ -74,6 +75,7 @@ std::vector<std::string> dictionaryArguments(const std::string& caseDir)
 
 int main(int argc, char** argv)
 {
+    reexecWithHugePages(argv);
     std::string input, caseDir, format, centre, boundary, regionsMode, numbering;
     double featureAngle = 30;
     bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;

@@ -15,14 +15,18 @@
 // (default / 16 MB / 4 MB / 1 MB): 2.2M tets 590-606 / 533-568 / 517-520 / 505 MB, 300k tets
 // 88-98 / 90-98 / 87 / 81 MB; 1 MB was ~10 % slower (each freed block faults in again), 4 MB
 // and above as fast as the default.
+#include "core/Memory.hpp"
 #include "core/Stopwatch.hpp"
 
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 #include <malloc.h>
 #include <new>
 #include <sys/mman.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 namespace pd
 {
@@ -37,6 +41,23 @@ std::size_t peakResidentBytes()
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     return static_cast<std::size_t>(usage.ru_maxrss) * 1024;
+}
+
+void reexecWithHugePages(char** argv)
+{
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+    const char* given = std::getenv("GLIBC_TUNABLES");
+    if (given && std::strstr(given, "glibc.malloc.hugetlb")) return; // set (or the exec happened)
+    const std::string tunables = given ? given : "";
+    const std::string value = (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
+    if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+    execv("/proc/self/exe", argv);
+    // Still here: the exec failed; restore the environment and go on.
+    if (given) setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
+    else unsetenv("GLIBC_TUNABLES");
+#else
+    (void)argv;
+#endif
 }
 
 } // namespace pd
