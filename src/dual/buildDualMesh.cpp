@@ -96,21 +96,17 @@ void appendFace(FaceSet& out, const std::vector<label>& loop, label back, label 
     out.patch.push_back(patch);
 }
 
-// Runs body(chunk, loop, emit) for every chunk in parallel; emit(back, front, patch) appends
-// `loop` as a face to the chunk's own set. Exceptions are rethrown after the loop, the first
-// chunk's first, so errors do not depend on the thread count either.
-template <class Body> void assembleInChunks(std::vector<FaceSet>& sets, Body&& body)
+// Runs body(chunk) for chunks 0..n-1 in parallel. Exceptions are rethrown after the loop, the
+// first chunk's first, so errors do not depend on the thread count either.
+template <class Body> void forEachChunk(int n, Body&& body)
 {
-    std::vector<std::exception_ptr> errors(sets.size());
+    std::vector<std::exception_ptr> errors(n);
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int chunk = 0; chunk < static_cast<int>(sets.size()); ++chunk)
+    for (int chunk = 0; chunk < n; ++chunk)
     {
         try
         {
-            std::vector<label> loop;
-            loop.reserve(64);
-            auto emit = [&](label back, label front, label patch) { appendFace(sets[chunk], loop, back, front, patch); };
-            body(chunk, loop, emit);
+            body(chunk);
         }
         catch (...)
         {
@@ -119,6 +115,18 @@ template <class Body> void assembleInChunks(std::vector<FaceSet>& sets, Body&& b
     }
     for (auto& error : errors)
         if (error) std::rethrow_exception(error);
+}
+
+// Runs body(chunk, loop, emit) for every chunk in parallel; emit(back, front, patch) appends
+// `loop` as a face to the chunk's own set.
+template <class Body> void assembleInChunks(std::vector<FaceSet>& sets, Body&& body)
+{
+    forEachChunk(static_cast<int>(sets.size()), [&](int chunk) {
+        std::vector<label> loop;
+        loop.reserve(64);
+        auto emit = [&](label back, label front, label patch) { appendFace(sets[chunk], loop, back, front, patch); };
+        body(chunk, loop, emit);
+    });
 }
 
 // Assembles the dual mesh. Internal primal faces flagged in `insertFaceCentre` contribute their
@@ -217,19 +225,79 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     // Internal dual faces: the ring of cells around each primal edge a -> b, walked through
     // face/cell adjacency in the right-hand sense about the edge, so the normal runs a -> b.
     // ringFaces[i] is crossed before ringCells[i]; a boundary chain ends with one more face.
+    // The simple rings go straight to their place in one set (faces counted from the links
+    // first), with room reserved for the boundary faces appended at the join: no chunk sets to
+    // copy. Unused capacity is address space only: the pages are touched when written.
+    FaceSet ringSet;
     if (simpleRings)
     {
         std::optional<EdgeLinks> ownLinks;
         if (!in.links) ownLinks = buildEdgeLinks(primal);
         const EdgeLinks& links = in.links ? *in.links : *ownLinks;
-        assembleInChunks(chunkSets, [&](int chunk, std::vector<label>& loop, auto& emit) {
+        // A ring of m links has m cells; a boundary edge's c chains have m - c cells and, each,
+        // two boundary face centres and the edge's midpoint when it has one.
+        std::vector<std::size_t> chunkFace(nChunks + 1, 0), chunkValue(nChunks + 1, 0);
+#pragma omp parallel for schedule(static, 1)
+        for (int chunk = 0; chunk < nChunks; ++chunk)
+        {
+            std::size_t nf = 0, nv = 0;
+            for (label e = chunkBegin(nEdges, chunk); e < chunkBegin(nEdges, chunk + 1); ++e)
+            {
+                const label m = links.offsets[e + 1] - links.offsets[e];
+                if (!(cls.edgeFlags[e] & boundaryEdge))
+                {
+                    nf += 1;
+                    nv += static_cast<std::size_t>(m);
+                    continue;
+                }
+                std::size_t chains = 0;
+                for (label j = links.offsets[e]; j < links.offsets[e + 1]; ++j) chains += isOutside(links.links[j].before) ? 1 : 0;
+                nf += chains;
+                nv += static_cast<std::size_t>(m) + chains * (edgeMidpoint[e] != NO_INDEX ? 2 : 1);
+            }
+            chunkFace[chunk + 1] = nf;
+            chunkValue[chunk + 1] = nv;
+        }
+        for (int chunk = 0; chunk < nChunks; ++chunk)
+        {
+            chunkFace[chunk + 1] += chunkFace[chunk];
+            chunkValue[chunk + 1] += chunkValue[chunk];
+        }
+        // Boundary faces: at most one per boundary face corner, each corner adding at most its
+        // face centre, two midpoints and the point.
+        const std::size_t corners = cls.pointBoundaryFaces.values.size();
+        ringSet.faces.offsets.reserve(chunkFace.back() + corners + 1);
+        ringSet.faces.offsets.resize(chunkFace.back() + 1);
+        ringSet.faces.offsets[0] = 0;
+        ringSet.faces.values.reserve(chunkValue.back() + 4 * corners);
+        ringSet.faces.values.resize(chunkValue.back());
+        for (auto* cells : {&ringSet.backCell, &ringSet.frontCell, &ringSet.patch})
+        {
+            cells->reserve(chunkFace.back() + corners);
+            cells->resize(chunkFace.back(), NO_INDEX);
+        }
+        forEachChunk(nChunks, [&](int chunk) {
             label& nonManifoldHere = chunkNonManifold[chunk];
             const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
-            reserveForEdgeRings(chunkSets[chunk], last - first);
+            std::size_t face = chunkFace[chunk], value = chunkValue[chunk];
+            std::vector<label> loop;
+            loop.reserve(64);
             std::vector<std::size_t> starts;
             for (label e = first; e < last; ++e)
             {
                 const label a = edges[e].start, b = edges[e].end;
+                // The counts came from the links; a walk that disagrees is caught at the edge's
+                // end at the latest, but must not write past the chunk meanwhile.
+                auto emit = [&](label back, label front, label) {
+                    if (face == chunkFace[chunk + 1] || value + loop.size() > chunkValue[chunk + 1])
+                        nonManifold("several cell fans", e, a, b);
+                    std::copy(loop.begin(), loop.end(), ringSet.faces.values.begin() + static_cast<std::ptrdiff_t>(value));
+                    value += loop.size();
+                    ringSet.faces.offsets[face + 1] = static_cast<label>(value);
+                    ringSet.backCell[face] = back;
+                    ringSet.frontCell[face] = front;
+                    ++face;
+                };
                 const EdgeLink* row = links.links.data() + links.offsets[e];
                 const int m = static_cast<int>(links.offsets[e + 1] - links.offsets[e]);
                 // The link that leaves `cell`, or -1.
@@ -293,6 +361,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                 if (visited != m) nonManifold("several cell fans", e, a, b);
                 if (starts.size() > 1) ++nonManifoldHere;
             }
+            PD_ASSERT(face == chunkFace[chunk + 1] && value == chunkValue[chunk + 1]);
         });
     }
     else
@@ -649,19 +718,20 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     std::vector<Edge> edgeList; // the edges, for the origins (the primal's go now)
     if (in.recordOrigins) edgeList = edges;
     primal.releaseDerived();
-    // Every set's place in the joined one is known up front: copied in parallel, in order.
+    // Every set's place in the joined one is known up front: copied in parallel, in order,
+    // after the simple rings (already in place).
     std::vector<FaceSet*> parts;
     for (auto* sets : {&chunkSets, &kiteSets, &boundarySets})
         for (FaceSet& c : *sets) parts.push_back(&c);
-    std::vector<std::size_t> faceStart(parts.size() + 1, 0), valueStart(parts.size() + 1, 0);
+    FaceSet set = std::move(ringSet);
+    if (set.faces.offsets.empty()) set.faces.offsets.assign(1, 0);
+    std::vector<std::size_t> faceStart(parts.size() + 1, set.backCell.size()), valueStart(parts.size() + 1, set.faces.values.size());
     for (std::size_t i = 0; i < parts.size(); ++i)
     {
         faceStart[i + 1] = faceStart[i] + parts[i]->backCell.size();
         valueStart[i + 1] = valueStart[i] + parts[i]->faces.values.size();
     }
-    FaceSet set;
     set.faces.offsets.resize(faceStart.back() + 1);
-    set.faces.offsets[0] = 0;
     set.faces.values.resize(valueStart.back());
     set.backCell.resize(faceStart.back());
     set.frontCell.resize(faceStart.back());
