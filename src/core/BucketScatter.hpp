@@ -2,7 +2,7 @@
 // bucketScatter: a parallel counting sort of generated items into buckets, without atomics.
 //   produce(source, emit)   calls emit(bucket, item) for the items of one source (a face, a cell)
 //   bucketStart (nBuckets+1) first item of each bucket
-//   items       (bucketStart[nBuckets]) the items, bucket by bucket
+//   items       (bucketStart[nBuckets]) the items, bucket by bucket (or bucketScatterTo's storage)
 // Sources are cut into a fixed number of chunks; each chunk counts its items per bucket, the
 // counts are prefix-summed bucket-major, and each chunk then writes its items at its own
 // cursors. Within a bucket, items come in source order whatever the thread count. Atomic
@@ -20,8 +20,11 @@ namespace pd
 // Enough chunks for a few cores' load balance; its count-table costs 4 bytes per bucket each.
 constexpr int bucketScatterChunks = 8;
 
-template <class Item, class Produce>
-void bucketScatter(label nBuckets, label nSources, Produce&& produce, std::vector<label>& bucketStart, RawVector<Item>& items)
+// The same, with the storage the caller's: allocate(total) sizes it, store(position, item)
+// writes one item (to several arrays side by side, say).
+template <class Item, class Produce, class Allocate, class Store>
+void bucketScatterTo(label nBuckets, label nSources, Produce&& produce, std::vector<label>& bucketStart, Allocate&& allocate,
+                     Store&& store)
 {
     constexpr int nChunks = bucketScatterChunks;
     auto chunkBegin = [&](int k) { return static_cast<label>(static_cast<long>(nSources) * k / nChunks); };
@@ -48,14 +51,22 @@ void bucketScatter(label nBuckets, label nSources, Produce&& produce, std::vecto
         }
     }
     bucketStart[nBuckets] = total;
-    items.resize(static_cast<std::size_t>(total));
+    allocate(static_cast<std::size_t>(total));
 #pragma omp parallel for schedule(static, 1)
     for (int k = 0; k < nChunks; ++k)
     {
         label* at = cursor.data() + static_cast<std::size_t>(k) * nBuckets;
         for (label s = chunkBegin(k); s < chunkBegin(k + 1); ++s)
-            produce(s, [&](label bucket, const Item& item) { items[static_cast<std::size_t>(at[bucket]++)] = item; });
+            produce(s, [&](label bucket, const Item& item) { store(static_cast<std::size_t>(at[bucket]++), item); });
     }
+}
+
+template <class Item, class Produce>
+void bucketScatter(label nBuckets, label nSources, Produce&& produce, std::vector<label>& bucketStart, RawVector<Item>& items)
+{
+    bucketScatterTo<Item>(
+        nBuckets, nSources, produce, bucketStart, [&](std::size_t total) { items.resize(total); },
+        [&](std::size_t at, const Item& item) { items[at] = item; });
 }
 
 } // namespace pd

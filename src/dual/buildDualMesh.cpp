@@ -53,7 +53,7 @@ struct DualInputs
     const std::vector<std::uint8_t>* cutFaces = nullptr; // internal surfaces (DualOptions::cutFaces)
     std::vector<Vec3> cellCentres;     // (nCells) central points
     std::vector<Vec3> boundaryCentres; // (nBoundaryFaces) central points
-    const EdgeLinks* links = nullptr;  // made with the edges, for the first assembly's rings
+    std::optional<EdgeLinks> links;    // made with the edges, for the first assembly's rings (which drops them)
 };
 
 // Which dual cell each (primal point, primal cell around it) pair belongs to: one per point,
@@ -231,9 +231,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     FaceSet ringSet;
     if (simpleRings)
     {
-        std::optional<EdgeLinks> ownLinks;
-        if (!in.links) ownLinks = buildEdgeLinks(primal);
-        const EdgeLinks& links = in.links ? *in.links : *ownLinks;
+        if (!in.links) in.links = buildEdgeLinks(primal);
+        const EdgeLinks& links = *in.links;
         // A ring of m links has m cells; a boundary edge's c chains have m - c cells and, each,
         // two boundary face centres and the edge's midpoint when it has one.
         std::vector<std::size_t> chunkFace(nChunks + 1, 0), chunkValue(nChunks + 1, 0);
@@ -363,6 +362,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             }
             PD_ASSERT(face == chunkFace[chunk + 1] && value == chunkValue[chunk + 1]);
         });
+        in.links.reset(); // their only use: gone before the boundary faces and the join
     }
     else
     {
@@ -915,9 +915,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     DualInputs in;
     // The first assembly's rings need the edge links; made first, they come with the edges
     // (one sort of the face sides for both).
-    std::optional<EdgeLinks> links;
-    if (options.cutFaces.empty()) links = buildEdgeLinks(primal);
-    in.links = links ? &*links : nullptr;
+    if (options.cutFaces.empty()) in.links = buildEdgeLinks(primal);
     report.primalEdges = static_cast<label>(primal.edges().size());
     {
         PD_PROFILE("classify boundary");
@@ -967,8 +965,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     // per-face table.
     const bool anyInsert = std::find(insert.begin(), insert.end(), true) != insert.end();
     PolyMesh dual = assembleDual(primal, in, anyInsert ? insert : std::vector<bool>{}, split, report);
-    links.reset();
-    in.links = nullptr;
+    in.links.reset();
     if (options.recordPointOrigins) report.cellStart = split.cellStart;
     report.surfacePoints = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
     if (!options.repair) return dual;

@@ -42,7 +42,9 @@ EdgeLinks linksFromFaceEdges(const PolyMesh& mesh)
 
 // Edges and links in one pass, as buildEdges does it: every face side goes to its lower
 // point's bucket carrying its upper point and its crossing; each bucket sorted by upper point
-// gives the point's edges in order and, side by side, each edge's row of links.
+// gives the point's edges in order and, side by side, each edge's row of links. The uppers
+// and the crossings are scattered into two arrays, so the crossings' array is the links' (no
+// copy, no second array of the same size).
 EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
 {
     struct Side
@@ -54,46 +56,61 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
     const label nPoints = mesh.nPoints();
     const label nInternal = mesh.nInternalFaces();
     std::vector<label> bucketStart;
-    RawVector<Side> sides;
-    bucketFaceSides<Side>(
+    EdgeLinks result;
+    RawVector<label> upper;
+    RawVector<EdgeLink>& links = result.links;
+    bucketFaceSidesTo<Side>(
         faces, nPoints,
         [&](label f, std::size_t, label a, label b) {
             const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
             return Side{std::max(a, b), crossing(a < b, mesh.owner[f], front)};
         },
-        bucketStart, sides);
-    // Sides of one edge come in face order (the walk does not depend on it anyway); the edges
-    // are numbered in (start, end) order.
+        bucketStart,
+        [&](std::size_t total) {
+            upper.resize(total);
+            links.resize(total);
+        },
+        [&](std::size_t at, const Side& side) {
+            upper[at] = side.upper;
+            links[at] = side.link;
+        });
+    // Each bucket sorted by upper point in a small local copy (buckets hold a few dozen sides);
+    // the edges are numbered in (start, end) order.
     std::vector<label> edgeStart(nPoints + 1, 0);
-#pragma omp parallel for schedule(dynamic, 1024)
-    for (label p = 0; p < nPoints; ++p)
+#pragma omp parallel
     {
-        Side* first = sides.data() + bucketStart[p];
-        Side* last = sides.data() + bucketStart[p + 1];
-        std::sort(first, last, [](const Side& x, const Side& y) { return x.upper < y.upper; });
-        label n = 0;
-        for (Side* it = first; it != last; ++it) n += (it == first || it->upper != it[-1].upper) ? 1 : 0;
-        edgeStart[p + 1] = n;
+        std::vector<Side> bucket;
+#pragma omp for schedule(dynamic, 1024)
+        for (label p = 0; p < nPoints; ++p)
+        {
+            const label first = bucketStart[p], last = bucketStart[p + 1];
+            bucket.clear();
+            for (label s = first; s < last; ++s) bucket.push_back({upper[s], links[s]});
+            std::sort(bucket.begin(), bucket.end(), [](const Side& x, const Side& y) { return x.upper < y.upper; });
+            label n = 0;
+            for (std::size_t i = 0; i < bucket.size(); ++i)
+            {
+                upper[first + static_cast<label>(i)] = bucket[i].upper;
+                links[first + static_cast<label>(i)] = bucket[i].link;
+                n += (i == 0 || bucket[i].upper != bucket[i - 1].upper) ? 1 : 0;
+            }
+            edgeStart[p + 1] = n;
+        }
     }
     for (label p = 0; p < nPoints; ++p) edgeStart[p + 1] += edgeStart[p];
-    EdgeLinks result;
     edges.resize(edgeStart.back());
     result.offsets.resize(edgeStart.back() + 1);
     result.offsets.back() = bucketStart.back();
-    result.links.resize(bucketStart.back());
 #pragma omp parallel for schedule(dynamic, 1024)
     for (label p = 0; p < nPoints; ++p)
     {
         label e = edgeStart[p] - 1;
         for (label s = bucketStart[p]; s < bucketStart[p + 1]; ++s)
-        {
-            if (s == bucketStart[p] || sides[s].upper != sides[s - 1].upper)
+            if (s == bucketStart[p] || upper[s] != upper[s - 1])
             {
-                edges[++e] = {p, sides[s].upper};
+                edges[++e] = {p, upper[s]};
                 result.offsets[e] = s;
             }
-            result.links[s] = sides[s].link;
-        }
     }
     return result;
 }

@@ -25,11 +25,11 @@ labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nIn
 // Every side v_i -> v_i+1 of every face, bucketed by its lower point (see bucketScatter):
 // item(f, i, v_i, v_i+1) makes the side's item. bucketStart (nPoints+1); items in face order
 // within each bucket. The edges are the distinct upper points of each bucket.
-template <class Item, class MakeItem>
-void bucketFaceSides(const labelCompactList& faces, label nPoints, MakeItem&& item, std::vector<label>& bucketStart,
-                     RawVector<Item>& items)
+template <class Item, class MakeItem, class Allocate, class Store>
+void bucketFaceSidesTo(const labelCompactList& faces, label nPoints, MakeItem&& item, std::vector<label>& bucketStart,
+                       Allocate&& allocate, Store&& store)
 {
-    bucketScatter<Item>(
+    bucketScatterTo<Item>(
         nPoints, faces.size(),
         [&](label f, auto&& emit) {
             const auto face = faces[f];
@@ -40,7 +40,16 @@ void bucketFaceSides(const labelCompactList& faces, label nPoints, MakeItem&& it
                 emit(a < b ? a : b, item(f, i, a, b));
             }
         },
-        bucketStart, items);
+        bucketStart, allocate, store);
+}
+
+template <class Item, class MakeItem>
+void bucketFaceSides(const labelCompactList& faces, label nPoints, MakeItem&& item, std::vector<label>& bucketStart,
+                     RawVector<Item>& items)
+{
+    bucketFaceSidesTo<Item>(
+        faces, nPoints, item, bucketStart, [&](std::size_t total) { items.resize(total); },
+        [&](std::size_t at, const Item& value) { items[at] = value; });
 }
 
 // Keeps only the points some label of `vertexLabels` names, in their order; returns the new
