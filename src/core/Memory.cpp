@@ -9,12 +9,15 @@
 // the default one, which calls free). Sanitizer builds keep the stock allocator, whose
 // new/delete bookkeeping they check.
 //
-// glibc's mmap threshold is fixed at 4 MB: by default it rises to the size of the largest
+// glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
 // mmap'd block freed so far, after which blocks of tens of MB come from the heap and stay
-// resident once freed (the stages free and allocate arrays of many sizes). Measured peaks
-// (default / 16 MB / 4 MB / 1 MB): 2.2M tets 590-606 / 533-568 / 517-520 / 505 MB, 300k tets
-// 88-98 / 90-98 / 87 / 81 MB; 1 MB was ~10 % slower (each freed block faults in again), 4 MB
-// and above as fast as the default.
+// resident once freed (the stages free and allocate arrays of many sizes). Blocks below the
+// threshold come from the heap and are reused there without the kernel zeroing fresh pages
+// again; blocks above it are mapped and unmapped. Measured (with the heap in huge pages,
+// reexecWithHugePages; msh 4.1 binary, 2 cores): threshold 4 / 8 / 16 / 64 MB: 300k tets
+// 0.24 / 0.20 / 0.19 / 0.19 s, 72 / 74 / 73 / 80 MB; 2.2M tets 1.61 / 1.59 / 1.41 / 1.37 s,
+// 473 / 472 / 480 / 505 MB (msh 2.2: 473 / 486 / 496 / 536 MB). Earlier, without huge pages
+// for the heap, 2.2M tets peaked at 590-606 MB with the default threshold.
 #include "core/Memory.hpp"
 #include "core/Stopwatch.hpp"
 
@@ -33,7 +36,7 @@ namespace pd
 
 namespace
 {
-const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 4 << 20) == 1; }();
+const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 16 << 20) == 1; }();
 } // namespace
 
 std::size_t peakResidentBytes()
