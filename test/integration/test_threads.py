@@ -2,7 +2,9 @@
 """The dual does not depend on the thread count: the same files, byte for byte, with 1, 2 and
 3 OpenMP threads, on each path of the builder: the fast path (a cube), repair by splitting
 (the gear with centroids), repair by refinement (a dual of a dual, read back as a polyMesh),
-two regions joined, and an internal surface with free edges (the general edge walk).
+two regions joined, and an internal surface with free edges (the general edge walk). And it
+does not depend on the huge-page re-execution either (core/Memory.hpp): same files and same
+errors whether polyDual re-executes itself or the user's GLIBC_TUNABLES rules it out.
 """
 import filecmp
 import os
@@ -55,6 +57,32 @@ class Threads(unittest.TestCase):
 
     def test_internal_surface_with_free_edges(self):
         self.same_for_all_thread_counts("plate", self.msh("plate", os.path.join(t.GEOMETRY, "plate_embedded.geo"), "0.1"))
+
+    def test_reexecution_with_huge_pages_changes_nothing(self):
+        source = self.msh("cube", os.path.join(t.GEOMETRY, "cube.geo"), "0.1")
+        base = {k: v for k, v in os.environ.items() if k != "GLIBC_TUNABLES"}
+        variants = {"reexec": base,  # no tunables: polyDual re-executes itself with hugetlb=1
+                    "other_tunable": dict(base, GLIBC_TUNABLES="glibc.malloc.arena_max=4"),  # appended to
+                    "opted_out": dict(base, GLIBC_TUNABLES="glibc.malloc.hugetlb=0")}  # left alone
+        cases = {}
+        for name, env in variants.items():
+            case = os.path.join(self.work, "reexec_" + name)
+            out = t.run([os.path.join(t.BIN, "polyDual"), source, "-case", case, "-format", "ascii", "-centre", "centroid"],
+                        env=env).stdout
+            self.assertIn("time ", out)
+            cases[name] = os.path.join(case, "constant", "polyMesh")
+            missing = t.run([os.path.join(t.BIN, "polyDual"), os.path.join(self.work, "no_such.msh")], env=env, check=False)
+            self.assertEqual(missing.returncode, 1, name)
+            self.assertIn("no_such.msh", missing.stderr, name)
+            usage = t.run([os.path.join(t.BIN, "polyDual"), source, "-format", "xml"], env=env, check=False)
+            self.assertEqual(usage.returncode, 2, name)
+        files = sorted(os.listdir(cases["opted_out"]))
+        self.assertIn("faces", files)
+        for name in ("reexec", "other_tunable"):
+            self.assertEqual(sorted(os.listdir(cases[name])), files)
+            for f in files:
+                self.assertTrue(filecmp.cmp(os.path.join(cases["opted_out"], f), os.path.join(cases[name], f), shallow=False),
+                                "%s: %s differs" % (name, f))
 
 
 if __name__ == "__main__":
