@@ -7,7 +7,9 @@
 // which cuts those faults ~500-fold; the machine's THP mode is "madvise", so nothing else
 // uses them. The replacement operator new keeps malloc/free semantics (operator delete is
 // the default one, which calls free). Sanitizer builds keep the stock allocator, whose
-// new/delete bookkeeping they check.
+// new/delete bookkeeping they check. Once the programs re-execute with glibc's huge-page
+// tunable (reexecWithHugePages, below), glibc advises the whole heap itself; the advice here
+// remains for runs without it.
 //
 // glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
 // mmap'd block freed so far, after which blocks of tens of MB come from the heap and stay
