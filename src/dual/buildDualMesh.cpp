@@ -215,8 +215,9 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     std::vector<char> needsMidpoint(nEdges, 0);
 
     // Edges (and, below, points) are assembled in a fixed number of chunks, in parallel, each
-    // into its own face set; the sets are joined in chunk order, so the result does not depend
-    // on the number of threads. Errors are rethrown after the loop, the first chunk's first.
+    // into its own face set (the simple rings: into its own range of one set); the sets are
+    // joined in chunk order, so the result does not depend on the number of threads. Errors
+    // are rethrown after the loop, the first chunk's first.
     setupScope.reset();
     std::vector<FaceSet> chunkSets(nChunks);
     std::optional<ProfileScope> ringsScope(std::in_place, "edge rings");
@@ -287,7 +288,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                 const label a = edges[e].start, b = edges[e].end;
                 // The counts came from the links; a walk that disagrees is caught at the edge's
                 // end at the latest, but must not write past the chunk meanwhile.
-                auto emit = [&](label back, label front, label) {
+                auto emit = [&](label back, label front) {
                     if (face == chunkFace[chunk + 1] || value + loop.size() > chunkValue[chunk + 1])
                         nonManifold("several cell fans", e, a, b);
                     std::copy(loop.begin(), loop.end(), ringSet.faces.values.begin() + static_cast<std::ptrdiff_t>(value));
@@ -324,7 +325,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                         if (j == start) break;
                     }
                     if (j != start || static_cast<int>(loop.size()) != m) nonManifold("several cell fans", e, a, b);
-                    emit(a, b, NO_INDEX);
+                    emit(a, b);
                     continue;
                 }
                 // Boundary edge: one chain per boundary face the walk enters the mesh through,
@@ -354,7 +355,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                         }
                     }
                     if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
-                    emit(a, b, NO_INDEX);
+                    emit(a, b);
                 }
                 if (starts.empty()) nonManifold("no boundary face starts a fan", e, a, b);
                 if (visited != m) nonManifold("several cell fans", e, a, b);
@@ -724,7 +725,6 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     for (auto* sets : {&chunkSets, &kiteSets, &boundarySets})
         for (FaceSet& c : *sets) parts.push_back(&c);
     FaceSet set = std::move(ringSet);
-    if (set.faces.offsets.empty()) set.faces.offsets.assign(1, 0);
     std::vector<std::size_t> faceStart(parts.size() + 1, set.backCell.size()), valueStart(parts.size() + 1, set.faces.values.size());
     for (std::size_t i = 0; i < parts.size(); ++i)
     {
@@ -965,7 +965,6 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     // per-face table.
     const bool anyInsert = std::find(insert.begin(), insert.end(), true) != insert.end();
     PolyMesh dual = assembleDual(primal, in, anyInsert ? insert : std::vector<bool>{}, split, report);
-    in.links.reset();
     if (options.recordPointOrigins) report.cellStart = split.cellStart;
     report.surfacePoints = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
     if (!options.repair) return dual;
