@@ -127,6 +127,12 @@ class LineScanner
         p_ = ptr;
         return fieldEnds();
     }
+    // Moves past the next newline, whatever comes before it.
+    void skipLine()
+    {
+        const void* nl = std::memchr(p_, '\n', static_cast<std::size_t>(end_ - p_));
+        p_ = nl ? static_cast<const char*>(nl) + 1 : end_;
+    }
     // The line ends here (trailing blanks allowed); moves past its newline.
     bool endLine()
     {
@@ -170,8 +176,8 @@ std::vector<const char*> splitLines(const char* begin, const char* end, int part
 
 int chunkCount(std::size_t bytes)
 {
-    // Below a few MB the threads cost more than they save.
-    return bytes < (std::size_t{1} << 22) ? 1 : std::max(1, omp_get_max_threads());
+    // Below a megabyte (a few ms of parsing) the threads cost more than they save.
+    return bytes < (std::size_t{1} << 20) ? 1 : std::max(1, omp_get_max_threads());
 }
 
 // Node tag -> node index: a dense table while the tags are reasonably compact (the usual
@@ -713,7 +719,9 @@ class GmshReader
         return end == begin || end[-1] == '\n';
     }
 
-    // Nodes "tag x y z", one per line; false (nothing changed) to fall back to the serial parser.
+    // Nodes "tag x y z", one per line; false (nothing changed) to fall back to the serial
+    // parser. Count, then fill (as fastElements2): each chunk's lines are counted first, so
+    // the coordinates are parsed straight into their place.
     bool fastNodes2(long n)
     {
         const char *begin, *end;
@@ -721,64 +729,56 @@ class GmshReader
         const std::vector<const char*> cuts =
             splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
-        struct Chunk
-        {
-            bool ok = true;
-            std::vector<std::uint64_t> tags;
-            std::vector<Vec3> xyz;
-        };
-        std::vector<Chunk> chunks(nChunks);
+        std::vector<std::size_t> nodeAt(nChunks + 1, 0);
+#pragma omp parallel for schedule(static, 1)
+        for (int k = 0; k < nChunks; ++k)
+            nodeAt[k + 1] = static_cast<std::size_t>(std::count(cuts[k], cuts[k + 1], '\n'));
+        for (int k = 0; k < nChunks; ++k) nodeAt[k + 1] += nodeAt[k];
+        // The body ends at the start of the $EndNodes line, so every record ends in a newline.
+        if (nodeAt.back() != static_cast<std::size_t>(n)) return false;
+        const std::size_t p0 = points_.size();
+        std::vector<std::uint64_t> tags(static_cast<std::size_t>(n));
+        points_.resize(p0 + static_cast<std::size_t>(n));
+        std::vector<char> chunkOk(nChunks, 1);
 #pragma omp parallel for schedule(static, 1)
         for (int k = 0; k < nChunks; ++k)
         {
-            Chunk& c = chunks[k];
-            c.tags.reserve(static_cast<std::size_t>(cuts[k + 1] - cuts[k]) / 40 + 16);
-            c.xyz.reserve(c.tags.capacity());
             LineScanner line(cuts[k], cuts[k + 1]);
-            while (!line.atEnd())
+            bool ok = true;
+            for (std::size_t i = nodeAt[k]; ok && i < nodeAt[k + 1]; ++i)
             {
-                std::uint64_t tag;
-                Vec3 x;
-                if (!line.unsignedInt(tag) || !line.real(x.x) || !line.real(x.y) ||
-                    !line.real(x.z) || !line.endLine())
-                {
-                    c.ok = false;
-                    break;
-                }
-                c.tags.push_back(tag);
-                c.xyz.push_back(x);
+                Vec3& x = points_[p0 + i];
+                ok = line.unsignedInt(tags[i]) && line.real(x.x) && line.real(x.y) &&
+                     line.real(x.z) && line.endLine();
             }
+            chunkOk[k] = ok && line.atEnd();
         }
-        std::size_t total = 0;
-        for (const Chunk& c : chunks)
-        {
-            if (!c.ok) return false;
-            total += c.tags.size();
-        }
-        if (total != static_cast<std::size_t>(n)) return false;
         // Commit in file order; a bad or repeated tag undoes everything and lets the serial
         // parser report it at its line.
-        for (const Chunk& c : chunks)
-            for (std::size_t i = 0; i < c.tags.size(); ++i)
-            {
-                const std::uint64_t tag = c.tags[i];
-                const Vec3& x = c.xyz[i];
-                if (tag == 0 || tag > 2'000'000'000 || !std::isfinite(x.x) || !std::isfinite(x.y) ||
-                    !std::isfinite(x.z) ||
-                    !tagToNode_.insert(tag, static_cast<label>(points_.size())))
-                {
-                    points_.clear();
-                    tagToNode_.reset(static_cast<std::size_t>(n), static_cast<std::size_t>(n));
-                    return false;
-                }
-                points_.push_back(x);
-            }
+        bool ok = std::find(chunkOk.begin(), chunkOk.end(), 0) == chunkOk.end();
+        for (std::size_t i = 0; ok && i < tags.size(); ++i)
+        {
+            const Vec3& x = points_[p0 + i];
+            ok = tags[i] != 0 && tags[i] <= 2'000'000'000 && std::isfinite(x.x) &&
+                 std::isfinite(x.y) && std::isfinite(x.z) &&
+                 tagToNode_.insert(tags[i], static_cast<label>(p0 + i));
+        }
+        if (!ok)
+        {
+            points_.clear();
+            tagToNode_.reset(static_cast<std::size_t>(n), static_cast<std::size_t>(n));
+            return false;
+        }
         in_.jump(end, 1 + static_cast<long>(n));
         return true;
     }
 
     // Elements "tag type nTags tags... nodes...", one per line; false (nothing changed) to
-    // fall back to the serial parser.
+    // fall back to the serial parser. Count, then fill: a first pass over each chunk reads
+    // only the element number and type of every line, which fixes each chunk's place in the
+    // final arrays; the second parses the lines straight into that place. Per-chunk arrays
+    // and their concatenation would leave freed blocks in the heap under every later peak
+    // (300k tets: 83 -> 74 MB peak; the count pass costs less than the copies it replaces).
     bool fastElements2(long n)
     {
         const char *begin, *end;
@@ -786,136 +786,169 @@ class GmshReader
         const std::vector<const char*> cuts =
             splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
-        struct Chunk
+        constexpr std::uint64_t intMax = 2147483647;
+        struct ChunkCount
         {
             bool ok = true;
             long elements = 0;
             label higherOrder = 0;
-            std::vector<CellShape> cellShape;
-            std::vector<std::uint64_t> cellTag;
-            std::vector<label> cellVertices;
-            std::vector<int> cellPhysical, cellEntity;
-            std::vector<label> faceVertices;
-            std::vector<std::uint8_t> faceSize;
-            std::vector<int> facePhysical, faceEntity;
+            std::size_t cells = 0, cellValues = 0, faces = 0, faceValues = 0;
+            std::uint64_t firstCellTag = 0;
+            bool consecutiveCellTags = true;
         };
-        std::vector<Chunk> chunks(nChunks);
-        const std::vector<label>& tagToNode =
-            tagToNode_.dense(); // misses fall back to the serial parser
+        std::vector<ChunkCount> counts(nChunks);
 #pragma omp parallel for schedule(static, 1)
         for (int k = 0; k < nChunks; ++k)
         {
-            Chunk& c = chunks[k];
-            const std::size_t estimate = static_cast<std::size_t>(cuts[k + 1] - cuts[k]) / 30 + 16;
-            c.cellShape.reserve(estimate);
-            c.cellVertices.reserve(4 * estimate);
-            c.cellPhysical.reserve(estimate);
-            c.cellEntity.reserve(estimate);
+            ChunkCount& c = counts[k];
             LineScanner line(cuts[k], cuts[k + 1]);
-            constexpr std::uint64_t intMax = 2147483647;
-            label nodes[64];
             while (!line.atEnd())
             {
-                std::uint64_t tag, type, nTags, t;
-                c.ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax &&
-                       line.unsignedInt(nTags) && nTags <= 64;
+                std::uint64_t tag, type;
+                c.ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax;
                 const ElementType et = c.ok ? elementType(static_cast<int>(type)) : ElementType{};
                 c.ok = c.ok && et.dim >= 0;
-                int physical = 0, entity = 0;
-                for (std::uint64_t i = 0; c.ok && i < nTags; ++i)
-                {
-                    c.ok = line.unsignedInt(t) && t <= intMax;
-                    if (i == 0) physical = static_cast<int>(t);
-                    if (i == 1) entity = static_cast<int>(t);
-                }
-                for (int i = 0; c.ok && i < et.nodes; ++i)
-                {
-                    c.ok = line.unsignedInt(t) && t < tagToNode.size() && tagToNode[t] != NO_INDEX;
-                    if (c.ok) nodes[i] = tagToNode[t];
-                }
-                c.ok = c.ok && line.endLine();
                 if (!c.ok) break;
+                line.skipLine();
                 ++c.elements;
                 if (et.dim < 2) continue;
                 if (et.higherOrder) ++c.higherOrder;
                 if (et.dim == 3)
                 {
-                    c.cellShape.push_back(*et.shape);
-                    c.cellTag.push_back(tag);
-                    c.cellVertices.insert(c.cellVertices.end(), nodes, nodes + et.corners);
-                    c.cellPhysical.push_back(physical);
-                    c.cellEntity.push_back(entity);
+                    if (c.cells == 0) c.firstCellTag = tag;
+                    else if (tag != c.firstCellTag + c.cells) c.consecutiveCellTags = false;
+                    ++c.cells;
+                    c.cellValues += static_cast<std::size_t>(et.corners);
                 }
                 else
                 {
-                    c.faceVertices.insert(c.faceVertices.end(), nodes, nodes + et.corners);
-                    c.faceSize.push_back(static_cast<std::uint8_t>(et.corners));
-                    c.facePhysical.push_back(physical);
-                    c.faceEntity.push_back(entity);
+                    ++c.faces;
+                    c.faceValues += static_cast<std::size_t>(et.corners);
                 }
             }
         }
         long total = 0;
-        for (const Chunk& c : chunks)
+        for (const ChunkCount& c : counts)
         {
             if (!c.ok) return false;
             total += c.elements;
         }
         if (total != n) return false;
-        // Concatenate in file order: every chunk's place is known from the counts, so the
-        // chunks are copied in parallel (cell tags, whose run is checked in order, serially).
-        const std::size_t nChunkList = chunks.size();
-        std::vector<std::size_t> cellAt(nChunkList + 1, 0), cellValueAt(nChunkList + 1, 0), faceAt(nChunkList + 1, 0),
-            faceValueAt(nChunkList + 1, 0);
-        for (std::size_t k = 0; k < nChunkList; ++k)
+
+        std::vector<std::size_t> cellAt(nChunks + 1, 0), cellValueAt(nChunks + 1, 0),
+            faceAt(nChunks + 1, 0), faceValueAt(nChunks + 1, 0);
+        for (int k = 0; k < nChunks; ++k)
         {
-            cellAt[k + 1] = cellAt[k] + chunks[k].cellShape.size();
-            cellValueAt[k + 1] = cellValueAt[k] + chunks[k].cellVertices.size();
-            faceAt[k + 1] = faceAt[k] + chunks[k].faceSize.size();
-            faceValueAt[k + 1] = faceValueAt[k] + chunks[k].faceVertices.size();
-            info_.higherOrderElements += chunks[k].higherOrder;
+            cellAt[k + 1] = cellAt[k] + counts[k].cells;
+            cellValueAt[k + 1] = cellValueAt[k] + counts[k].cellValues;
+            faceAt[k + 1] = faceAt[k] + counts[k].faces;
+            faceValueAt[k + 1] = faceValueAt[k] + counts[k].faceValues;
         }
+        // Element numbers that continue the run so far are only counted (addCellTag).
+        bool countTags = consecutiveCellTags_;
+        std::uint64_t firstTag = firstCellTag_, nextTag = firstCellTag_ + nCellTags_;
+        bool anyTag = nCellTags_ > 0;
+        for (const ChunkCount& c : counts)
+        {
+            if (c.cells == 0) continue;
+            if (!c.consecutiveCellTags || (anyTag && c.firstCellTag != nextTag)) countTags = false;
+            if (!anyTag) firstTag = c.firstCellTag;
+            anyTag = true;
+            nextTag = c.firstCellTag + c.cells;
+        }
+        if (!countTags && consecutiveCellTags_)
+        {
+            cellTag_.resize(nCellTags_);
+            std::iota(cellTag_.begin(), cellTag_.end(), firstCellTag_);
+            consecutiveCellTags_ = false;
+        }
+
         const std::size_t c0 = cellShape_.size(), cv0 = cellVertices_.values.size();
         const std::size_t f0 = boundaryFaces_.size(), fv0 = boundaryFaces_.values.size();
-        cellShape_.resize(c0 + cellAt.back());
-        cellPhysical_.resize(c0 + cellAt.back());
-        cellEntity_.resize(c0 + cellAt.back());
-        cellVertices_.values.resize(cv0 + cellValueAt.back());
-        cellVertices_.offsets.resize(c0 + cellAt.back() + 1);
-        boundaryPhysical_.resize(f0 + faceAt.back());
-        boundaryEntity_.resize(f0 + faceAt.back());
-        boundaryFaces_.values.resize(fv0 + faceValueAt.back());
-        boundaryFaces_.offsets.resize(f0 + faceAt.back() + 1);
-#pragma omp parallel for schedule(dynamic, 1)
-        for (std::size_t k = 0; k < nChunkList; ++k)
+        const std::size_t t0 = cellTag_.size();
+        auto resizeAll = [&](std::size_t nc, std::size_t ncv, std::size_t nf, std::size_t nfv, std::size_t nt) {
+            cellShape_.resize(nc);
+            cellPhysical_.resize(nc);
+            cellEntity_.resize(nc);
+            cellVertices_.values.resize(ncv);
+            cellVertices_.offsets.resize(nc + 1);
+            boundaryPhysical_.resize(nf);
+            boundaryEntity_.resize(nf);
+            boundaryFaces_.values.resize(nfv);
+            boundaryFaces_.offsets.resize(nf + 1);
+            cellTag_.resize(nt);
+        };
+        resizeAll(c0 + cellAt.back(), cv0 + cellValueAt.back(), f0 + faceAt.back(),
+                  fv0 + faceValueAt.back(), countTags ? t0 : t0 + cellAt.back());
+        const std::vector<label>& tagToNode =
+            tagToNode_.dense(); // misses fall back to the serial parser
+        std::vector<char> chunkOk(nChunks, 1);
+#pragma omp parallel for schedule(static, 1)
+        for (int k = 0; k < nChunks; ++k)
         {
-            const Chunk& c = chunks[k];
-            std::copy(c.cellShape.begin(), c.cellShape.end(), cellShape_.begin() + static_cast<std::ptrdiff_t>(c0 + cellAt[k]));
-            std::copy(c.cellPhysical.begin(), c.cellPhysical.end(), cellPhysical_.begin() + static_cast<std::ptrdiff_t>(c0 + cellAt[k]));
-            std::copy(c.cellEntity.begin(), c.cellEntity.end(), cellEntity_.begin() + static_cast<std::ptrdiff_t>(c0 + cellAt[k]));
-            std::copy(c.cellVertices.begin(), c.cellVertices.end(),
-                      cellVertices_.values.begin() + static_cast<std::ptrdiff_t>(cv0 + cellValueAt[k]));
-            std::size_t at = cv0 + cellValueAt[k];
-            for (std::size_t i = 0; i < c.cellShape.size(); ++i)
+            std::size_t cell = c0 + cellAt[k], cellValue = cv0 + cellValueAt[k];
+            std::size_t face = f0 + faceAt[k], faceValue = fv0 + faceValueAt[k];
+            const std::size_t cellEnd = c0 + cellAt[k + 1], faceEnd = f0 + faceAt[k + 1];
+            LineScanner line(cuts[k], cuts[k + 1]);
+            label nodes[64];
+            bool ok = true;
+            while (ok && !line.atEnd())
             {
-                at += static_cast<std::size_t>(shapeVertexCount(c.cellShape[i]));
-                cellVertices_.offsets[c0 + cellAt[k] + i + 1] = static_cast<label>(at);
+                std::uint64_t tag, type, nTags, t;
+                ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax &&
+                     line.unsignedInt(nTags) && nTags <= 64;
+                const ElementType et = ok ? elementType(static_cast<int>(type)) : ElementType{};
+                ok = ok && et.dim >= 0;
+                int physical = 0, entity = 0;
+                for (std::uint64_t i = 0; ok && i < nTags; ++i)
+                {
+                    ok = line.unsignedInt(t) && t <= intMax;
+                    if (i == 0) physical = static_cast<int>(t);
+                    if (i == 1) entity = static_cast<int>(t);
+                }
+                for (int i = 0; ok && i < et.nodes; ++i)
+                {
+                    ok = line.unsignedInt(t) && t < tagToNode.size() && tagToNode[t] != NO_INDEX;
+                    if (ok) nodes[i] = tagToNode[t];
+                }
+                ok = ok && line.endLine();
+                if (!ok || et.dim < 2) continue;
+                if (et.dim == 3)
+                {
+                    // The count pass read the same types; the guards only keep writes in place.
+                    ok = cell < cellEnd;
+                    if (!ok) break;
+                    cellShape_[cell] = *et.shape;
+                    cellPhysical_[cell] = physical;
+                    cellEntity_[cell] = entity;
+                    if (!countTags) cellTag_[t0 + cell - c0] = tag;
+                    std::copy(nodes, nodes + et.corners, cellVertices_.values.begin() + static_cast<std::ptrdiff_t>(cellValue));
+                    cellValue += static_cast<std::size_t>(et.corners);
+                    cellVertices_.offsets[++cell] = static_cast<label>(cellValue);
+                }
+                else
+                {
+                    ok = face < faceEnd;
+                    if (!ok) break;
+                    boundaryPhysical_[face] = physical;
+                    boundaryEntity_[face] = entity;
+                    std::copy(nodes, nodes + et.corners, boundaryFaces_.values.begin() + static_cast<std::ptrdiff_t>(faceValue));
+                    faceValue += static_cast<std::size_t>(et.corners);
+                    boundaryFaces_.offsets[++face] = static_cast<label>(faceValue);
+                }
             }
-            std::copy(c.facePhysical.begin(), c.facePhysical.end(), boundaryPhysical_.begin() + static_cast<std::ptrdiff_t>(f0 + faceAt[k]));
-            std::copy(c.faceEntity.begin(), c.faceEntity.end(), boundaryEntity_.begin() + static_cast<std::ptrdiff_t>(f0 + faceAt[k]));
-            std::copy(c.faceVertices.begin(), c.faceVertices.end(),
-                      boundaryFaces_.values.begin() + static_cast<std::ptrdiff_t>(fv0 + faceValueAt[k]));
-            at = fv0 + faceValueAt[k];
-            for (std::size_t i = 0; i < c.faceSize.size(); ++i)
-            {
-                at += c.faceSize[i];
-                boundaryFaces_.offsets[f0 + faceAt[k] + i + 1] = static_cast<label>(at);
-            }
+            chunkOk[k] = ok && cell == cellEnd && face == faceEnd;
         }
-        for (Chunk& c : chunks)
+        if (std::find(chunkOk.begin(), chunkOk.end(), 0) != chunkOk.end())
         {
-            for (std::uint64_t tag : c.cellTag) addCellTag(tag);
-            c = Chunk{};
+            resizeAll(c0, cv0, f0, fv0, t0);
+            return false;
+        }
+        for (const ChunkCount& c : counts) info_.higherOrderElements += c.higherOrder;
+        if (countTags && anyTag)
+        {
+            firstCellTag_ = firstTag;
+            nCellTags_ += cellAt.back();
         }
         in_.jump(end, 1 + n);
         return true;

@@ -8,6 +8,7 @@ errors whether polyDual re-executes itself or the user's GLIBC_TUNABLES rules it
 """
 import filecmp
 import os
+import re
 import unittest
 
 import pdtest as t
@@ -57,6 +58,60 @@ class Threads(unittest.TestCase):
 
     def test_internal_surface_with_free_edges(self):
         self.same_for_all_thread_counts("plate", self.msh("plate", os.path.join(t.GEOMETRY, "plate_embedded.geo"), "0.1"))
+
+    def test_parallel_parse_of_a_large_ascii_file(self):
+        # Above 1 MB the msh 2.2 ASCII sections are cut into one chunk per thread, each counted,
+        # then parsed into its place (io/readGmsh.cpp): same files for 1, 2, 3 threads; element
+        # numbers that stop running consecutively inside a later chunk still name the right
+        # elements; a bad line in a later chunk sends the whole section to the serial parser,
+        # which reports that line whatever the thread count.
+        source = self.msh("cube", os.path.join(t.GEOMETRY, "cube.geo"), "0.03")
+        with open(source) as f:
+            text = f.read()
+        for section in ("Nodes", "Elements"):
+            size = text.index("$End" + section) - text.index("$" + section)
+            self.assertGreater(size, 1 << 20, "$%s too small to be cut into chunks" % section)
+        self.same_for_all_thread_counts("cube_large", source)
+
+        lines = text.split("\n")
+        body = lines.index("$Elements") + 2
+        last = lines.index("$EndElements") - 1
+        tets = [i for i in range(body, last + 1) if lines[i].split()[1] == "4"]
+        self.assertGreater(tets[-1] - body, 0.9 * (last - body), "the last tet is not in the last chunk")
+        # Renumber the last 100 tets (in reverse, far above the rest), then make the last one a
+        # copy of the one before: an overlap that polyDual refuses, naming both elements.
+        for k, i in enumerate(tets[-100:]):
+            words = lines[i].split()
+            words[0] = str(10**8 - k)
+            lines[i] = " ".join(words)
+        overlapping = {int(lines[i].split()[0]) for i in tets[-2:]}
+        previous, final = lines[tets[-2]].split(), lines[tets[-1]].split()
+        lines[tets[-1]] = " ".join(final[:5] + previous[5:])
+        overlap = os.path.join(self.work, "overlap.msh")
+        with open(overlap, "w") as f:
+            f.write("\n".join(lines))
+        # A node number that does not exist, in the element line before the last.
+        words = lines[tets[-2]].split()
+        words[-1] = "999999999"
+        lines[tets[-2]] = " ".join(words)
+        missing = os.path.join(self.work, "missing_node.msh")
+        with open(missing, "w") as f:
+            f.write("\n".join(lines))
+
+        for path, expected in ((overlap, None), (missing, r"missing_node\.msh:%d: " % (tets[-2] + 1))):
+            errors = set()
+            for threads in (1, 2, 3):
+                env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+                p = t.run([os.path.join(t.BIN, "polyDual"), path, "-case", os.path.join(self.work, "refused")], env=env,
+                          check=False)
+                self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+                errors.add(p.stderr)
+            self.assertEqual(len(errors), 1, "messages differ between thread counts: %s" % errors)
+            message = errors.pop()
+            if expected:
+                self.assertRegex(message, expected)
+            else:
+                self.assertEqual({int(n) for n in re.findall(r"element (\d+)", message)}, overlapping, message)
 
     def test_reexecution_with_huge_pages_changes_nothing(self):
         source = self.msh("cube", os.path.join(t.GEOMETRY, "cube.geo"), "0.1")
