@@ -20,6 +20,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -30,11 +31,20 @@ sys.path.insert(0, os.path.join(ROOT, "test", "integration"))
 import pdtest  # noqa: E402  (its ensure_system)
 
 def timed(command, env=None, openfoam=False):
-    """Runs a shell command under /usr/bin/time -v; returns (wall, user, sys, rss MB, stdout)."""
-    prefix = ". %s && " % OPENFOAM_ENV if openfoam else ""
+    """Runs a command under /usr/bin/time -v; returns {wall, user, sys, rss (MB), stdout}.
+    polyDual (a list) runs straight under time, its wall from a monotonic clock around that
+    (time itself rounds to 10 ms, 5 % of a 300k-tet run; its own start adds about 1 ms).
+    OpenFOAM (a shell string, after sourcing its environment) takes time's wall, which leaves
+    the sourcing out. Peak memory always comes from time: a child of this (large) Python
+    process would report Python's resident size as its own peak."""
     tfile = os.path.join(WORK, "time.txt")
-    full = "%s/usr/bin/time -v -o %s %s" % (prefix, tfile, command)
-    p = subprocess.run(["bash", "-c", full], capture_output=True, text=True, env=env)
+    if openfoam:
+        full = ["bash", "-c", ". %s && /usr/bin/time -v -o %s %s" % (OPENFOAM_ENV, tfile, command)]
+    else:
+        full = ["/usr/bin/time", "-v", "-o", tfile] + command
+    start = time.perf_counter()
+    p = subprocess.run(full, capture_output=True, text=True, env=env)
+    clock = time.perf_counter() - start
     if p.returncode != 0:
         sys.exit("failed (%d): %s\n%s%s" % (p.returncode, command, p.stdout[-3000:], p.stderr[-3000:]))
     t = open(tfile).read()
@@ -45,7 +55,8 @@ def timed(command, env=None, openfoam=False):
     wall = 0.0
     for part in field("Elapsed (wall clock) time (h:mm:ss or m:ss)").split(":"):
         wall = wall * 60 + float(part)
-    return {"wall": wall, "user": float(field("User time (seconds)")), "sys": float(field("System time (seconds)")),
+    return {"wall": wall if openfoam else clock, "user": float(field("User time (seconds)")),
+            "sys": float(field("System time (seconds)")),
             "rss": int(field("Maximum resident set size (kbytes)")) / 1024.0, "stdout": p.stdout}
 
 
@@ -116,6 +127,9 @@ def main():
     sizes = args.sizes.split(",")
     polydual = os.path.join(args.bin, "polyDual")
     ofRepeat = args.openfoam_repeat or args.repeat
+    # The smaller meshes run in a fraction of a second, where a moment's load on the machine
+    # weighs most: three times the runs for them (cheap), the median of more.
+    pdRepeat = lambda size: args.repeat if size == sizes[-1] else 3 * args.repeat
     subprocess.run([os.path.join(HERE, "make_meshes.sh")] + sizes, check=True)
     os.makedirs(WORK, exist_ok=True)
     threads = os.environ.get("OMP_NUM_THREADS", "unset (all %d cores)" % os.cpu_count())
@@ -134,12 +148,13 @@ def main():
         info[size] = mesh_counts(files["msh22"])
         runs = {c[0]: [] for c in configs}
         of = {"gmshToFoam": [], "polyDualMesh": [], "total": []}
-        for rep in range(max(args.repeat, 0 if args.no_openfoam else ofRepeat)):
+        repeat = pdRepeat(size)
+        for rep in range(max(repeat, 0 if args.no_openfoam else ofRepeat)):
             for name, suffix, fmt in configs:
-                if rep >= args.repeat:
+                if rep >= repeat:
                     continue
                 case = os.path.join(WORK, "pd_%s_%s_%s" % (size, suffix, fmt))
-                r = timed("%s %s -case %s -format %s" % (polydual, files[suffix], case, fmt))
+                r = timed([polydual, files[suffix], "-case", case, "-format", fmt])
                 r["stages"] = stage_times(r["stdout"])
                 runs[name].append(r)
                 print("%-6s %-34s wall %7.3f s  user %7.3f s  %7.1f MB  %s" %
@@ -166,7 +181,7 @@ def main():
     for n in ("1", "2"):
         env = dict(os.environ, OMP_NUM_THREADS=n)
         cases[n] = os.path.join(WORK, "threads_%s" % n)
-        timed("%s %s -case %s -quiet" % (polydual, src, cases[n]), env=env)
+        timed([polydual, src, "-case", cases[n], "-quiet"], env=env)
     pm = lambda n: os.path.join(cases[n], "constant", "polyMesh")
     names = sorted(os.listdir(pm("1")))
     same = names == sorted(os.listdir(pm("2"))) and all(
@@ -184,10 +199,11 @@ def main():
     out.append("- Load average (1, 5, 15 min) before: %s, after: %s" % (" ".join(loadBefore), " ".join(loadAfter)))
     out.append("- OMP_NUM_THREADS: %s" % threads)
     out.append("- polyDual build: %s (commit %s%s)" % (polydual, commit, ", with uncommitted changes in src/" if dirty else ""))
-    out.append("- Medians of %d runs (OpenFOAM: %d), run round-robin; wall, user and peak resident memory "
-               "from `/usr/bin/time -v`; stages are polyDual's own timers (wall): read = parse + faces from elements, primal addr. = what "
+    out.append("- Medians of %s runs (OpenFOAM: %d), run round-robin; user time and peak resident memory from `/usr/bin/time -v`, wall "
+               "from it for OpenFOAM and from a monotonic clock for polyDual (time rounds to 10 ms); stages are polyDual's own timers (wall): read = parse + faces from elements, primal addr. = what "
                "polyDual does before the dual (the primal's edges are built by the dual stage, together with its "
-               "edge links), dual = edges, classification, central points, assembly and quality assessment." % (args.repeat, ofRepeat))
+               "edge links), dual = edges, classification, central points, assembly and quality assessment." % (
+                   " / ".join("%d (%s)" % (pdRepeat(size), size) for size in sizes), ofRepeat))
     out.append("- OpenFOAM: gmshToFoam then `polyDualMesh 60 -overwrite`, writeFormat binary, reading the "
                ".msh 2.2 ASCII file; memory is the larger of the two peaks.\n")
     out.append("| mesh | tets | run | wall s | user s | peak MB | read | primal addr. | dual | write | "
@@ -218,6 +234,21 @@ def main():
                 size, tets, label, wall, median(rs, "user"), rss, 1e6 * wall / tets, rss * 1048576 / tets,
                 "1.0x" if key == "total" else ""))
     out.append("")
+    # Linearity: per-tet time and memory of each run, between the two largest meshes.
+    if len(sizes) >= 2:
+        small, large = sizes[-2], sizes[-1]
+        out.append("Linearity, cube_%s against cube_%s (per tet; the larger over the smaller, minus one):\n" % (small, large))
+        out.append("| run | time per tet apart | memory per tet apart |")
+        out.append("|---|---:|---:|")
+        for name, _, _ in configs:
+            a, b = results[small][0][name], results[large][0][name]
+            if not a or not b:
+                continue
+            ta, tb = median(a, "wall") / info[small][0], median(b, "wall") / info[large][0]
+            ma, mb = median(a, "rss") / info[small][0], median(b, "rss") / info[large][0]
+            out.append("| %s | %.0f %% | %.0f %% |" % (name, 100 * (max(ta, tb) / min(ta, tb) - 1),
+                                                       100 * (max(ma, mb) / min(ma, mb) - 1)))
+        out.append("")
     out.append("Dual of cube_%s with OMP_NUM_THREADS=1 and 2: %s (%s).\n" % (
         big, "byte-identical" if same else "DIFFERENT", ", ".join(names)))
     text = "\n".join(out)
