@@ -4,7 +4,7 @@
 Usage: bench/run_bench.py [--sizes 40k,300k,2300k] [--repeat 3] [--no-openfoam] [--out FILE]
 
 Meshes come from bench/make_meshes.sh (cached in bench/cache/). Every configuration runs on
-the same files, round-robin (so a burst of load on the machine hits all of them alike), under
+the same files, round-robin (sizes included, so a burst of load on the machine hits all of them alike), under
 /usr/bin/time -v; the table gives medians of wall time, user time and peak resident memory,
 and the per-stage times polyDual prints. It also checks the dual of the largest mesh is the
 same, byte for byte, with OMP_NUM_THREADS=1 and 2. Writes the Markdown table to
@@ -143,18 +143,22 @@ def main():
     ]
     results = {}
     info = {}
+    # Round-robin over everything, sizes included: a slow spell of the machine (a shared VM
+    # here) then hits every size alike instead of whichever mesh was running, which matters
+    # most for the per-tet comparison between sizes.
+    files = {size: {s: os.path.join(CACHE, "cube_%s.%s.msh" % (size, s)) for s in ("msh22", "msh41b")} for size in sizes}
     for size in sizes:
-        files = {s: os.path.join(CACHE, "cube_%s.%s.msh" % (size, s)) for s in ("msh22", "msh41b")}
-        info[size] = mesh_counts(files["msh22"])
-        runs = {c[0]: [] for c in configs}
-        of = {"gmshToFoam": [], "polyDualMesh": [], "total": []}
-        repeat = pdRepeat(size)
-        for rep in range(max(repeat, 0 if args.no_openfoam else ofRepeat)):
+        info[size] = mesh_counts(files[size]["msh22"])
+        results[size] = ({c[0]: [] for c in configs}, {"gmshToFoam": [], "polyDualMesh": [], "total": []})
+    rounds = max([pdRepeat(size) for size in sizes] + [0 if args.no_openfoam else ofRepeat])
+    for rep in range(rounds):
+        for size in sizes:
+            runs, of = results[size]
             for name, suffix, fmt in configs:
-                if rep >= repeat:
+                if rep >= pdRepeat(size):
                     continue
                 case = os.path.join(WORK, "pd_%s_%s_%s" % (size, suffix, fmt))
-                r = timed([polydual, files[suffix], "-case", case, "-format", fmt])
+                r = timed([polydual, files[size][suffix], "-case", case, "-format", fmt])
                 r["stages"] = stage_times(r["stdout"])
                 runs[name].append(r)
                 print("%-6s %-34s wall %7.3f s  user %7.3f s  %7.1f MB  %s" %
@@ -164,7 +168,7 @@ def main():
                 shutil.rmtree(case, ignore_errors=True)
                 # Binary writes: the fastest OpenFOAM can do, as polyDual's default.
                 pdtest.ensure_system(case, "binary")
-                g = timed("gmshToFoam -case %s %s" % (case, files["msh22"]), openfoam=True)
+                g = timed("gmshToFoam -case %s %s" % (case, files[size]["msh22"]), openfoam=True)
                 d = timed("polyDualMesh -case %s 60 -overwrite" % case, openfoam=True)
                 of["gmshToFoam"].append(g)
                 of["polyDualMesh"].append(d)
@@ -172,7 +176,6 @@ def main():
                                     "sys": g["sys"] + d["sys"], "rss": max(g["rss"], d["rss"])})
                 print("%-6s OpenFOAM gmshToFoam %7.3f s %7.1f MB, polyDualMesh %7.3f s %7.1f MB" %
                       (size, g["wall"], g["rss"], d["wall"], d["rss"]), flush=True)
-        results[size] = (runs, of)
 
     # Byte-identical dual whatever the thread count (largest mesh).
     big = sizes[-1]
@@ -199,7 +202,7 @@ def main():
     out.append("- Load average (1, 5, 15 min) before: %s, after: %s" % (" ".join(loadBefore), " ".join(loadAfter)))
     out.append("- OMP_NUM_THREADS: %s" % threads)
     out.append("- polyDual build: %s (commit %s%s)" % (polydual, commit, ", with uncommitted changes in src/" if dirty else ""))
-    out.append("- Medians of %s runs (OpenFOAM: %d), run round-robin; user time and peak resident memory from `/usr/bin/time -v`, wall "
+    out.append("- Medians of %s runs (OpenFOAM: %d), run round-robin (over sizes too); user time and peak resident memory from `/usr/bin/time -v`, wall "
                "from it for OpenFOAM and from a monotonic clock for polyDual (time rounds to 10 ms); stages are polyDual's own timers (wall): read = parse + faces from elements, primal addr. = what "
                "polyDual does before the dual (the primal's edges are built by the dual stage, together with its "
                "edge links), dual = edges, classification, central points, assembly and quality assessment." % (
