@@ -207,11 +207,16 @@ def main():
                "polyDual does before the dual (the primal's edges are built by the dual stage, together with its "
                "edge links), dual = edges, classification, central points, assembly and quality assessment." % (
                    " / ".join("%d (%s)" % (pdRepeat(size), size) for size in sizes), ofRepeat))
+    out.append("- sys is the kernel's time, nearly all of it zeroing fresh pages (`clear_page_erms` in perf). "
+               "On this VM a page the guest has not touched for a few seconds costs several times more "
+               "(presumably the host reclaiming memory the guest left idle): the same 2.2M-tet run takes 0.1-0.3 s of "
+               "sys right after another one and 0.6-0.9 s after a 5 s pause, as a user's first run would; the "
+               "round-robin puts every large run after the small ones, so these are the slower figures.")
     out.append("- OpenFOAM: gmshToFoam then `polyDualMesh 60 -overwrite`, writeFormat binary, reading the "
                ".msh 2.2 ASCII file; memory is the larger of the two peaks.\n")
-    out.append("| mesh | tets | run | wall s | user s | peak MB | read | primal addr. | dual | write | "
+    out.append("| mesh | tets | run | wall s | user s | sys s | peak MB | read | primal addr. | dual | write | "
                "µs/tet | bytes/tet | speed-up |")
-    out.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    out.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for size in sizes:
         tets, nodes = info[size]
         runs, of = results[size]
@@ -223,8 +228,8 @@ def main():
             st = [statistics.median(r["stages"].get(s, 0) for r in rs) for s in ("read", "primal addressing", "dual", "write")]
             wall = median(rs, "wall")
             rss = median(rs, "rss")
-            out.append("| cube_%s | %d | %s | %.3f | %.3f | %.0f | %.3f | %.3f | %.3f | %.3f | %.2f | %.0f | %s |" % (
-                size, tets, name, wall, median(rs, "user"), rss, *st, 1e6 * wall / tets, rss * 1048576 / tets,
+            out.append("| cube_%s | %d | %s | %.3f | %.3f | %.3f | %.0f | %.3f | %.3f | %.3f | %.3f | %.2f | %.0f | %s |" % (
+                size, tets, name, wall, median(rs, "user"), median(rs, "sys"), rss, *st, 1e6 * wall / tets, rss * 1048576 / tets,
                 "%.1fx" % (ofWall / wall) if ofWall else "-"))
         for key in ("gmshToFoam", "polyDualMesh", "total"):
             rs = of[key]
@@ -233,8 +238,8 @@ def main():
             wall = median(rs, "wall")
             rss = median(rs, "rss")
             label = "OpenFOAM " + ("gmshToFoam + polyDualMesh" if key == "total" else key)
-            out.append("| cube_%s | %d | %s | %.3f | %.3f | %.0f | | | | | %.2f | %.0f | %s |" % (
-                size, tets, label, wall, median(rs, "user"), rss, 1e6 * wall / tets, rss * 1048576 / tets,
+            out.append("| cube_%s | %d | %s | %.3f | %.3f | %.3f | %.0f | | | | | %.2f | %.0f | %s |" % (
+                size, tets, label, wall, median(rs, "user"), median(rs, "sys"), rss, 1e6 * wall / tets, rss * 1048576 / tets,
                 "1.0x" if key == "total" else ""))
     out.append("")
     # Linearity: per-tet time and memory of each run, between the two largest meshes.
