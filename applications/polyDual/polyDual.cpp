@@ -307,6 +307,9 @@ int main(int argc, char** argv)
                 d = countEntities(result, true);
             fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "dual", d.vertices, d.edges, d.faces, d.solids);
             fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges, dualReport.featurePoints);
+            if (dualReport.liftedCapTets > 0)
+                fmt::print("  cap tets (flat, on a curved wall): {} central points lifted off the wall\n",
+                           dualReport.liftedCapTets);
             if (dualReport.surfacePoints > 0)
                 fmt::print("  internal surfaces: the cells of {} points split into the surfaces' two sides\n", dualReport.surfacePoints);
             if (dualReport.badCellsBeforeRepair > 0)

@@ -56,6 +56,7 @@ struct DualReport
     label featurePoints = 0;
     label splitEdges = 0;  // boundary edges that contribute a midpoint
     label keptPoints = 0;  // primal points that are dual points
+    label liftedCapTets = 0; // flat tets on the wall whose central point was lifted off it
     label nonManifoldEdges = 0;
     label primalEdges = 0; // edges of the primal mesh (for the summary)
     // Repair (cells are dual cells = primal points):
@@ -83,8 +84,10 @@ struct DualReport
 
 // Dual points of a primal cell and a primal boundary face by `rule` (tets and triangles; other
 // shapes use OpenFOAM's centroid). cellCentres: (nCells); boundaryFaceCentres: (nBoundaryFaces).
-void computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<Vec3>& cellCentres,
-                          std::vector<Vec3>& boundaryFaceCentres);
+// A cap tet (two boundary faces meeting at a shallow angle: a flat tet lying on a curved wall)
+// has its central point lifted off the wall (liftCapTets). Returns the number of cap tets.
+label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<Vec3>& cellCentres,
+                           std::vector<Vec3>& boundaryFaceCentres);
 
 // The dual mesh: cell i is the dual of primal point i (unless repair split a cell: then the
 // cells of point i follow those of point i-1); patches carried over by name and type.

@@ -931,7 +931,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         // room for all of them up front spares it a reallocation of the whole array.
         const auto nKept = std::count_if(in.cls.keepPoint.begin(), in.cls.keepPoint.end(), [](std::uint8_t k) { return k != 0; });
         in.cellCentres.reserve(static_cast<std::size_t>(primal.nCells() + primal.nBoundaryFaces() + in.cls.nSplitEdges + nKept));
-        computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
+        report.liftedCapTets = computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
     }
 
     in.cutFaces = &options.cutFaces;

@@ -59,6 +59,7 @@ void addReport(DualReport& total, const DualReport& r, const std::vector<label>&
     total.featurePoints += r.featurePoints;
     total.splitEdges += r.splitEdges;
     total.keptPoints += r.keptPoints;
+    total.liftedCapTets += r.liftedCapTets;
     total.nonManifoldEdges += r.nonManifoldEdges;
     total.badCellsBeforeRepair += r.badCellsBeforeRepair;
     total.badCellsAfterRepair += r.badCellsAfterRepair;

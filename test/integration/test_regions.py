@@ -1,7 +1,8 @@
 """Issue 9: multi-region meshes. Gmsh physical volumes become regions; a primal point on an
 interface gets one dual cell per region around it, the interface is preserved like a boundary
 and its dual faces form a faceZone. Shown on two boxes sharing a face (fluid, solid) and a
-sphere of a second material inside a box, each at two sizes: checkMesh passes; the cellZones
+sphere of a second material inside a box, each at two sizes (and the sphere at a size where
+Gmsh leaves a flat "cap" tet on it): checkMesh passes; the cellZones
 partition the cells, each zone's volume equals the primal zone's and the interface faceZone's
 area equals the primal interface's to 1e-12 relative; no dual cell straddles an interface;
 -regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh;
@@ -152,6 +153,16 @@ class Regions(unittest.TestCase):
         rv = cell_volumes(redone)
         for i in range(len(names)):
             self.assertLess(abs(rv[redone_region == i].sum() - dv[dual_region == i].sum()), 1e-12)
+        return out
+
+    def test_cap_tet_on_the_sphere(self):
+        # At this size Gmsh leaves a flat tet on the sphere's fluid side, all four points on the
+        # interface: its central point is lifted off the wall (dual/computeCentralPoints.cpp);
+        # left on it, the ridge edge's dual face lay in the interface (an inverted face pyramid,
+        # non-orthogonality 70 deg) and checkMesh failed whatever the repair.
+        out = self.check_regions(self.mesh("sphere_material", 0.07), "sphere_material_cap", ("fluid", "core"))
+        self.assertRegex(out, r"cap tets \(flat, on a curved wall\): 1 central points lifted off the wall")
+        self.assertIn("repaired 0 cells", out)
 
     def test_no_dual_cell_straddles_the_interface(self):
         # Two boxes: every point of a fluid cell has x <= 1, of a solid cell x >= 1.
