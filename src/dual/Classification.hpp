@@ -3,6 +3,7 @@
 // points (corners), and which boundary edges split dual boundary faces.
 #include "mesh/PolyMesh.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -43,5 +44,21 @@ struct Classification
 };
 
 Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOptions& options);
+
+// The edges of the two sides of boundary face f (a mesh face id) at its point p, in the loop's
+// order: the side leaving p and the side arriving at p.
+struct SidesAtPoint
+{
+    label leaving;
+    label arriving;
+};
+inline SidesAtPoint boundarySidesAt(const Classification& cls, const PolyMesh& mesh, label f, label p)
+{
+    const auto loop = mesh.faces[f];
+    const auto sideEdges = cls.boundaryFaceEdges[f - mesh.nInternalFaces()];
+    const std::size_t k = loop.size();
+    const auto at = static_cast<std::size_t>(std::find(loop.begin(), loop.end(), p) - loop.begin());
+    return {sideEdges[at], sideEdges[(at + k - 1) % k]};
+}
 
 } // namespace pd

@@ -646,7 +646,6 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     };
     // Only the boundary faces around each point and their edges (the classification made them).
     const labelCompactList& pointBoundaryFaces = cls.pointBoundaryFaces;
-    const labelCompactList& boundaryFaceEdges = cls.boundaryFaceEdges;
     assembleInChunks(boundarySets, [&](int chunk, std::vector<label>& loop, auto& emit) {
             std::vector<Corner> corners;
             std::vector<bool> visited;
@@ -656,11 +655,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                 corners.clear();
                 for (label f : pointBoundaryFaces[p])
                 {
-                    const auto face = faces[f];
-                    const label k = static_cast<label>(face.size());
-                    const label i = static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
-                    const auto fe = boundaryFaceEdges[f - nInternal];
-                    corners.push_back({f, fe[i], fe[(i + k - 1) % k]});
+                    const SidesAtPoint sides = boundarySidesAt(cls, primal, f, p);
+                    corners.push_back({f, sides.leaving, sides.arriving});
                 }
                 if (corners.empty()) continue;
                 visited.assign(corners.size(), false);

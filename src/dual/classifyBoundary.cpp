@@ -109,12 +109,8 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
             seen.clear();
             for (label f : pointBoundaryFaces[p])
             {
-                const auto loop = mesh.faces[f];
-                const auto fe = cls.boundaryFaceEdges[f - nInternal];
-                const std::size_t k = loop.size();
-                const std::size_t at =
-                    static_cast<std::size_t>(std::find(loop.begin(), loop.end(), p) - loop.begin());
-                for (const label e : {fe[at], fe[(at + k - 1) % k]})
+                const SidesAtPoint sides = boundarySidesAt(cls, mesh, f, p);
+                for (const label e : {sides.leaving, sides.arriving})
                 {
                     if (e == NO_INDEX || std::find(seen.begin(), seen.end(), e) != seen.end())
                         continue;
