@@ -84,12 +84,10 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
         // of p's link (a graph on p's neighbours: face (p, a, ..., b) joins a and b); the cut
         // faces form a path between the two neighbours along the free edge; the closing path
         // runs between them through uncut internal faces, avoiding the cut path's inner
-        // vertices, and costs each face its distance from the surface's plane at p.
-        if (onBoundary)
-        {
-            ++unsplit; // a free edge reaching the wall: not handled
-            continue;
-        }
+        // vertices, and costs each face its distance from the surface's plane at p. At a wall
+        // point (a free edge reaching the wall) the link is a disc whose rim is p's boundary
+        // edges, and the cut path runs from the rim (the surface's edge in the wall) to the
+        // free edge's neighbour: the closing path runs from there to any other rim point.
         auto sidesAtP = [&](label f, label& a, label& b)
         {
             const auto loop = primal.faces[f];
@@ -128,6 +126,29 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
         {
             ++unsplit;
             continue;
+        }
+        // The rim of a wall point's link: the far ends of its boundary edges.
+        std::vector<label> rim;
+        for (std::size_t i = 0; i < faces.size(); ++i)
+            if (faces[i] >= nInternal)
+            {
+                label a, b;
+                sidesAtP(faces[i], a, b);
+                rim.push_back(a);
+                rim.push_back(b);
+            }
+        std::sort(rim.begin(), rim.end());
+        rim.erase(std::unique(rim.begin(), rim.end()), rim.end());
+        auto onRim = [&](label q) { return std::binary_search(rim.begin(), rim.end(), q); };
+        if (onBoundary)
+        {
+            // ends[0] on the rim (the surface's edge in the wall), ends[1] the free one.
+            if (onRim(ends[1])) std::swap(ends[0], ends[1]);
+            if (!onRim(ends[0]) || onRim(ends[1]))
+            {
+                ++unsplit;
+                continue;
+            }
         }
         normal = normalised(normal);
         // The surface's wedge at p, in its plane: from the direction of ends[0] to that of
@@ -185,12 +206,16 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
             return it != nodes.end() && *it == q ? static_cast<label>(it - nodes.begin())
                                                  : NO_INDEX;
         };
-        const label source = node(ends[1]), target = node(ends[0]);
-        if (source == NO_INDEX || target == NO_INDEX)
+        // Inside, from ends[1] to ends[0]; at the wall, from the free end to any other rim point.
+        const label source = node(ends[1]), target = onBoundary ? NO_INDEX : node(ends[0]);
+        if (source == NO_INDEX || (!onBoundary && target == NO_INDEX))
         {
             ++unsplit;
             continue;
         }
+        auto isTarget = [&](label n) {
+            return onBoundary ? nodes[n] != ends[0] && onRim(nodes[n]) : n == target;
+        };
         std::vector<char> forbidden(nodes.size(), 0);
         for (label q : inner)
             if (const label n = node(q); n != NO_INDEX) forbidden[n] = 1;
@@ -208,11 +233,17 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
         std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
         cost[source] = 0;
         queue.push({0, source});
+        label reached = NO_INDEX;
         while (!queue.empty())
         {
             const auto [c, n] = queue.top();
             queue.pop();
-            if (c > cost[n] || n == target) continue;
+            if (c > cost[n]) continue;
+            if (isTarget(n))
+            {
+                reached = n;
+                break;
+            }
             for (const auto& [m, l] : adjacent[n])
             {
                 if (forbidden[m]) continue;
@@ -225,13 +256,13 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
                 }
             }
         }
-        if (via[target] == links.size())
+        if (reached == NO_INDEX)
         {
             ++unsplit;
             continue;
         }
         std::vector<std::size_t> path;
-        for (label n = target; n != source;)
+        for (label n = reached; n != source;)
         {
             const std::size_t l = via[n];
             path.push_back(links[l].second.second);

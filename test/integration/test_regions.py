@@ -8,8 +8,8 @@ area equals the primal interface's to 1e-12 relative; no dual cell straddles an 
 -regions split writes per-region meshes with mappedWall patch pairs that each pass checkMesh;
 NETGEN materials and OpenFOAM cellZones are regions too.
 Internal surfaces with fluid on both sides (a plate dividing a box; a square plate and a tilted
-disc with free edges inside the box): a faceZone with the primal surface's area, or with
--baffles two wall patches of that area."""
+disc with free edges inside the box, a fin standing on a wall): a faceZone with the primal
+surface's area, or with -baffles two wall patches of that area."""
 import os
 import re
 import unittest
@@ -243,9 +243,10 @@ class Regions(unittest.TestCase):
                              "-format", "msh22")
 
     def test_surfaces_with_free_edges(self):
-        # A square plate and a tilted disc inside a box, their edges free in the fluid: the
-        # cells of their points split into the two sides (the cut closed beyond the edge).
-        for geo, name in (("plate_embedded", "plate"), ("disc_tilted", "disc")):
+        # A square plate and a tilted disc inside a box, their edges free in the fluid, and a
+        # fin standing on the floor (two free edges end on the wall): the cells of their points
+        # split into the two sides (the cut closed beyond the edge, at the wall down to it).
+        for geo, name in (("plate_embedded", "plate"), ("disc_tilted", "disc"), ("fin_on_wall", "fin")):
             for size in (0.1, 0.06):
                 with self.subTest(geometry=geo, size=size):
                     msh = self.free_surface(geo, size)
