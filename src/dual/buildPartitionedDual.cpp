@@ -208,8 +208,8 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         PolyMesh dual = buildDualMesh(primal, cutOptions, report);
         if (report.unsplitCutPoints > 0)
             out.notes.push_back(std::to_string(report.unsplitCutPoints) +
-                                " points of internal surfaces (on a free edge that reaches a wall, "
-                                "or where the surface branches) "
+                                " points of internal surfaces (where the surface branches, or a free "
+                                "edge meets the wall but not along the surface's edge in it) "
                                 "keep one dual cell: the surface is open there");
         std::vector<Zone> cellZones;
         if (!regionNames[0].empty())
