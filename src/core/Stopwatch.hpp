@@ -7,7 +7,8 @@
 namespace pd
 {
 
-// Peak resident set size of this process in bytes (getrusage).
+// Peak resident set size of this program in bytes (VmHWM: not counting the process it was
+// started from, as getrusage would).
 std::size_t peakResidentBytes();
 
 // Records named stages with their wall time; prints a "stage ... done" line as each ends

@@ -101,6 +101,17 @@ class OddInput(unittest.TestCase):
         peak = float(re.search(r"peak memory ([\d.]+) MB", out).group(1))
         self.assertLess(peak, 100)
 
+    def test_reported_peak_is_polyDuals_own(self):
+        # Started from a process holding 300 MB (a script, say), polyDual reports its own peak:
+        # Linux carries getrusage's maxrss across exec, /proc's VmHWM is the program's.
+        ballast = bytearray(b"\x01") * (300 << 20)
+        _, out = self.convert("peak", self.text)
+        del ballast
+        peak = float(re.search(r"peak memory ([\d.]+) MB", out).group(1))
+        self.assertLess(peak, 100)
+        for stage in re.findall(r"^  (?:read|dual|write) .* peak\s+([\d.]+) MB", out, re.M):
+            self.assertLess(float(stage), 100)
+
     @staticmethod
     def elements_of(text):
         head, rest = text.split("$Elements\n", 1)
