@@ -129,7 +129,7 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
         }
         // The rim of a wall point's link: the far ends of its boundary edges.
         std::vector<label> rim;
-        for (std::size_t i = 0; i < faces.size(); ++i)
+        for (std::size_t i = 0; i < faces.size() && onBoundary; ++i)
             if (faces[i] >= nInternal)
             {
                 label a, b;
