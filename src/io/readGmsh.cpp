@@ -778,7 +778,7 @@ class GmshReader
     // only the element number and type of every line, which fixes each chunk's place in the
     // final arrays; the second parses the lines straight into that place. Per-chunk arrays
     // and their concatenation would leave freed blocks in the heap under every later peak
-    // (300k tets: 83 -> 74 MB peak; the count pass costs less than the copies it replaces).
+    // (300k tets: 83 -> 72 MB peak; the count pass costs less than the copies it replaces).
     bool fastElements2(long n)
     {
         const char *begin, *end;
