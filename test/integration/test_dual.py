@@ -1,4 +1,4 @@
-"""Issue 3: the polyhedral dual on real Gmsh meshes, judged by OpenFOAM's checkMesh and by
+"""Issue 3: the polyhedral dual on real Gmsh meshes (tets, and prism layers under tets), judged by OpenFOAM's checkMesh and by
 invariants computed with an independent reader: counts as thesis table 5.1 predicts, closed
 cells, exact volume with -boundary preserve, corners and feature-edge midpoints kept, dual
 boundary faces on one patch each, and the dual of the dual."""
@@ -16,6 +16,7 @@ MESHES = {
     "channel_cylinder": ("channel_cylinder.geo", "3e-3", "2e-3"),
     "sphere_in_box": ("sphere_in_box.geo", "0.12", "0.07"),
     "hole_and_void": ("hole_and_void.geo", "0.15", "0.09"),
+    "prism_layers": ("prism_layers.geo", "0.1", "0.06"),  # mixed: prisms under tets
 }
 
 
@@ -49,6 +50,17 @@ class Dual(unittest.TestCase):
                 with self.subTest(mesh=name, level=level):
                     self.check_one(name, level)
 
+    def test_prism_layers_are_a_mixed_mesh(self):
+        # The invariants above hold for it; here, that it is the mixed mesh it is meant to be.
+        for level in ("coarse", "fine"):
+            types = {}
+            lines = open(primal_mesh("prism_layers", level)).read().split("\n")
+            j = lines.index("$Elements")
+            for l in lines[j + 2:j + 2 + int(lines[j + 1])]:
+                types[l.split()[1]] = types.get(l.split()[1], 0) + 1
+            self.assertGreater(types.get("6", 0), 0, types)  # prisms
+            self.assertGreater(types.get("4", 0), 0, types)  # tets
+
     def check_one(self, name, level):
         P, D, case, out = self.convert(name, level)
         r = t.checkMesh(case)
@@ -65,7 +77,7 @@ class Dual(unittest.TestCase):
         dualPoints = {key(p) for p in D.points}
         pointPatches, edgePatches = boundary_patch_sets(P)
         corners = [p for p, s in pointPatches.items() if len(s) >= 3]
-        if name in ("cube", "sphere_in_box"):  # the box's own corners (on one or two patches)
+        if name in ("cube", "sphere_in_box", "prism_layers"):  # the box's own corners (on one or two patches)
             box = [i for i, x in enumerate(P.points) if np.all((np.abs(x) < 1e-12) | (np.abs(x - 1) < 1e-12))]
             self.assertEqual(len(box), 8)
             corners += box
