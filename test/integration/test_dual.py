@@ -1,4 +1,4 @@
-"""Issue 3: the polyhedral dual on real Gmsh meshes (tets, and prism layers under tets), judged by OpenFOAM's checkMesh and by
+"""Issue 3: the polyhedral dual on real Gmsh meshes (tets; prism or hex layers under tets), judged by OpenFOAM's checkMesh and by
 invariants computed with an independent reader: counts as thesis table 5.1 predicts, closed
 cells, exact volume with -boundary preserve, corners and feature-edge midpoints kept, dual
 boundary faces on one patch each, and the dual of the dual."""
@@ -17,6 +17,7 @@ MESHES = {
     "sphere_in_box": ("sphere_in_box.geo", "0.12", "0.07"),
     "hole_and_void": ("hole_and_void.geo", "0.15", "0.09"),
     "prism_layers": ("prism_layers.geo", "0.1", "0.06"),  # mixed: prisms under tets
+    "hex_layers": ("hex_layers.geo", "0.1", "0.06"),  # mixed: hexes, pyramids, tets
 }
 
 
@@ -50,16 +51,19 @@ class Dual(unittest.TestCase):
                 with self.subTest(mesh=name, level=level):
                     self.check_one(name, level)
 
-    def test_prism_layers_are_a_mixed_mesh(self):
-        # The invariants above hold for it; here, that it is the mixed mesh it is meant to be.
-        for level in ("coarse", "fine"):
-            types = {}
-            lines = open(primal_mesh("prism_layers", level)).read().split("\n")
-            j = lines.index("$Elements")
-            for l in lines[j + 2:j + 2 + int(lines[j + 1])]:
-                types[l.split()[1]] = types.get(l.split()[1], 0) + 1
-            self.assertGreater(types.get("6", 0), 0, types)  # prisms
-            self.assertGreater(types.get("4", 0), 0, types)  # tets
+    def test_layered_meshes_are_mixed(self):
+        # The invariants above hold for them; here, that they are the mixed meshes they are
+        # meant to be (Gmsh element types: 4 tet, 5 hex, 6 prism, 7 pyramid).
+        for name, wanted in (("prism_layers", ("6", "4")), ("hex_layers", ("5", "7", "4"))):
+            for level in ("coarse", "fine"):
+                types = {}
+                with open(primal_mesh(name, level)) as f:
+                    lines = f.read().split("\n")
+                j = lines.index("$Elements")
+                for l in lines[j + 2:j + 2 + int(lines[j + 1])]:
+                    types[l.split()[1]] = types.get(l.split()[1], 0) + 1
+                for kind in wanted:
+                    self.assertGreater(types.get(kind, 0), 0, (name, level, types))
 
     def check_one(self, name, level):
         P, D, case, out = self.convert(name, level)
@@ -77,7 +81,7 @@ class Dual(unittest.TestCase):
         dualPoints = {key(p) for p in D.points}
         pointPatches, edgePatches = boundary_patch_sets(P)
         corners = [p for p, s in pointPatches.items() if len(s) >= 3]
-        if name in ("cube", "sphere_in_box", "prism_layers"):  # the box's own corners (on one or two patches)
+        if name in ("cube", "sphere_in_box", "prism_layers", "hex_layers"):  # the box's own corners (on one or two patches)
             box = [i for i, x in enumerate(P.points) if np.all((np.abs(x) < 1e-12) | (np.abs(x - 1) < 1e-12))]
             self.assertEqual(len(box), 8)
             corners += box
