@@ -45,8 +45,7 @@ label liftCapTets(const PolyMesh& primal, const std::vector<char>& isTet, std::v
         i = end;
         if (!two || !isTet[c]) continue;
         const auto f0 = faces[face0], f1 = faces[face1];
-        const Vec3 n0 = normalised(cross(points[f0[1]] - points[f0[0]], points[f0[2]] - points[f0[0]]));
-        const Vec3 n1 = normalised(cross(points[f1[1]] - points[f1[0]], points[f1[2]] - points[f1[0]]));
+        const Vec3 n0 = normalised(newellNormal(f0, points)), n1 = normalised(newellNormal(f1, points));
         if (dot(n0, n1) < capCosine) continue;
         const Vec3 inward = -1.0 * normalised(n0 + n1);
         double edgeSum = 0;
