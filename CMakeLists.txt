@@ -14,7 +14,7 @@ option(POLYDUAL_TESTS "Build the unit tests" ON)
 # Assertion tiers (geogram-style): 0 = always-on checks only, 1 = debug, 2 = paranoid.
 set(POLYDUAL_ASSERT_LEVEL "" CACHE STRING "0 always, 1 debug, 2 paranoid (default: 1 for Debug, 0 otherwise)")
 
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wshadow)
 if(POLYDUAL_WERROR)
   add_compile_options(-Werror)
 endif()

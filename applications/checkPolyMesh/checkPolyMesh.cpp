@@ -24,20 +24,23 @@ int main(int argc, char* argv[])
     po::options_description options(
         "Usage: checkPolyMesh [-case DIR] [-allGeometry] [-allTopology] [-json FILE] [-writeSets]\n"
         "Checks DIR/constant/polyMesh as OpenFOAM's checkMesh does, plus polyhedral checks.\n"
-        "Exit status: 0 mesh OK, 1 a counted check failed (or the mesh is unreadable), 2 bad usage.\n\n"
+        "Exit status: 0 mesh OK, 1 a counted check failed (or the mesh is unreadable), 2 bad "
+        "usage.\n\n"
         "Options");
-    options.add_options()
-        ("help,h", "print this help")
-        ("case", po::value(&caseDir)->default_value("."), "case directory (or a polyMesh directory)")
-        ("allGeometry", po::bool_switch(&allGeometry), "also the -allGeometry checks of checkMesh")
-        ("allTopology", po::bool_switch(&allTopology), "also the -allTopology checks of checkMesh")
-        ("json", po::value(&jsonFile), "write every figure and offending id to FILE as JSON")
-        ("writeSets", po::bool_switch(&writeSets),
-         "write the offending cells to DIR/postProcessing/checkPolyMesh/offendingCells.vtu (ParaView)");
+    options.add_options()("help,h", "print this help")("case",
+                                                       po::value(&caseDir)->default_value("."),
+                                                       "case directory (or a polyMesh directory)")(
+        "allGeometry", po::bool_switch(&allGeometry), "also the -allGeometry checks of checkMesh")(
+        "allTopology", po::bool_switch(&allTopology), "also the -allTopology checks of checkMesh")(
+        "json", po::value(&jsonFile), "write every figure and offending id to FILE as JSON")(
+        "writeSets", po::bool_switch(&writeSets),
+        "write the offending cells to DIR/postProcessing/checkPolyMesh/offendingCells.vtu "
+        "(ParaView)");
     po::variables_map vm;
     try
     {
-        const auto style = po::command_line_style::default_style | po::command_line_style::allow_long_disguise;
+        const auto style =
+            po::command_line_style::default_style | po::command_line_style::allow_long_disguise;
         po::store(po::command_line_parser(argc, argv).options(options).style(style).run(), vm);
         if (vm.count("help"))
         {
@@ -58,7 +61,8 @@ int main(int argc, char* argv[])
         if (allTopology) std::cout << "Enabling all (cell, face, edge, point) topology checks.\n\n";
         if (allGeometry) std::cout << "Enabling all geometry checks.\n\n";
         const pd::PolyMesh mesh = pd::readFoamMesh(caseDir);
-        const pd::check::MeshCheckResult result = pd::check::runMeshChecks(mesh, {allGeometry, allTopology});
+        const pd::check::MeshCheckResult result =
+            pd::check::runMeshChecks(mesh, {allGeometry, allTopology});
         std::cout << result.text;
         if (!jsonFile.empty())
         {

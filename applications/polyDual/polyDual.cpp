@@ -5,22 +5,22 @@
 #include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
 #include "dual/DualMesh.hpp"
+#include "dual/PartitionedDual.hpp"
 #include "io/caseSkeleton.hpp"
 #include "io/foamMesh.hpp"
-#include "dual/PartitionedDual.hpp"
 #include "io/readMesh.hpp"
-#include "mesh/Addressing.hpp"
-#include "mesh/meshGeometry.hpp"
 #include "io/writeDolfyn.hpp"
 #include "io/writeVtk.hpp"
+#include "mesh/Addressing.hpp"
+#include "mesh/meshGeometry.hpp"
 
-#include <numeric>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
 #include <iostream>
+#include <numeric>
 
 namespace po = boost::program_options;
 using namespace pd;
@@ -58,8 +58,8 @@ std::vector<std::string> dictionaryArguments(const std::string& caseDir)
         std::istringstream words(line);
         std::string key, value;
         if (!(words >> key)) continue;
-        if (key == "FoamFile" || key == "{" || key == "}" || key.rfind("version", 0) == 0 || key == "format" ||
-            key == "class" || key == "object" || key == "location")
+        if (key == "FoamFile" || key == "{" || key == "}" || key.rfind("version", 0) == 0 ||
+            key == "format" || key == "class" || key == "object" || key == "location")
             continue;
         std::getline(words, value);
         while (!value.empty() && (value.back() == ';' || value.back() == ' ')) value.pop_back();
@@ -84,42 +84,54 @@ int main(int argc, char** argv)
 
     po::options_description options(
         "Usage: polyDual [options] INPUT\n\n"
-        "Converts the mesh INPUT (Gmsh .msh 2.2/4.1 ASCII or binary, NETGEN .vol or .neu, or an OpenFOAM\n"
+        "Converts the mesh INPUT (Gmsh .msh 2.2/4.1 ASCII or binary, NETGEN .vol or .neu, or an "
+        "OpenFOAM\n"
         "case directory: any polyMesh, ASCII, binary or gzip) into its polyhedral dual and writes\n"
         "it to <case>/constant/polyMesh. Options may also be given as 'name value;' lines in\n"
         "<case>/system/polyDualDict; the command line wins.\n\nOptions");
-    options.add_options()
-        ("help,h", "print this help and exit")
-        ("case", po::value(&caseDir)->default_value("."), "case directory to write constant/polyMesh into")
-        ("noDual", po::bool_switch(&noDual), "write the primal mesh as read (face-addressed), no dual")
-        ("format", po::value(&format)->default_value("binary"), "polyMesh write format: ascii | binary")
-        ("compress", po::bool_switch(&compress), "gzip the polyMesh files (.gz)")
-        ("featureAngle", po::value(&featureAngle)->default_value(30),
-         "boundary edges whose faces' normals differ by more than this angle (degrees) are feature edges")
-        ("centre", po::value(&centre)->default_value("hybrid"),
-         "central points of primal cells and boundary triangles: centroid | circumcentre | hybrid")
-        ("boundary", po::value(&boundary)->default_value("preserve"),
-         "preserve: dual boundary lies exactly on the primal one; smooth: thesis' basic rule "
-         "(face centres joined directly away from features)")
-        ("regions", po::value(&regionsMode)->default_value("zones"),
-         "meshes with several regions (Gmsh physical volumes, NETGEN materials, cellZones): zones = one mesh, "
-         "a dual cell per region at each interface point, regions as cellZones and interfaces as faceZones | "
-         "split = each region its own mesh, constant/<region>/polyMesh, interfaces as mappedWall patch pairs | "
-         "ignore = one region")
-        ("baffles", po::bool_switch(&baffles),
-         "internal surfaces (Gmsh physical surfaces inside a volume) become pairs of wall patches "
-         "<name>_master / <name>_slave, as OpenFOAM's createBaffles makes them (default: a faceZone <name>)")
-        ("numbering", po::value(&numbering)->default_value("spatial"),
-         "Gmsh/NETGEN input: spatial = nodes along a space-filling curve and elements by their lowest node "
-         "(fast, and the dual's cells come out in a compact, solver-friendly order) | input = dual cell i is "
-         "the i-th used node of the file")
-        ("noRepair", po::bool_switch(&noRepair),
-         "do not repair dual cells that fail the quality limits (for studying the raw dual)")
-        ("dolfyn", po::value(&dolfynName), "also write DOLFYN files NAME.dge (and NAME.vrt/.cel/.bnd/.inp for "
-         "tet/pyramid/prism/hex meshes)")
-        ("dolfynBinary", po::bool_switch(&dolfynBinary), "write NAME.dge as gfortran-unformatted binary, not ASCII")
-        ("vtk", po::value(&vtkFile), "also write FILE.vtu (VTK_POLYHEDRON cells) and FILE_boundary.vtp for ParaView")
-        ("quiet", po::bool_switch(&quiet), "print only errors and the final summary");
+    options.add_options()("help,h", "print this help and exit")(
+        "case", po::value(&caseDir)->default_value("."),
+        "case directory to write constant/polyMesh into")(
+        "noDual", po::bool_switch(&noDual),
+        "write the primal mesh as read (face-addressed), no dual")(
+        "format", po::value(&format)->default_value("binary"),
+        "polyMesh write format: ascii | binary")("compress", po::bool_switch(&compress),
+                                                 "gzip the polyMesh files (.gz)")(
+        "featureAngle", po::value(&featureAngle)->default_value(30),
+        "boundary edges whose faces' normals differ by more than this angle (degrees) are feature "
+        "edges")(
+        "centre", po::value(&centre)->default_value("hybrid"),
+        "central points of primal cells and boundary triangles: centroid | circumcentre | hybrid")(
+        "boundary", po::value(&boundary)->default_value("preserve"),
+        "preserve: dual boundary lies exactly on the primal one; smooth: thesis' basic rule "
+        "(face centres joined directly away from features)")(
+        "regions", po::value(&regionsMode)->default_value("zones"),
+        "meshes with several regions (Gmsh physical volumes, NETGEN materials, cellZones): zones = "
+        "one mesh, "
+        "a dual cell per region at each interface point, regions as cellZones and interfaces as "
+        "faceZones | "
+        "split = each region its own mesh, constant/<region>/polyMesh, interfaces as mappedWall "
+        "patch pairs | "
+        "ignore = one region")(
+        "baffles", po::bool_switch(&baffles),
+        "internal surfaces (Gmsh physical surfaces inside a volume) become pairs of wall patches "
+        "<name>_master / <name>_slave, as OpenFOAM's createBaffles makes them (default: a faceZone "
+        "<name>)")("numbering", po::value(&numbering)->default_value("spatial"),
+                   "Gmsh/NETGEN input: spatial = nodes along a space-filling curve and elements by "
+                   "their lowest node "
+                   "(fast, and the dual's cells come out in a compact, solver-friendly order) | "
+                   "input = dual cell i is "
+                   "the i-th used node of the file")(
+        "noRepair", po::bool_switch(&noRepair),
+        "do not repair dual cells that fail the quality limits (for studying the raw dual)")(
+        "dolfyn", po::value(&dolfynName),
+        "also write DOLFYN files NAME.dge (and NAME.vrt/.cel/.bnd/.inp for "
+        "tet/pyramid/prism/hex meshes)")(
+        "dolfynBinary", po::bool_switch(&dolfynBinary),
+        "write NAME.dge as gfortran-unformatted binary, not ASCII")(
+        "vtk", po::value(&vtkFile),
+        "also write FILE.vtu (VTK_POLYHEDRON cells) and FILE_boundary.vtp for ParaView")(
+        "quiet", po::bool_switch(&quiet), "print only errors and the final summary");
     po::options_description hidden;
     hidden.add_options()("input", po::value(&input));
     po::options_description all;
@@ -130,27 +142,41 @@ int main(int argc, char** argv)
     po::variables_map vm;
     try
     {
-        const auto style = po::command_line_style::default_style | po::command_line_style::allow_long_disguise;
-        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).style(style).run(), vm);
+        const auto style =
+            po::command_line_style::default_style | po::command_line_style::allow_long_disguise;
+        po::store(po::command_line_parser(argc, argv)
+                      .options(all)
+                      .positional(positional)
+                      .style(style)
+                      .run(),
+                  vm);
         if (vm.count("help"))
         {
-            std::cout << options << "\nExit status: 0 success, 1 bad input (message names file and line), 2 bad usage.\n";
+            std::cout << options
+                      << "\nExit status: 0 success, 1 bad input (message names file and line), 2 "
+                         "bad usage.\n";
             return 0;
         }
         const std::string caseForDict = vm.count("case") ? vm["case"].as<std::string>() : ".";
         const auto dictArgs = dictionaryArguments(caseForDict);
-        if (!dictArgs.empty()) po::store(po::command_line_parser(dictArgs).options(options).run(), vm);
+        if (!dictArgs.empty())
+            po::store(po::command_line_parser(dictArgs).options(options).run(), vm);
         po::notify(vm);
         if (input.empty()) throw UsageError("no INPUT mesh given (see polyDual --help)");
-        if (format != "ascii" && format != "binary") throw UsageError("-format must be ascii or binary");
+        if (format != "ascii" && format != "binary")
+            throw UsageError("-format must be ascii or binary");
         if (centre != "centroid" && centre != "circumcentre" && centre != "hybrid")
             throw UsageError("-centre must be centroid, circumcentre or hybrid");
-        if (boundary != "preserve" && boundary != "smooth") throw UsageError("-boundary must be preserve or smooth");
-        if (numbering != "spatial" && numbering != "input") throw UsageError("-numbering must be spatial or input");
+        if (boundary != "preserve" && boundary != "smooth")
+            throw UsageError("-boundary must be preserve or smooth");
+        if (numbering != "spatial" && numbering != "input")
+            throw UsageError("-numbering must be spatial or input");
         if (regionsMode != "zones" && regionsMode != "split" && regionsMode != "ignore")
             throw UsageError("-regions must be zones, split or ignore");
-        if (regionsMode == "split" && noDual) throw UsageError("-regions split needs the dual (not -noDual)");
-        if (!(featureAngle >= 0 && featureAngle <= 180)) throw UsageError("-featureAngle must be in [0, 180]");
+        if (regionsMode == "split" && noDual)
+            throw UsageError("-regions split needs the dual (not -noDual)");
+        if (!(featureAngle >= 0 && featureAngle <= 180))
+            throw UsageError("-featureAngle must be in [0, 180]");
     }
     catch (const po::error& e)
     {
@@ -174,32 +200,51 @@ int main(int argc, char** argv)
         if (!quiet) fmt::print("polyDual: {} -> {}/constant/polyMesh\n", input, caseDir);
         timer.start("read");
         InputReport inputReport;
-        PolyMesh primal = readMesh(input, inputReport, numbering == "input" ? MeshOrder::input : MeshOrder::spatial);
+        PolyMesh primal = readMesh(input, inputReport,
+                                   numbering == "input" ? MeshOrder::input : MeshOrder::spatial);
         timer.stop();
         if (!quiet)
         {
             fmt::print("  input: {}\n", inputReport.format);
             if (inputReport.higherOrderElements > 0)
-                fmt::print("  note: {} higher-order elements read by their corner nodes only\n", inputReport.higherOrderElements);
+                fmt::print("  note: {} higher-order elements read by their corner nodes only\n",
+                           inputReport.higherOrderElements);
             const auto& c = inputReport.conversion;
-            if (c.unusedPointsDropped > 0) fmt::print("  note: {} nodes used by no volume element dropped\n", c.unusedPointsDropped);
-            if (c.invertedCellsFixed > 0) fmt::print("  note: {} inverted elements re-oriented\n", c.invertedCellsFixed);
-            if (c.defaultFaces > 0) fmt::print("  note: {} boundary faces without a surface element put in patch defaultFaces\n", c.defaultFaces);
+            if (c.unusedPointsDropped > 0)
+                fmt::print("  note: {} nodes used by no volume element dropped\n",
+                           c.unusedPointsDropped);
+            if (c.invertedCellsFixed > 0)
+                fmt::print("  note: {} inverted elements re-oriented\n", c.invertedCellsFixed);
+            if (c.defaultFaces > 0)
+                fmt::print("  note: {} boundary faces without a surface element put in patch "
+                           "defaultFaces\n",
+                           c.defaultFaces);
             if (c.unmatchedBoundaryElements > 0)
-                fmt::print("  note: {} surface elements on no boundary face ignored\n", c.unmatchedBoundaryElements);
+                fmt::print("  note: {} surface elements on no boundary face ignored\n",
+                           c.unmatchedBoundaryElements);
             if (c.internalBoundaryElements > 0)
-                fmt::print("  note: {} surface elements on internal faces kept as faceZones (internal surfaces)\n",
+                fmt::print("  note: {} surface elements on internal faces kept as faceZones "
+                           "(internal surfaces)\n",
                            c.internalBoundaryElements);
         }
 
-        if (!noDual && inputReport.format == "OpenFOAM polyMesh") checkPrimalTopology(primal, input);
+        if (!noDual && inputReport.format == "OpenFOAM polyMesh")
+            checkPrimalTopology(primal, input);
         if (!noDual)
-            if (const label dropped = [&] { PD_PROFILE("remove unused points"); return removeUnusedPoints(primal); }(); dropped > 0 && !quiet)
+            if (const label dropped =
+                    [&]
+                {
+                    PD_PROFILE("remove unused points");
+                    return removeUnusedPoints(primal);
+                }();
+                dropped > 0 && !quiet)
                 fmt::print("  note: {} points used by no face dropped\n", dropped);
         timer.start("primal addressing");
-        // Primal edges are counted where they are built: by the dual (with its edge links), else here.
+        // Primal edges are counted where they are built: by the dual (with its edge links), else
+        // here.
         Counts primalCounts = countEntities(primal, false);
-        const double primalVolume = volumeFromBoundary(primal.faces, primal.nInternalFaces(), primal.points);
+        const double primalVolume =
+            volumeFromBoundary(primal.faces, primal.nInternalFaces(), primal.points);
         timer.stop();
 
         PolyMesh result;
@@ -217,8 +262,9 @@ int main(int argc, char** argv)
             timer.start("dual");
             DualOptions dualOptions;
             dualOptions.featureAngle = featureAngle;
-            dualOptions.centre = centre == "centroid" ? CentreRule::centroid
-                                 : centre == "circumcentre" ? CentreRule::circumcentre : CentreRule::hybrid;
+            dualOptions.centre = centre == "centroid"       ? CentreRule::centroid
+                                 : centre == "circumcentre" ? CentreRule::circumcentre
+                                                            : CentreRule::hybrid;
             dualOptions.preserveBoundary = boundary == "preserve";
             dualOptions.repair = !noRepair;
             try
@@ -227,7 +273,8 @@ int main(int argc, char** argv)
                 partition.regions = regionsMode != "ignore";
                 partition.split = regionsMode == "split";
                 partition.baffles = baffles;
-                PartitionedDual parts = buildPartitionedDual(primal, dualOptions, dualReport, partition);
+                PartitionedDual parts =
+                    buildPartitionedDual(primal, dualOptions, dualReport, partition);
                 result = std::move(parts.mesh);
                 regionMeshes = std::move(parts.regionMeshes);
                 regionMeshNames = std::move(parts.regionNames);
@@ -238,12 +285,16 @@ int main(int argc, char** argv)
                 // The dual builder knows the mesh, not the file it came from.
                 const std::string prefix = e.file() + ": ";
                 const std::string what = e.what();
-                throw InputError(input, 0, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+                throw InputError(input, 0,
+                                 what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
             }
-            primalCounts.edges = dualReport.primalEdges > 0 ? dualReport.primalEdges : static_cast<long>(primal.edges().size());
+            primalCounts.edges = dualReport.primalEdges > 0
+                                     ? dualReport.primalEdges
+                                     : static_cast<long>(primal.edges().size());
             primal = PolyMesh{};
             timer.stop();
-            if (baffles && !partitionNotes.empty()) throw InputError(input, 0, "cannot make baffles: " + partitionNotes.front());
+            if (baffles && !partitionNotes.empty())
+                throw InputError(input, 0, "cannot make baffles: " + partitionNotes.front());
             for (const auto& note : partitionNotes) fmt::print("  warning: {}\n", note);
         }
 
@@ -263,10 +314,14 @@ int main(int argc, char** argv)
                 writeOptions.region = regionMeshNames[r];
                 writeFoamMesh(regionMeshes[r], caseDir, writeOptions);
                 if (!quiet)
-                    fmt::print("  region {}: {} cells -> {}/constant/{}/polyMesh\n", regionMeshNames[r], regionMeshes[r].nCells(),
-                               caseDir, regionMeshNames[r]);
+                    fmt::print("  region {}: {} cells -> {}/constant/{}/polyMesh\n",
+                               regionMeshNames[r], regionMeshes[r].nCells(), caseDir,
+                               regionMeshNames[r]);
             }
-        if (writeCaseSkeleton(caseDir, regionMeshes.empty() ? std::vector<std::string>{} : regionMeshNames) > 0 && !quiet) fmt::print("  note: wrote minimal system/ files so OpenFOAM tools can open the case\n");
+        if (writeCaseSkeleton(caseDir, regionMeshes.empty() ? std::vector<std::string>{}
+                                                            : regionMeshNames) > 0 &&
+            !quiet)
+            fmt::print("  note: wrote minimal system/ files so OpenFOAM tools can open the case\n");
         if (!dolfynName.empty())
         {
             DolfynOptions dolfynOptions;
@@ -274,21 +329,24 @@ int main(int argc, char** argv)
             DolfynReport dolfynReport;
             writeDolfyn(result, dolfynName, dolfynOptions, dolfynReport);
             const DolfynMessages messages = describeDolfyn(dolfynReport, dolfynOptions);
-            if (!quiet) for (const auto& line : messages.notes) fmt::print("  note: {}\n", line);
+            if (!quiet)
+                for (const auto& line : messages.notes) fmt::print("  note: {}\n", line);
             for (const auto& line : messages.warnings) fmt::print("  warning: {}\n", line);
         }
         if (!vtkFile.empty())
         {
             writeVtk(result, vtkFile);
-            if (!quiet) fmt::print("  note: VTK: wrote {} and {}\n", vtkFile, vtkBoundaryPath(vtkFile));
+            if (!quiet)
+                fmt::print("  note: VTK: wrote {} and {}\n", vtkFile, vtkBoundaryPath(vtkFile));
         }
         timer.stop();
 
         const double volume = noDual ? primalVolume : result.totalVolume();
         fmt::print("\nSummary\n");
-        fmt::print("  {:<8s} {:>12s} {:>12s} {:>12s} {:>12s}\n", "", "vertices", "edges", "faces", "solids");
-        fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "primal", primalCounts.vertices, primalCounts.edges,
-                   primalCounts.faces, primalCounts.solids);
+        fmt::print("  {:<8s} {:>12s} {:>12s} {:>12s} {:>12s}\n", "", "vertices", "edges", "faces",
+                   "solids");
+        fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "primal", primalCounts.vertices,
+                   primalCounts.edges, primalCounts.faces, primalCounts.solids);
         if (!noDual)
         {
             Counts d = countEntities(result, false);
@@ -297,26 +355,35 @@ int main(int argc, char** argv)
             // counts (counting edges outright costs as much as building them). Not when the
             // dual changes the domain's topology: baffles cut it open along surfaces, split
             // regions are separate meshes, non-manifold primal edges are pulled apart.
-            const bool sameTopology = !baffles && regionMeshes.empty() && dualReport.nonManifoldEdges == 0;
+            const bool sameTopology =
+                !baffles && regionMeshes.empty() && dualReport.nonManifoldEdges == 0;
             if (sameTopology)
             {
-                const long euler = primalCounts.vertices - primalCounts.edges + primalCounts.faces - primalCounts.solids;
+                const long euler = primalCounts.vertices - primalCounts.edges + primalCounts.faces -
+                                   primalCounts.solids;
                 d.edges = d.vertices + d.faces - d.solids - euler;
             }
             else
                 d = countEntities(result, true);
-            fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "dual", d.vertices, d.edges, d.faces, d.solids);
-            fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges, dualReport.featurePoints);
+            fmt::print("  {:<8s} {:>12d} {:>12d} {:>12d} {:>12d}\n", "dual", d.vertices, d.edges,
+                       d.faces, d.solids);
+            fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges,
+                       dualReport.featurePoints);
             if (dualReport.liftedCapTets > 0)
-                fmt::print("  cap tets (flat, on a curved wall): {} central points lifted off the wall\n",
-                           dualReport.liftedCapTets);
+                fmt::print(
+                    "  cap tets (flat, on a curved wall): {} central points lifted off the wall\n",
+                    dualReport.liftedCapTets);
             if (dualReport.surfacePoints > 0)
-                fmt::print("  internal surfaces: the cells of {} points split into the surfaces' two sides\n", dualReport.surfacePoints);
+                fmt::print("  internal surfaces: the cells of {} points split into the surfaces' "
+                           "two sides\n",
+                           dualReport.surfacePoints);
             if (dualReport.badCellsBeforeRepair > 0)
-                fmt::print("  repaired {} cells ({} failed the quality limits; {} split at re-entrant edges into {} cells, "
+                fmt::print("  repaired {} cells ({} failed the quality limits; {} split at "
+                           "re-entrant edges into {} cells, "
                            "{} primal face centres inserted, {} rounds); {} cells still fail\n",
-                           dualReport.repairedCells, dualReport.badCellsBeforeRepair, dualReport.splitCells,
-                           dualReport.splitPieces, dualReport.insertedFaceCentres, dualReport.repairRounds,
+                           dualReport.repairedCells, dualReport.badCellsBeforeRepair,
+                           dualReport.splitCells, dualReport.splitPieces,
+                           dualReport.insertedFaceCentres, dualReport.repairRounds,
                            dualReport.badCellsAfterRepair);
             else
                 fmt::print("  repaired 0 cells (all cells within the quality limits)\n");
@@ -324,26 +391,31 @@ int main(int argc, char** argv)
             for (std::size_t i = 0; i < shown; ++i)
             {
                 const auto& site = dualReport.repairSites[i];
-                fmt::print("    {} the cell of point {} at ({:.6g} {:.6g} {:.6g})\n", site.split ? "split" : "refined",
-                           site.point, site.location.x, site.location.y, site.location.z);
+                fmt::print("    {} the cell of point {} at ({:.6g} {:.6g} {:.6g})\n",
+                           site.split ? "split" : "refined", site.point, site.location.x,
+                           site.location.y, site.location.z);
             }
             if (dualReport.repairSites.size() > shown)
                 fmt::print("    ... and {} more\n", dualReport.repairSites.size() - shown);
-            fmt::print("  max non-orthogonality {:.2f} deg, max skewness {:.3f}\n", dualReport.maxNonOrthogonality,
-                       dualReport.maxSkewness);
+            fmt::print("  max non-orthogonality {:.2f} deg, max skewness {:.3f}\n",
+                       dualReport.maxNonOrthogonality, dualReport.maxSkewness);
         }
-        fmt::print("  cells {}  faces {}  internal faces {}  points {}  patches {}\n", result.nCells(), result.nFaces(),
-                   result.nInternalFaces(), result.nPoints(), result.patches.size());
+        fmt::print("  cells {}  faces {}  internal faces {}  points {}  patches {}\n",
+                   result.nCells(), result.nFaces(), result.nInternalFaces(), result.nPoints(),
+                   result.patches.size());
         if (!result.cellZones.empty() && !noDual)
         {
             fmt::print("  regions {}:", result.cellZones.size());
-            for (const Zone& z : result.cellZones) fmt::print(" {} ({} cells)", z.name, z.labels.size());
+            for (const Zone& z : result.cellZones)
+                fmt::print(" {} ({} cells)", z.name, z.labels.size());
             fmt::print("\n");
-            for (const Zone& z : result.faceZones) fmt::print("  faceZone {}: {} faces\n", z.name, z.labels.size());
+            for (const Zone& z : result.faceZones)
+                fmt::print("  faceZone {}: {} faces\n", z.name, z.labels.size());
         }
-        fmt::print("  volume {:.12g} (primal {:.12g}, relative change {:.6e})\n", volume, primalVolume,
-                   primalVolume != 0 ? (volume - primalVolume) / primalVolume : 0.0);
-        fmt::print("  time {:.3f} s, peak memory {:.1f} MB\n", timer.total(), peakResidentBytes() / 1048576.0);
+        fmt::print("  volume {:.12g} (primal {:.12g}, relative change {:.6e})\n", volume,
+                   primalVolume, primalVolume != 0 ? (volume - primalVolume) / primalVolume : 0.0);
+        fmt::print("  time {:.3f} s, peak memory {:.1f} MB\n", timer.total(),
+                   peakResidentBytes() / 1048576.0);
         return 0;
     }
     catch (const InputError& e)

@@ -24,12 +24,18 @@ CellShapesReport cellShapeStatistics(const PolyMesh& mesh)
             nQuad += n == 4;
         }
         ++r.cellsByFaces[nFaces];
-        if (nFaces == 6 && nQuad == 6 && nPoints == 8) ++r.nHex;
-        else if (nFaces == 4 && nTri == 4 && nPoints == 4) ++r.nTet;
-        else if (nFaces == 5 && nTri == 4 && nQuad == 1 && nPoints == 5) ++r.nPyramid;
-        else if (nFaces == 5 && nTri == 2 && nQuad == 3 && nPoints == 6) ++r.nPrism;
-        else if (nFaces == 6 && nTri == 2 && nQuad == 4 && nPoints == 7) ++r.nWedge;
-        else if (nFaces == 4 && nTri == 2 && nQuad == 2 && nPoints == 5) ++r.nTetWedge;
+        if (nFaces == 6 && nQuad == 6 && nPoints == 8)
+            ++r.nHex;
+        else if (nFaces == 4 && nTri == 4 && nPoints == 4)
+            ++r.nTet;
+        else if (nFaces == 5 && nTri == 4 && nQuad == 1 && nPoints == 5)
+            ++r.nPyramid;
+        else if (nFaces == 5 && nTri == 2 && nQuad == 3 && nPoints == 6)
+            ++r.nPrism;
+        else if (nFaces == 6 && nTri == 2 && nQuad == 4 && nPoints == 7)
+            ++r.nWedge;
+        else if (nFaces == 4 && nTri == 2 && nQuad == 2 && nPoints == 5)
+            ++r.nTetWedge;
         else
         {
             ++r.nPolyhedra;

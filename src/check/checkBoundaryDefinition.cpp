@@ -15,8 +15,9 @@ BoundaryDefinitionReport checkBoundaryDefinition(const PolyMesh& mesh)
         if (patch.start != nextStart)
         {
             if (!r.failed)
-                r.message = fmt::format("patch {} named {} of type {} should start on face {} but starts on {}",
-                                        p, patch.name, patch.type, nextStart, patch.start);
+                r.message = fmt::format(
+                    "patch {} named {} of type {} should start on face {} but starts on {}", p,
+                    patch.name, patch.type, nextStart, patch.start);
             r.failed = true;
             r.patches.push_back(p);
         }
@@ -25,7 +26,8 @@ BoundaryDefinitionReport checkBoundaryDefinition(const PolyMesh& mesh)
     if (!r.failed && nextStart != mesh.nFaces())
     {
         r.failed = true;
-        r.message = fmt::format("patches end at face {} but the mesh has {} faces", nextStart, mesh.nFaces());
+        r.message = fmt::format("patches end at face {} but the mesh has {} faces", nextStart,
+                                mesh.nFaces());
     }
     return r;
 }

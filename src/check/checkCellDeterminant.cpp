@@ -34,10 +34,15 @@ CellDeterminantReport checkCellDeterminant(const PolyMesh& mesh)
                 if (f < nInternal)
                 {
                     const Vec3 s = S[f] / avgArea;
-                    xx += s.x * s.x; xy += s.x * s.y; xz += s.x * s.z;
-                    yy += s.y * s.y; yz += s.y * s.z; zz += s.z * s.z;
+                    xx += s.x * s.x;
+                    xy += s.x * s.y;
+                    xz += s.x * s.z;
+                    yy += s.y * s.y;
+                    yz += s.y * s.z;
+                    zz += s.z * s.z;
                 }
-            const double d = xx * yy * zz - xx * yz * yz - xy * xy * zz + xy * yz * xz + xz * xy * yz - xz * yy * xz;
+            const double d = xx * yy * zz - xx * yz * yz - xy * xy * zz + xy * yz * xz +
+                             xz * xy * yz - xz * yy * xz;
             det = std::abs(d) / 8.0;
         }
         if (det < 1e-3) r.cells.push_back(c);

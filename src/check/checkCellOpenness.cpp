@@ -32,11 +32,13 @@ CellOpennessReport checkCellOpenness(const PolyMesh& mesh)
     {
         double openness = 0;
         for (int k = 0; k < 3; ++k)
-            openness = std::max(openness, std::abs(sumClosed[c][k]) / (sumMagClosed[c][k] + ROOTVSMALL));
+            openness =
+                std::max(openness, std::abs(sumClosed[c][k]) / (sumMagClosed[c][k] + ROOTVSMALL));
         const Vec3& A = sumMagClosed[c];
         const double minA = std::min({A.x, A.y, A.z}), maxA = std::max({A.x, A.y, A.z});
         const double v = std::max(ROOTVSMALL, V[c]);
-        const double aspect = std::max(maxA / (minA + ROOTVSMALL), (1.0 / 6.0) * (A.x + A.y + A.z) / std::pow(v, 2.0 / 3.0));
+        const double aspect = std::max(maxA / (minA + ROOTVSMALL),
+                                       (1.0 / 6.0) * (A.x + A.y + A.z) / std::pow(v, 2.0 / 3.0));
         r.openness[c] = openness;
         r.aspectRatio[c] = aspect;
         r.maxOpenness = std::max(r.maxOpenness, openness);

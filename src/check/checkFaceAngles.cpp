@@ -36,7 +36,8 @@ FaceAnglesReport checkFaceAngles(const PolyMesh& mesh, double maxDegrees)
                 if (magEdgeNormal >= maxSin)
                 {
                     edgeNormal /= magEdgeNormal;
-                    if (dot(edgeNormal, normal) < SMALL) maxEdgeSin = std::max(maxEdgeSin, magEdgeNormal);
+                    if (dot(edgeNormal, normal) < SMALL)
+                        maxEdgeSin = std::max(maxEdgeSin, magEdgeNormal);
                 }
             }
             ePrev = e10;

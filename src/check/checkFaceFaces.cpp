@@ -23,10 +23,15 @@ std::vector<label> sharedRun(std::span<const label> face, std::span<const label>
     // Start of the run: a shared vertex whose predecessor is not shared.
     std::size_t start = n;
     for (std::size_t i = 0; i < n; ++i)
-        if (shared[i] && !shared[(i + n - 1) % n]) { start = i; break; }
+        if (shared[i] && !shared[(i + n - 1) % n])
+        {
+            start = i;
+            break;
+        }
     if (start == n) return {};
     std::vector<label> run;
-    for (std::size_t k = 0; k < n && shared[(start + k) % n]; ++k) run.push_back(face[(start + k) % n]);
+    for (std::size_t k = 0; k < n && shared[(start + k) % n]; ++k)
+        run.push_back(face[(start + k) % n]);
     if (run.size() != nShared) return {};
     return run;
 }
@@ -50,8 +55,10 @@ FaceFacesReport checkFaceFaces(const PolyMesh& mesh)
         std::vector<std::pair<label, label>> counted;
         for (const auto& [g, one] : common)
         {
-            if (!counted.empty() && counted.back().first == g) ++counted.back().second;
-            else counted.push_back({g, one});
+            if (!counted.empty() && counted.back().first == g)
+                ++counted.back().second;
+            else
+                counted.push_back({g, one});
         }
         bool duplicate = false, disordered = false;
         for (const auto& [g, nCommon] : counted)
@@ -60,8 +67,10 @@ FaceFacesReport checkFaceFaces(const PolyMesh& mesh)
             const label nf = static_cast<label>(face.size()), ng = static_cast<label>(other.size());
             if (nCommon == nf || nCommon == ng)
             {
-                if (nf != ng) duplicate = true;
-                else ++r.nBaffleFaces;
+                if (nf != ng)
+                    duplicate = true;
+                else
+                    ++r.nBaffleFaces;
                 bad.push_back(f);
                 bad.push_back(g);
             }

@@ -17,7 +17,8 @@ FacePyramidsReport checkFacePyramids(const PolyMesh& mesh, double minPyramidVolu
             ++r.nErrors;
             bad = true;
         }
-        if (f < mesh.nInternalFaces() && dot(S[f], C[mesh.neighbour[f]] - xf[f]) / 3.0 < minPyramidVolume)
+        if (f < mesh.nInternalFaces() &&
+            dot(S[f], C[mesh.neighbour[f]] - xf[f]) / 3.0 < minPyramidVolume)
         {
             ++r.nErrors;
             bad = true;

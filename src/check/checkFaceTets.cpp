@@ -65,7 +65,8 @@ FaceTetsReport checkFaceTets(const PolyMesh& mesh, double tol)
         for (std::size_t base = 0; base < n && !baseFound; ++base)
         {
             double q = minFanQuality(face, p, co, true, base);
-            if (internal) q = std::min(q, minFanQuality(face, p, C[mesh.neighbour[f]], false, base));
+            if (internal)
+                q = std::min(q, minFanQuality(face, p, C[mesh.neighbour[f]], false, base));
             baseFound = q > tol;
         }
         if (!baseFound)

@@ -24,14 +24,17 @@ NonOrthogonalityReport checkNonOrthogonality(const PolyMesh& mesh, double severe
         r.cosine[f] = cosine;
         if (cosine < severeCos)
         {
-            if (cosine > SMALL) r.severeFaces.push_back(f);
-            else r.errorFaces.push_back(f);
+            if (cosine > SMALL)
+                r.severeFaces.push_back(f);
+            else
+                r.errorFaces.push_back(f);
         }
         minCos = std::min(minCos, cosine);
         sumCos += cosine;
     }
     r.nInternalFaces = mesh.nInternalFaces();
-    auto degrees = [](double c) { return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / std::numbers::pi; };
+    auto degrees = [](double c)
+    { return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / std::numbers::pi; };
     if (r.nInternalFaces > 0)
     {
         r.maxDegrees = degrees(minCos);

@@ -16,7 +16,8 @@ OrthogonalQualityReport checkOrthogonalQuality(const PolyMesh& mesh, double thre
     const label nCells = mesh.nCells();
     OrthogonalQualityReport r;
     r.quality.assign(nCells, 1.0);
-    auto cosine = [](const Vec3& a, const Vec3& b) { return dot(a, b) / (mag(a) * mag(b) + ROOTVSMALL); };
+    auto cosine = [](const Vec3& a, const Vec3& b)
+    { return dot(a, b) / (mag(a) * mag(b) + ROOTVSMALL); };
     for (label f = 0; f < mesh.nFaces(); ++f)
     {
         const label own = mesh.owner[f];

@@ -19,7 +19,8 @@ bool isPointManifold(label point, const std::vector<label>& facesAtPoint, const 
     {
         const auto face = mesh.faces[facesAtPoint[i]];
         const std::size_t n = face.size();
-        const std::size_t k = static_cast<std::size_t>(std::find(face.begin(), face.end(), point) - face.begin());
+        const std::size_t k =
+            static_cast<std::size_t>(std::find(face.begin(), face.end(), point) - face.begin());
         ends[i] = {face[(k + 1) % n], face[(k + n - 1) % n]};
     }
     std::vector<char> reached(facesAtPoint.size(), 0);
@@ -95,9 +96,12 @@ std::vector<PatchTopology> checkPatchTopology(const PolyMesh& mesh)
             illegal = illegal || j - i > 2;
             i = j;
         }
-        if (patch.size == 0) t.topology = "ok (empty)";
-        else if (illegal) t.topology = "multiply connected (shared edge)";
-        else if (open) t.topology = "ok (non-closed singly connected)";
+        if (patch.size == 0)
+            t.topology = "ok (empty)";
+        else if (illegal)
+            t.topology = "multiply connected (shared edge)";
+        else if (open)
+            t.topology = "ok (non-closed singly connected)";
         else
         {
             bool manifold = true;
@@ -107,9 +111,14 @@ std::vector<PatchTopology> checkPatchTopology(const PolyMesh& mesh)
                 facesAtPoint.clear();
                 for (label f : mesh.pointFaces()[p])
                     if (f >= patch.start && f < patch.start + patch.size) facesAtPoint.push_back(f);
-                if (!isPointManifold(p, facesAtPoint, mesh)) { manifold = false; break; }
+                if (!isPointManifold(p, facesAtPoint, mesh))
+                {
+                    manifold = false;
+                    break;
+                }
             }
-            t.topology = manifold ? "ok (closed singly connected)" : "multiply connected (shared point)";
+            t.topology =
+                manifold ? "ok (closed singly connected)" : "multiply connected (shared point)";
         }
         result.push_back(std::move(t));
     }

@@ -30,7 +30,8 @@ double faceSkewness(const PolyMesh& mesh, label f)
     const auto& C = mesh.cellCentres();
     const Vec3 Cpf = xf[f] - C[mesh.owner[f]];
     if (f < mesh.nInternalFaces())
-        return skewness(mesh.faces[f], mesh.points, xf[f], S[f], Cpf, C[mesh.neighbour[f]] - C[mesh.owner[f]], 0.2);
+        return skewness(mesh.faces[f], mesh.points, xf[f], S[f], Cpf,
+                        C[mesh.neighbour[f]] - C[mesh.owner[f]], 0.2);
     const Vec3 n = normalised(S[f]);
     return skewness(mesh.faces[f], mesh.points, xf[f], S[f], Cpf, n * dot(n, Cpf), 0.4);
 }

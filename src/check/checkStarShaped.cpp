@@ -25,7 +25,8 @@ StarShapedReport checkStarShaped(const PolyMesh& mesh)
         {
             const Vec3& a = mesh.points[face[i]];
             const Vec3& b = mesh.points[face[(i + 1) % n]];
-            const Vec3 area = cross(a - xf[f], b - xf[f]); // 2 x triangle area vector, outward from the owner
+            const Vec3 area =
+                cross(a - xf[f], b - xf[f]); // 2 x triangle area vector, outward from the owner
             const label own = mesh.owner[f];
             minTet[own] = std::min(minTet[own], dot(area, xf[f] - C[own]) / 6.0);
             ++nTets[own];

@@ -39,7 +39,8 @@ UpperTriangularReport checkUpperTriangular(const PolyMesh& mesh)
         }
         order.resize(faces.size());
         std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](label a, label b) { return nbr[a] < nbr[b]; });
+        std::stable_sort(order.begin(), order.end(),
+                         [&](label a, label b) { return nbr[a] < nbr[b]; });
 
         label prevCell = nbr[order[0]];
         label prevFace = faces[order[0]];

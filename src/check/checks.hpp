@@ -27,8 +27,8 @@ inline constexpr double GREAT = 1e15;
 struct BoundaryDefinitionReport
 {
     bool failed = false;
-    std::string message;          // what is wrong with the first bad patch
-    std::vector<label> patches;   // patches whose start does not follow the previous one
+    std::string message;        // what is wrong with the first bad patch
+    std::vector<label> patches; // patches whose start does not follow the previous one
 };
 // Patches contiguous from nInternalFaces to nFaces (polyBoundaryMesh::checkDefinition).
 BoundaryDefinitionReport checkBoundaryDefinition(const PolyMesh& mesh);
@@ -36,7 +36,7 @@ BoundaryDefinitionReport checkBoundaryDefinition(const PolyMesh& mesh);
 struct IllegalCellsReport
 {
     bool failed = false;
-    std::vector<label> cells;     // (<= nCells) cells with fewer than 4 faces
+    std::vector<label> cells; // (<= nCells) cells with fewer than 4 faces
 };
 // Cells with <= 3 faces (checkTopology's "illegalCells").
 IllegalCellsReport checkIllegalCells(const PolyMesh& mesh);
@@ -54,8 +54,8 @@ UnusedPointsReport checkUnusedPoints(const PolyMesh& mesh);
 struct UpperTriangularReport
 {
     bool failed = false;
-    label nCellsWithMultipleFaces = 0;   // cell pairs sharing more than one face (not an error)
-    std::vector<label> faces;            // faces out of order, owner >= neighbour, or multiple
+    label nCellsWithMultipleFaces = 0; // cell pairs sharing more than one face (not an error)
+    std::vector<label> faces;          // faces out of order, owner >= neighbour, or multiple
 };
 // Internal faces sorted by owner then neighbour, owner < neighbour (checkUpperTriangular).
 UpperTriangularReport checkUpperTriangular(const PolyMesh& mesh);
@@ -64,7 +64,7 @@ struct FaceVerticesReport
 {
     bool failed = false;
     label nErrors = 0;
-    std::vector<label> faces;     // faces with out-of-range or repeated vertex labels
+    std::vector<label> faces; // faces with out-of-range or repeated vertex labels
 };
 // Face vertex labels in [0, nPoints) and not repeated in a face (checkFaceVertices).
 FaceVerticesReport checkFaceVertices(const PolyMesh& mesh);
@@ -72,17 +72,18 @@ FaceVerticesReport checkFaceVertices(const PolyMesh& mesh);
 struct CellsZipUpReport
 {
     bool failed = false;
-    label nOpenCells = 0;         // cells with an edge only one of their faces uses
-    std::vector<label> cells;     // open cells and cells with an edge used by > 2 faces
+    label nOpenCells = 0;     // cells with an edge only one of their faces uses
+    std::vector<label> cells; // open cells and cells with an edge used by > 2 faces
 };
 // Every edge of a cell used by exactly two of its faces (checkCellsZipUp, -allTopology).
 CellsZipUpReport checkCellsZipUp(const PolyMesh& mesh);
 
 struct FaceFacesReport
 {
-    label nBaffleFaces = 0;       // identical duplicate face pairs
-    label nDuplicate = 0;         // faces with all points shared with a different-size face
-    label nNonConsecutive = 0;    // faces whose shared points with a neighbour face are not consecutive
+    label nBaffleFaces = 0; // identical duplicate face pairs
+    label nDuplicate = 0;   // faces with all points shared with a different-size face
+    label nNonConsecutive =
+        0; // faces whose shared points with a neighbour face are not consecutive
     std::vector<label> faces;
 };
 // Face-face connectivity (checkFaceFaces, -allTopology); checkMesh only warns.
@@ -91,7 +92,7 @@ FaceFacesReport checkFaceFaces(const PolyMesh& mesh);
 struct RegionsReport
 {
     label nRegions = 0;
-    std::vector<label> cellRegion;   // (nCells)
+    std::vector<label> cellRegion; // (nCells)
 };
 // Cells connected through internal faces (regionSplit); more than one region is a warning.
 RegionsReport countRegions(const PolyMesh& mesh);
@@ -101,7 +102,7 @@ struct PatchTopology
     std::string name;
     label nFaces = 0;
     label nPoints = 0;
-    std::string topology;            // checkMesh's words: "ok (non-closed singly connected)", ...
+    std::string topology; // checkMesh's words: "ok (non-closed singly connected)", ...
     Vec3 boundMin, boundMax;
 };
 // Per patch: faces, points, surface topology and bounding box (checkTopology's patch table).
@@ -112,14 +113,14 @@ std::vector<PatchTopology> checkPatchTopology(const PolyMesh& mesh);
 struct BoundaryOpennessReport
 {
     bool failed = false;
-    Vec3 openness;                   // sum of boundary S_f / sum of |S_f|, per component
+    Vec3 openness; // sum of boundary S_f / sum of |S_f|, per component
 };
 // The boundary closes (checkClosedBoundary, threshold 1e-6).
 BoundaryOpennessReport checkBoundaryOpenness(const PolyMesh& mesh);
 
 struct CellOpennessReport
 {
-    bool failed = false;             // open cells or high aspect ratio
+    bool failed = false; // open cells or high aspect ratio
     double maxOpenness = 0;
     double maxAspectRatio = 0;
     std::vector<label> openCells;            // openness > 1e-6
@@ -134,7 +135,7 @@ struct FaceAreasReport
 {
     bool failed = false;
     double minArea = 0, maxArea = 0;
-    std::vector<label> faces;        // |S_f| < 1e-300
+    std::vector<label> faces; // |S_f| < 1e-300
 };
 // Face area magnitudes positive (checkFaceAreas).
 FaceAreasReport checkFaceAreas(const PolyMesh& mesh);
@@ -143,19 +144,19 @@ struct CellVolumesReport
 {
     bool failed = false;
     double minVolume = 0, maxVolume = 0, totalVolume = 0;
-    std::vector<label> cells;        // V < 1e-300
+    std::vector<label> cells; // V < 1e-300
 };
 // Cell volumes positive (checkCellVolumes).
 CellVolumesReport checkCellVolumes(const PolyMesh& mesh);
 
 struct NonOrthogonalityReport
 {
-    bool failed = false;             // some face > 90 degrees
+    bool failed = false; // some face > 90 degrees
     double maxDegrees = 0, averageDegrees = 0;
-    label nInternalFaces = 0;        // faces the statistics are over
-    std::vector<label> severeFaces;  // 70 < theta <= 90 degrees (a warning)
-    std::vector<label> errorFaces;   // theta > 90 degrees
-    std::vector<double> cosine;      // (nFaces) d.S/(|d||S|), 1 on boundary faces
+    label nInternalFaces = 0;       // faces the statistics are over
+    std::vector<label> severeFaces; // 70 < theta <= 90 degrees (a warning)
+    std::vector<label> errorFaces;  // theta > 90 degrees
+    std::vector<double> cosine;     // (nFaces) d.S/(|d||S|), 1 on boundary faces
 };
 // Non-orthogonality of internal faces (polyMesh::checkFaceOrthogonality).
 NonOrthogonalityReport checkNonOrthogonality(const PolyMesh& mesh, double severeDegrees = 70);
@@ -163,7 +164,7 @@ NonOrthogonalityReport checkNonOrthogonality(const PolyMesh& mesh, double severe
 struct FacePyramidsReport
 {
     bool failed = false;
-    label nErrors = 0;               // pyramids (owner or neighbour side) below -1e-15
+    label nErrors = 0; // pyramids (owner or neighbour side) below -1e-15
     std::vector<label> faces;
 };
 // Face pyramids towards owner and neighbour centres positive (checkFacePyramids).
@@ -173,8 +174,8 @@ struct SkewnessReport
 {
     bool failed = false;
     double maxSkewness = 0;
-    std::vector<label> faces;        // skewness > 4
-    std::vector<double> skewness;    // (nFaces)
+    std::vector<label> faces;     // skewness > 4
+    std::vector<double> skewness; // (nFaces)
 };
 // Face skewness, internal and boundary (polyMeshTools::faceSkewness).
 SkewnessReport checkSkewness(const PolyMesh& mesh, double threshold = 4);
@@ -184,7 +185,7 @@ double faceSkewness(const PolyMesh& mesh, label f);
 struct FaceTetsReport
 {
     bool failed = false;
-    label nErrors = 0;               // checkMesh's count (a face can count up to three times)
+    label nErrors = 0; // checkMesh's count (a face can count up to three times)
     std::vector<label> faces;
 };
 // Tet decomposition quality (polyMeshTetDecomposition::checkFaceTets, -allGeometry).
@@ -194,7 +195,7 @@ struct EdgeLengthsReport
 {
     bool failed = false;
     double minLength = 0, maxLength = 0;
-    std::vector<label> points;       // points on edges shorter than 1e-6 of the bounding box
+    std::vector<label> points; // points on edges shorter than 1e-6 of the bounding box
 };
 // Shortest and longest face edges (checkEdgeLength, -allGeometry; checkMesh only warns).
 EdgeLengthsReport checkEdgeLengths(const PolyMesh& mesh);
@@ -203,7 +204,7 @@ struct FaceAnglesReport
 {
     bool failed = false;
     double maxConcaveDegrees = 0;
-    std::vector<label> faces;        // faces with a concave angle over 10 degrees
+    std::vector<label> faces; // faces with a concave angle over 10 degrees
 };
 // Concave angles between consecutive face edges (checkFaceAngles, -allGeometry; a warning).
 FaceAnglesReport checkFaceAngles(const PolyMesh& mesh, double maxDegrees = 10);
@@ -213,7 +214,7 @@ struct FaceFlatnessReport
     bool failed = false;
     double minFlatness = 1, averageFlatness = 1;
     label nSummed = 0;
-    std::vector<label> faces;        // flatness < 0.8
+    std::vector<label> faces; // flatness < 0.8
 };
 // |S_f| over the summed fan triangle areas (checkFaceFlatness, -allGeometry; a warning).
 FaceFlatnessReport checkFaceFlatness(const PolyMesh& mesh, double warnFlatness = 0.8);
@@ -222,7 +223,7 @@ struct CellDeterminantReport
 {
     bool failed = false;
     double minDeterminant = 0, averageDeterminant = 0;
-    std::vector<label> cells;        // determinant < 1e-3
+    std::vector<label> cells; // determinant < 1e-3
 };
 // Determinant of the internal-face area tensor (polyMesh::checkCellDeterminant, -allGeometry).
 CellDeterminantReport checkCellDeterminant(const PolyMesh& mesh);
@@ -239,7 +240,7 @@ struct FaceWeightsReport
 {
     bool failed = false;
     double minWeight = 1, averageWeight = 1;
-    std::vector<label> faces;        // weight < 0.05
+    std::vector<label> faces; // weight < 0.05
 };
 // Interpolation weights of internal faces (polyMesh::checkFaceWeight, -allGeometry).
 FaceWeightsReport checkFaceWeights(const PolyMesh& mesh, double minWeight = 0.05);
@@ -248,7 +249,7 @@ struct VolumeRatioReport
 {
     bool failed = false;
     double minRatio = 1, averageRatio = 1;
-    std::vector<label> faces;        // ratio < 0.01
+    std::vector<label> faces; // ratio < 0.01
 };
 // Volume ratio of the two cells of each internal face (polyMesh::checkVolRatio, -allGeometry).
 VolumeRatioReport checkVolumeRatio(const PolyMesh& mesh, double minRatio = 0.01);
@@ -258,8 +259,8 @@ VolumeRatioReport checkVolumeRatio(const PolyMesh& mesh, double minRatio = 0.01)
 struct StarShapedReport
 {
     bool failed = false;
-    double minTetVolumeRatio = 0;    // min over tets of 6 V_tet / (6 V_cell / nTets), 1 ~ uniform
-    std::vector<label> cells;        // cells with a tet of non-positive volume
+    double minTetVolumeRatio = 0; // min over tets of 6 V_tet / (6 V_cell / nTets), 1 ~ uniform
+    std::vector<label> cells;     // cells with a tet of non-positive volume
 };
 // Star-shaped validity (thesis 4.2, Garimella): every tet (cell centre, face centre, edge) of
 // every cell has positive volume.
@@ -268,8 +269,8 @@ StarShapedReport checkStarShaped(const PolyMesh& mesh);
 struct FacePlanarityReport
 {
     bool failed = false;
-    double maxWarpDegrees = 0;       // max angle between a fan triangle's normal and S_f
-    std::vector<label> faces;        // faces warped more than the threshold
+    double maxWarpDegrees = 0; // max angle between a fan triangle's normal and S_f
+    std::vector<label> faces;  // faces warped more than the threshold
 };
 // Face planarity: the largest angle between a fan triangle (about x_f) and the face normal.
 FacePlanarityReport checkFacePlanarity(const PolyMesh& mesh, double maxWarpDegrees = 30);
@@ -278,8 +279,8 @@ struct OrthogonalQualityReport
 {
     bool failed = false;
     double minQuality = 1, averageQuality = 1;
-    std::vector<label> cells;        // quality < threshold
-    std::vector<double> quality;     // (nCells)
+    std::vector<label> cells;    // quality < threshold
+    std::vector<double> quality; // (nCells)
 };
 // Fluent's orthogonal quality per cell: min over its faces of cos(S_f, C->x_f) and, for
 // internal faces, cos(S_f, C->C_neighbour).
@@ -288,8 +289,8 @@ OrthogonalQualityReport checkOrthogonalQuality(const PolyMesh& mesh, double thre
 struct CellShapesReport
 {
     label nHex = 0, nPrism = 0, nWedge = 0, nPyramid = 0, nTetWedge = 0, nTet = 0, nPolyhedra = 0;
-    std::map<label, label> polyhedraByFaces;   // faces per cell -> cells, polyhedra only
-    std::map<label, label> cellsByFaces;       // faces per cell -> cells, every cell
+    std::map<label, label> polyhedraByFaces; // faces per cell -> cells, polyhedra only
+    std::map<label, label> cellsByFaces;     // faces per cell -> cells, every cell
 };
 // Cell types as checkMesh counts them, and the histogram of faces per cell.
 CellShapesReport cellShapeStatistics(const PolyMesh& mesh);

@@ -11,7 +11,8 @@ RegionsReport countRegions(const PolyMesh& mesh)
     const label nCells = mesh.nCells();
     std::vector<label> parent(nCells);
     std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](label c) {
+    auto find = [&](label c)
+    {
         while (parent[c] != c)
         {
             parent[c] = parent[parent[c]];

@@ -14,13 +14,20 @@ namespace
 {
 
 // OpenFOAM prints scalars with the case's writePrecision (12 in our cases): %.12g.
-std::string g(double x) { return fmt::format("{:.12g}", x); }
-std::string vec(const Vec3& v) { return fmt::format("({} {} {})", g(v.x), g(v.y), g(v.z)); }
+std::string g(double x)
+{
+    return fmt::format("{:.12g}", x);
+}
+std::string vec(const Vec3& v)
+{
+    return fmt::format("({} {} {})", g(v.x), g(v.y), g(v.z));
+}
 
 std::string firstIds(const std::vector<label>& ids, std::size_t n = 10)
 {
     std::string s;
-    for (std::size_t i = 0; i < std::min(n, ids.size()); ++i) s += fmt::format(fmt::runtime(i ? " {}" : "{}"), ids[i]);
+    for (std::size_t i = 0; i < std::min(n, ids.size()); ++i)
+        s += fmt::format(fmt::runtime(i ? " {}" : "{}"), ids[i]);
     if (ids.size() > n) s += " ...";
     return s;
 }
@@ -35,24 +42,25 @@ std::vector<label> unionOf(std::vector<label> a, const std::vector<label>& b)
 
 class Report
 {
-public:
+  public:
     explicit Report(MeshCheckResult& result) : r_(result) {}
 
     void line(const std::string& s) { r_.text += s + "\n"; }
 
     // Records a check; when it failed and lists ids, prints them after checkMesh's line.
-    CheckOutcome& add(std::string name, bool failed, bool counted, std::string entity, std::vector<label> ids,
-                      std::vector<std::pair<std::string, double>> figures, const std::string& what = "")
+    CheckOutcome& add(std::string name, bool failed, bool counted, std::string entity,
+                      std::vector<label> ids, std::vector<std::pair<std::string, double>> figures,
+                      const std::string& what = "")
     {
         if (failed && counted) ++r_.nFailedChecks;
         if (!ids.empty() && !what.empty())
             line(fmt::format("  <<{} {} (set {}): {}", ids.size(), what, name, firstIds(ids)));
-        r_.checks.push_back({std::move(name), failed, failed && counted, std::move(entity), std::move(ids),
-                             std::move(figures)});
+        r_.checks.push_back({std::move(name), failed, failed && counted, std::move(entity),
+                             std::move(ids), std::move(figures)});
         return r_.checks.back();
     }
 
-private:
+  private:
     MeshCheckResult& r_;
 };
 
@@ -89,18 +97,24 @@ void meshStats(const PolyMesh& mesh, bool allTopology, MeshCheckResult& result, 
         {
             bool boundary = false;
             for (label f : edgeFaces[e]) boundary = boundary || f >= mesh.nInternalFaces();
-            if (!boundary) ++nInternalEdges[(edges[e].start >= nInternalPoints) + (edges[e].end >= nInternalPoints)];
+            if (!boundary)
+                ++nInternalEdges[(edges[e].start >= nInternalPoints) +
+                                 (edges[e].end >= nInternalPoints)];
         }
         out.line(fmt::format("    edges:            {}", edges.size()));
-        out.line(fmt::format("    internal edges:   {}", nInternalEdges[0] + nInternalEdges[1] + nInternalEdges[2]));
-        out.line(fmt::format("    internal edges using one boundary point:   {}", nInternalEdges[1]));
-        out.line(fmt::format("    internal edges using two boundary points:  {}", nInternalEdges[2]));
+        out.line(fmt::format("    internal edges:   {}",
+                             nInternalEdges[0] + nInternalEdges[1] + nInternalEdges[2]));
+        out.line(
+            fmt::format("    internal edges using one boundary point:   {}", nInternalEdges[1]));
+        out.line(
+            fmt::format("    internal edges using two boundary points:  {}", nInternalEdges[2]));
     }
     out.line(fmt::format("    faces:            {}", mesh.nFaces()));
     out.line(fmt::format("    internal faces:   {}", mesh.nInternalFaces()));
     out.line(fmt::format("    cells:            {}", nCells));
-    out.line(fmt::format("    faces per cell:   {}",
-                         g(double(mesh.nFaces() + mesh.nInternalFaces()) / std::max<label>(1, nCells))));
+    out.line(
+        fmt::format("    faces per cell:   {}",
+                    g(double(mesh.nFaces() + mesh.nInternalFaces()) / std::max<label>(1, nCells))));
     out.line(fmt::format("    boundary patches: {}", mesh.patches.size()));
     out.line("    point zones:      0");
     out.line(fmt::format("    face zones:       {}", mesh.faceZones.size()));
@@ -111,7 +125,8 @@ void meshStats(const PolyMesh& mesh, bool allTopology, MeshCheckResult& result, 
                     {"internalFaces", mesh.nInternalFaces()},
                     {"cells", nCells},
                     {"boundaryPatches", double(mesh.patches.size())},
-                    {"facesPerCell", double(mesh.nFaces() + mesh.nInternalFaces()) / std::max<label>(1, nCells)}};
+                    {"facesPerCell",
+                     double(mesh.nFaces() + mesh.nInternalFaces()) / std::max<label>(1, nCells)}};
 
     const CellShapesReport& s = result.shapes = cellShapeStatistics(mesh);
     out.line("Overall number of cells of each type:");
@@ -126,7 +141,8 @@ void meshStats(const PolyMesh& mesh, bool allTopology, MeshCheckResult& result, 
     {
         out.line("    Breakdown of polyhedra by number of faces:");
         out.line("        faces   number of cells");
-        for (const auto& [faces, cells] : s.polyhedraByFaces) out.line(fmt::format("{:>13}   {}", faces, cells));
+        for (const auto& [faces, cells] : s.polyhedraByFaces)
+            out.line(fmt::format("{:>13}   {}", faces, cells));
     }
     out.line("");
 }
@@ -136,8 +152,10 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     out.line("Checking topology...");
     {
         const auto r = checkBoundaryDefinition(mesh);
-        if (r.failed) out.line(fmt::format(" ***Problem with boundary definition: {}.", r.message));
-        else out.line("    Boundary definition OK.");
+        if (r.failed)
+            out.line(fmt::format(" ***Problem with boundary definition: {}.", r.message));
+        else
+            out.line("    Boundary definition OK.");
         // checkMesh prints but does not count this (its reader has usually failed before);
         // we count it: solvers cannot run on such a mesh.
         out.add("boundaryDefinition", r.failed, true, "patches", r.patches, {});
@@ -145,34 +163,45 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     {
         const auto r = checkIllegalCells(mesh);
         if (r.failed)
-            out.line(fmt::format("    Illegal cells (less than 4 faces or out of range faces) found,  number of cells: {}",
+            out.line(fmt::format("    Illegal cells (less than 4 faces or out of range faces) "
+                                 "found,  number of cells: {}",
                                  r.cells.size()));
-        else out.line("    Cell to face addressing OK.");
-        out.add("illegalCells", r.failed, true, "cells", r.cells, {{"nCells", double(r.cells.size())}}, "illegal cells");
+        else
+            out.line("    Cell to face addressing OK.");
+        out.add("illegalCells", r.failed, true, "cells", r.cells,
+                {{"nCells", double(r.cells.size())}}, "illegal cells");
     }
     {
         const auto r = checkUnusedPoints(mesh);
         if (r.failed)
-            out.line(fmt::format(" ***Unused points found in the mesh, number unused by faces: {} number unused by cells: {}",
+            out.line(fmt::format(" ***Unused points found in the mesh, number unused by faces: {} "
+                                 "number unused by cells: {}",
                                  r.nUnusedByFaces, r.nUnusedByCells));
-        else out.line("    Point usage OK.");
+        else
+            out.line("    Point usage OK.");
         out.add("unusedPoints", r.failed, true, "points", r.points,
-                {{"nUnusedByFaces", r.nUnusedByFaces}, {"nUnusedByCells", r.nUnusedByCells}}, "unused points");
+                {{"nUnusedByFaces", r.nUnusedByFaces}, {"nUnusedByCells", r.nUnusedByCells}},
+                "unused points");
     }
     {
         const auto r = checkUpperTriangular(mesh);
         if (r.nCellsWithMultipleFaces > 0)
-            out.line(fmt::format("  <<Found {} neighbouring cells with multiple inbetween faces.", r.nCellsWithMultipleFaces));
-        if (r.failed) out.line(" ***Faces not in upper triangular order.");
-        else out.line("    Upper triangular ordering OK.");
+            out.line(fmt::format("  <<Found {} neighbouring cells with multiple inbetween faces.",
+                                 r.nCellsWithMultipleFaces));
+        if (r.failed)
+            out.line(" ***Faces not in upper triangular order.");
+        else
+            out.line("    Upper triangular ordering OK.");
         out.add("upperTriangular", r.failed, true, "faces", r.faces,
                 {{"nCellsWithMultipleFaces", r.nCellsWithMultipleFaces}}, "unordered faces");
     }
     {
         const auto r = checkFaceVertices(mesh);
         if (r.failed)
-            out.line(fmt::format("    Faces with invalid vertex labels found,  number of faces: {}", r.nErrors));
-        else out.line("    Face vertices OK.");
+            out.line(fmt::format("    Faces with invalid vertex labels found,  number of faces: {}",
+                                 r.nErrors));
+        else
+            out.line("    Face vertices OK.");
         out.add("faceVertices", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
                 "faces with out-of-range or duplicate vertices");
     }
@@ -180,23 +209,31 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     {
         const auto r = checkCellsZipUp(mesh);
         if (r.failed)
-            out.line(fmt::format(" ***Open cells found, number of cells: {}. This problem may be fixable using the zipUpMesh utility.",
+            out.line(fmt::format(" ***Open cells found, number of cells: {}. This problem may be "
+                                 "fixable using the zipUpMesh utility.",
                                  r.nOpenCells));
-        else out.line("    Topological cell zip-up check OK.");
+        else
+            out.line("    Topological cell zip-up check OK.");
         out.add("cellsZipUp", r.failed, true, "cells", r.cells, {{"nOpenCells", r.nOpenCells}},
                 "cells with over used edges");
 
         const auto ff = checkFaceFaces(mesh);
         if (ff.nBaffleFaces)
-            out.line(fmt::format("    Number of identical duplicate faces (baffle faces): {}", ff.nBaffleFaces));
+            out.line(fmt::format("    Number of identical duplicate faces (baffle faces): {}",
+                                 ff.nBaffleFaces));
         if (ff.nDuplicate)
-            out.line(fmt::format("  <<Number of duplicate (not baffle) faces found: {}. This might indicate a problem.", ff.nDuplicate));
+            out.line(fmt::format("  <<Number of duplicate (not baffle) faces found: {}. This might "
+                                 "indicate a problem.",
+                                 ff.nDuplicate));
         if (ff.nNonConsecutive)
-            out.line(fmt::format("  <<Number of faces with non-consecutive shared points: {}. This might indicate a problem.",
+            out.line(fmt::format("  <<Number of faces with non-consecutive shared points: {}. This "
+                                 "might indicate a problem.",
                                  ff.nNonConsecutive));
         if (!ff.nDuplicate && !ff.nNonConsecutive) out.line("    Face-face connectivity OK.");
         out.add("faceFaces", ff.nDuplicate || ff.nNonConsecutive, false, "faces", ff.faces,
-                {{"nBaffleFaces", ff.nBaffleFaces}, {"nDuplicate", ff.nDuplicate}, {"nNonConsecutive", ff.nNonConsecutive}},
+                {{"nBaffleFaces", ff.nBaffleFaces},
+                 {"nDuplicate", ff.nDuplicate},
+                 {"nNonConsecutive", ff.nNonConsecutive}},
                 "faces with non-standard edge connectivity");
 
         // Cells with few internal faces: checkMesh writes them as sets, without a verdict.
@@ -208,19 +245,28 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
         }
         for (label c = 0; c < mesh.nCells(); ++c)
         {
-            if (nInternal[c] <= 1) one.push_back(c);
-            else if (nInternal[c] == 2) two.push_back(c);
+            if (nInternal[c] <= 1)
+                one.push_back(c);
+            else if (nInternal[c] == 2)
+                two.push_back(c);
         }
         if (!one.empty())
-            out.line(fmt::format("  <<{} cells with zero or one non-boundary face (set oneInternalFaceCells)", one.size()));
+            out.line(fmt::format(
+                "  <<{} cells with zero or one non-boundary face (set oneInternalFaceCells)",
+                one.size()));
         if (!two.empty())
-            out.line(fmt::format("  <<{} cells with two non-boundary faces (set twoInternalFacesCells)", two.size()));
-        out.add("oneInternalFaceCells", false, false, "cells", one, {{"nCells", double(one.size())}});
-        out.add("twoInternalFacesCells", false, false, "cells", two, {{"nCells", double(two.size())}});
+            out.line(
+                fmt::format("  <<{} cells with two non-boundary faces (set twoInternalFacesCells)",
+                            two.size()));
+        out.add("oneInternalFaceCells", false, false, "cells", one,
+                {{"nCells", double(one.size())}});
+        out.add("twoInternalFacesCells", false, false, "cells", two,
+                {{"nCells", double(two.size())}});
     }
     {
         const auto r = countRegions(mesh);
-        if (r.nRegions <= 1) out.line(fmt::format("    Number of regions: {} (OK).", r.nRegions));
+        if (r.nRegions <= 1)
+            out.line(fmt::format("    Number of regions: {} (OK).", r.nRegions));
         else
         {
             out.line(fmt::format("   *Number of regions: {}", r.nRegions));
@@ -231,27 +277,34 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
 
     out.line("");
     out.line("Checking patch topology for multiply connected surfaces...");
-    out.line(fmt::format("    {:<20}{:<9}{:<9}{:<34}{}", "Patch", "Faces", "Points", "Surface topology",
-                         options.allGeometry ? " Bounding box" : ""));
+    out.line(fmt::format("    {:<20}{:<9}{:<9}{:<34}{}", "Patch", "Faces", "Points",
+                         "Surface topology", options.allGeometry ? " Bounding box" : ""));
     bool patchesOk = true;
     for (const PatchTopology& t : checkPatchTopology(mesh))
     {
-        const std::string bb = options.allGeometry && t.nPoints ? fmt::format(" {} {}", vec(t.boundMin), vec(t.boundMax)) : std::string();
-        out.line(fmt::format("    {:<20}{:<9}{:<9}{:<34}{}", t.name, t.nFaces, t.nPoints, t.topology, bb));
+        const std::string bb = options.allGeometry && t.nPoints
+                                   ? fmt::format(" {} {}", vec(t.boundMin), vec(t.boundMax))
+                                   : std::string();
+        out.line(fmt::format("    {:<20}{:<9}{:<9}{:<34}{}", t.name, t.nFaces, t.nPoints,
+                             t.topology, bb));
         patchesOk = patchesOk && t.topology.starts_with("ok");
     }
     out.add("patchTopology", !patchesOk, false, "patches", {}, {});
     out.line("");
     out.line("Checking faceZone topology for multiply connected surfaces...");
-    if (mesh.faceZones.empty()) out.line("    No faceZones found.");
+    if (mesh.faceZones.empty())
+        out.line("    No faceZones found.");
     else
-        for (const Zone& z : mesh.faceZones) out.line(fmt::format("    {:<20}{:<9}", z.name, z.labels.size()));
+        for (const Zone& z : mesh.faceZones)
+            out.line(fmt::format("    {:<20}{:<9}", z.name, z.labels.size()));
     out.line("");
     out.line("Checking basic cellZone addressing...");
-    if (mesh.cellZones.empty()) out.line("    No cellZones found.");
+    if (mesh.cellZones.empty())
+        out.line("    No cellZones found.");
     else
     {
-        out.line(fmt::format("    {:<20}{:<13}{:<13}{:<13}{}", "CellZone", "Cells", "Points", "Volume", "BoundingBox"));
+        out.line(fmt::format("    {:<20}{:<13}{:<13}{:<13}{}", "CellZone", "Cells", "Points",
+                             "Volume", "BoundingBox"));
         const auto& V = mesh.cellVolumes();
         for (const Zone& z : mesh.cellZones)
         {
@@ -272,8 +325,8 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
                     lo[k] = std::min(lo[k], mesh.points[p][k]);
                     hi[k] = std::max(hi[k], mesh.points[p][k]);
                 }
-            out.line(fmt::format("    {:<19} {:<12} {:<12} {:<12} {} {}", z.name, z.labels.size(), pts.size(), g(v),
-                                 vec(lo), vec(hi)));
+            out.line(fmt::format("    {:<19} {:<12} {:<12} {:<12} {} {}", z.name, z.labels.size(),
+                                 pts.size(), g(v), vec(lo), vec(hi)));
         }
     }
 }
@@ -293,7 +346,8 @@ void geometry(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     bool twoD = false;
     for (const Patch& p : mesh.patches) twoD = twoD || p.type == "empty" || p.type == "wedge";
     if (twoD)
-        out.line("   *Mesh has empty or wedge patches: checkPolyMesh checks it as a 3D mesh (no 2D edge alignment,"
+        out.line("   *Mesh has empty or wedge patches: checkPolyMesh checks it as a 3D mesh (no 2D "
+                 "edge alignment,"
                  " aspect ratio and determinant over all directions).");
     else
     {
@@ -302,76 +356,107 @@ void geometry(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     }
     {
         const auto r = checkBoundaryOpenness(mesh);
-        if (r.failed) out.line(fmt::format(" ***Boundary openness {} possible hole in boundary description.", vec(r.openness)));
-        else out.line(fmt::format("    Boundary openness {} OK.", vec(r.openness)));
+        if (r.failed)
+            out.line(fmt::format(" ***Boundary openness {} possible hole in boundary description.",
+                                 vec(r.openness)));
+        else
+            out.line(fmt::format("    Boundary openness {} OK.", vec(r.openness)));
         out.add("boundaryOpenness", r.failed, true, "faces", {},
-                {{"opennessX", r.openness.x}, {"opennessY", r.openness.y}, {"opennessZ", r.openness.z}});
+                {{"opennessX", r.openness.x},
+                 {"opennessY", r.openness.y},
+                 {"opennessZ", r.openness.z}});
     }
     {
         const auto r = checkCellOpenness(mesh);
         if (!r.openCells.empty())
-            out.line(fmt::format(" ***Open cells found, max cell openness: {}, number of open cells {}", g(r.maxOpenness),
-                                 r.openCells.size()));
+            out.line(
+                fmt::format(" ***Open cells found, max cell openness: {}, number of open cells {}",
+                            g(r.maxOpenness), r.openCells.size()));
         else if (!r.highAspectRatioCells.empty())
-            out.line(fmt::format(" ***High aspect ratio cells found, Max aspect ratio: {}, number of cells {}",
-                                 g(r.maxAspectRatio), r.highAspectRatioCells.size()));
+            out.line(fmt::format(
+                " ***High aspect ratio cells found, Max aspect ratio: {}, number of cells {}",
+                g(r.maxAspectRatio), r.highAspectRatioCells.size()));
         else
         {
             out.line(fmt::format("    Max cell openness = {} OK.", g(r.maxOpenness)));
             out.line(fmt::format("    Max aspect ratio = {} OK.", g(r.maxAspectRatio)));
         }
-        out.add("cellOpenness", r.failed, true, "cells", unionOf(r.openCells, r.highAspectRatioCells),
-                {{"maxOpenness", r.maxOpenness}, {"maxAspectRatio", r.maxAspectRatio},
-                 {"nOpenCells", double(r.openCells.size())}, {"nHighAspectRatioCells", double(r.highAspectRatioCells.size())}},
+        out.add("cellOpenness", r.failed, true, "cells",
+                unionOf(r.openCells, r.highAspectRatioCells),
+                {{"maxOpenness", r.maxOpenness},
+                 {"maxAspectRatio", r.maxAspectRatio},
+                 {"nOpenCells", double(r.openCells.size())},
+                 {"nHighAspectRatioCells", double(r.highAspectRatioCells.size())}},
                 "non closed or high aspect ratio cells");
     }
     {
         const auto r = checkFaceAreas(mesh);
-        if (r.failed) out.line(fmt::format(" ***Zero or negative face area detected.  Minimum area: {}", g(r.minArea)));
+        if (r.failed)
+            out.line(fmt::format(" ***Zero or negative face area detected.  Minimum area: {}",
+                                 g(r.minArea)));
         else
-            out.line(fmt::format("    Minimum face area = {}. Maximum face area = {}.  Face area magnitudes OK.", g(r.minArea),
-                                 g(r.maxArea)));
-        out.add("faceAreas", r.failed, true, "faces", r.faces, {{"minArea", r.minArea}, {"maxArea", r.maxArea}},
-                "zero area faces");
+            out.line(fmt::format(
+                "    Minimum face area = {}. Maximum face area = {}.  Face area magnitudes OK.",
+                g(r.minArea), g(r.maxArea)));
+        out.add("faceAreas", r.failed, true, "faces", r.faces,
+                {{"minArea", r.minArea}, {"maxArea", r.maxArea}}, "zero area faces");
     }
     {
         const auto r = checkCellVolumes(mesh);
         if (r.failed)
-            out.line(fmt::format(" ***Zero or negative cell volume detected.  Minimum negative volume: {}, Number of negative volume cells: {}",
+            out.line(fmt::format(" ***Zero or negative cell volume detected.  Minimum negative "
+                                 "volume: {}, Number of negative volume cells: {}",
                                  g(r.minVolume), r.cells.size()));
         else
-            out.line(fmt::format("    Min volume = {}. Max volume = {}.  Total volume = {}.  Cell volumes OK.", g(r.minVolume),
-                                 g(r.maxVolume), g(r.totalVolume)));
+            out.line(fmt::format(
+                "    Min volume = {}. Max volume = {}.  Total volume = {}.  Cell volumes OK.",
+                g(r.minVolume), g(r.maxVolume), g(r.totalVolume)));
         out.add("cellVolumes", r.failed, true, "cells", r.cells,
-                {{"minVolume", r.minVolume}, {"maxVolume", r.maxVolume}, {"totalVolume", r.totalVolume}}, "zero volume cells");
+                {{"minVolume", r.minVolume},
+                 {"maxVolume", r.maxVolume},
+                 {"totalVolume", r.totalVolume}},
+                "zero volume cells");
     }
     {
         const auto r = checkNonOrthogonality(mesh);
         if (r.nInternalFaces > 0)
-            out.line(fmt::format("    Mesh non-orthogonality Max: {} average: {}", g(r.maxDegrees), g(r.averageDegrees)));
+            out.line(fmt::format("    Mesh non-orthogonality Max: {} average: {}", g(r.maxDegrees),
+                                 g(r.averageDegrees)));
         if (!r.severeFaces.empty())
-            out.line(fmt::format("   *Number of severely non-orthogonal (> 70 degrees) faces: {}.", r.severeFaces.size()));
-        if (r.failed) out.line(fmt::format(" ***Number of non-orthogonality errors: {}.", r.errorFaces.size()));
-        else out.line("    Non-orthogonality check OK.");
+            out.line(fmt::format("   *Number of severely non-orthogonal (> 70 degrees) faces: {}.",
+                                 r.severeFaces.size()));
+        if (r.failed)
+            out.line(
+                fmt::format(" ***Number of non-orthogonality errors: {}.", r.errorFaces.size()));
+        else
+            out.line("    Non-orthogonality check OK.");
         out.add("nonOrthogonality", r.failed, true, "faces", unionOf(r.severeFaces, r.errorFaces),
-                {{"maxDegrees", r.maxDegrees}, {"averageDegrees", r.averageDegrees},
-                 {"nSevere", double(r.severeFaces.size())}, {"nErrors", double(r.errorFaces.size())}},
+                {{"maxDegrees", r.maxDegrees},
+                 {"averageDegrees", r.averageDegrees},
+                 {"nSevere", double(r.severeFaces.size())},
+                 {"nErrors", double(r.errorFaces.size())}},
                 "non-orthogonal faces");
     }
     {
         const auto r = checkFacePyramids(mesh);
-        if (r.failed) out.line(fmt::format(" ***Error in face pyramids: {} faces are incorrectly oriented.", r.nErrors));
-        else out.line("    Face pyramids OK.");
+        if (r.failed)
+            out.line(fmt::format(" ***Error in face pyramids: {} faces are incorrectly oriented.",
+                                 r.nErrors));
+        else
+            out.line("    Face pyramids OK.");
         out.add("facePyramids", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
                 "faces with incorrect orientation");
     }
     {
         const auto r = checkSkewness(mesh);
         if (r.failed)
-            out.line(fmt::format(" ***Max skewness = {}, {} highly skew faces detected which may impair the quality of the results",
+            out.line(fmt::format(" ***Max skewness = {}, {} highly skew faces detected which may "
+                                 "impair the quality of the results",
                                  g(r.maxSkewness), r.faces.size()));
-        else out.line(fmt::format("    Max skewness = {} OK.", g(r.maxSkewness)));
-        out.add("skewness", r.failed, true, "faces", r.faces, {{"maxSkewness", r.maxSkewness}}, "skew faces");
+        else
+            out.line(fmt::format("    Max skewness = {} OK.", g(r.maxSkewness)));
+        out.add("skewness", r.failed, true, "faces", r.faces, {{"maxSkewness", r.maxSkewness}},
+                "skew faces");
     }
     out.line("    Coupled point location match (average 0) OK.");
 
@@ -379,80 +464,111 @@ void geometry(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     {
         const auto r = checkFaceTets(mesh);
         if (r.failed)
-            out.line(fmt::format(" ***Error in face tets: {} faces with low quality or negative volume decomposition tets.",
+            out.line(fmt::format(" ***Error in face tets: {} faces with low quality or negative "
+                                 "volume decomposition tets.",
                                  r.nErrors));
-        else out.line("    Face tets OK.");
+        else
+            out.line("    Face tets OK.");
         out.add("faceTets", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
                 "faces with low quality or negative volume decomposition tets");
     }
     {
         const auto r = checkEdgeLengths(mesh);
         if (r.failed)
-            out.line(fmt::format("   *Edges too small, min/max edge length = {} {}, number too small: {}", g(r.minLength),
-                                 g(r.maxLength), r.points.size()));
-        else out.line(fmt::format("    Min/max edge length = {} {} OK.", g(r.minLength), g(r.maxLength)));
-        out.add("edgeLengths", r.failed, false, "points", r.points, {{"minLength", r.minLength}, {"maxLength", r.maxLength}},
-                "points on short edges");
+            out.line(fmt::format(
+                "   *Edges too small, min/max edge length = {} {}, number too small: {}",
+                g(r.minLength), g(r.maxLength), r.points.size()));
+        else
+            out.line(
+                fmt::format("    Min/max edge length = {} {} OK.", g(r.minLength), g(r.maxLength)));
+        out.add("edgeLengths", r.failed, false, "points", r.points,
+                {{"minLength", r.minLength}, {"maxLength", r.maxLength}}, "points on short edges");
     }
     {
         const auto r = checkFaceAngles(mesh);
         if (r.failed)
-            out.line(fmt::format("   *There are {} faces with concave angles between consecutive edges. Max concave angle = {} degrees.",
+            out.line(fmt::format("   *There are {} faces with concave angles between consecutive "
+                                 "edges. Max concave angle = {} degrees.",
                                  r.faces.size(), g(r.maxConcaveDegrees)));
-        else out.line("    All angles in faces OK.");
-        out.add("faceAngles", r.failed, false, "faces", r.faces, {{"maxConcaveDegrees", r.maxConcaveDegrees}},
-                "faces with concave angles");
+        else
+            out.line("    All angles in faces OK.");
+        out.add("faceAngles", r.failed, false, "faces", r.faces,
+                {{"maxConcaveDegrees", r.maxConcaveDegrees}}, "faces with concave angles");
     }
     {
         const auto r = checkFaceFlatness(mesh);
         if (r.nSummed > 0)
-            out.line(fmt::format("    Face flatness (1 = flat, 0 = butterfly) : min = {}  average = {}", g(r.minFlatness),
-                                 g(r.averageFlatness)));
+            out.line(
+                fmt::format("    Face flatness (1 = flat, 0 = butterfly) : min = {}  average = {}",
+                            g(r.minFlatness), g(r.averageFlatness)));
         if (r.failed)
         {
-            out.line(fmt::format("   *There are {} faces with ratio between projected and actual area < 0.8", r.faces.size()));
-            out.line(fmt::format("    Minimum ratio (minimum flatness, maximum warpage) = {}", g(r.minFlatness)));
+            out.line(fmt::format(
+                "   *There are {} faces with ratio between projected and actual area < 0.8",
+                r.faces.size()));
+            out.line(fmt::format("    Minimum ratio (minimum flatness, maximum warpage) = {}",
+                                 g(r.minFlatness)));
         }
-        else out.line("    All face flatness OK.");
+        else
+            out.line("    All face flatness OK.");
         out.add("faceFlatness", r.failed, false, "faces", r.faces,
-                {{"minFlatness", r.minFlatness}, {"averageFlatness", r.averageFlatness}}, "warped faces");
+                {{"minFlatness", r.minFlatness}, {"averageFlatness", r.averageFlatness}},
+                "warped faces");
     }
     {
         const auto r = checkCellDeterminant(mesh);
         if (mesh.nCells() > 0)
-            out.line(fmt::format("    Cell determinant (wellposedness) : minimum: {} average: {}", g(r.minDeterminant),
-                                 g(r.averageDeterminant)));
+            out.line(fmt::format("    Cell determinant (wellposedness) : minimum: {} average: {}",
+                                 g(r.minDeterminant), g(r.averageDeterminant)));
         if (r.failed)
-            out.line(fmt::format(" ***Cells with small determinant (< 0.001) found, number of cells: {}", r.cells.size()));
-        else out.line("    Cell determinant check OK.");
-        out.add("cellDeterminant", r.failed, true, "cells", r.cells,
-                {{"minDeterminant", r.minDeterminant}, {"averageDeterminant", r.averageDeterminant}},
-                "under-determined cells");
+            out.line(
+                fmt::format(" ***Cells with small determinant (< 0.001) found, number of cells: {}",
+                            r.cells.size()));
+        else
+            out.line("    Cell determinant check OK.");
+        out.add(
+            "cellDeterminant", r.failed, true, "cells", r.cells,
+            {{"minDeterminant", r.minDeterminant}, {"averageDeterminant", r.averageDeterminant}},
+            "under-determined cells");
     }
     {
         const auto r = checkConcaveCells(mesh);
-        if (r.failed) out.line(fmt::format(" ***Concave cells (using face planes) found, number of cells: {}", r.cells.size()));
-        else out.line("    Concave cell check OK.");
-        out.add("concaveCells", r.failed, true, "cells", r.cells, {{"nCells", double(r.cells.size())}}, "concave cells");
+        if (r.failed)
+            out.line(fmt::format(" ***Concave cells (using face planes) found, number of cells: {}",
+                                 r.cells.size()));
+        else
+            out.line("    Concave cell check OK.");
+        out.add("concaveCells", r.failed, true, "cells", r.cells,
+                {{"nCells", double(r.cells.size())}}, "concave cells");
     }
     {
         const auto r = checkFaceWeights(mesh);
         if (mesh.nInternalFaces() > 0)
-            out.line(fmt::format("    Face interpolation weight : minimum: {} average: {}", g(r.minWeight), g(r.averageWeight)));
+            out.line(fmt::format("    Face interpolation weight : minimum: {} average: {}",
+                                 g(r.minWeight), g(r.averageWeight)));
         if (r.failed)
-            out.line(fmt::format(" ***Faces with small interpolation weight (< 0.05) found, number of faces: {}", r.faces.size()));
-        else out.line("    Face interpolation weight check OK.");
+            out.line(fmt::format(
+                " ***Faces with small interpolation weight (< 0.05) found, number of faces: {}",
+                r.faces.size()));
+        else
+            out.line("    Face interpolation weight check OK.");
         out.add("faceWeights", r.failed, true, "faces", r.faces,
-                {{"minWeight", r.minWeight}, {"averageWeight", r.averageWeight}}, "faces with low interpolation weights");
+                {{"minWeight", r.minWeight}, {"averageWeight", r.averageWeight}},
+                "faces with low interpolation weights");
     }
     {
         const auto r = checkVolumeRatio(mesh);
         if (mesh.nInternalFaces() > 0)
-            out.line(fmt::format("    Face volume ratio : minimum: {} average: {}", g(r.minRatio), g(r.averageRatio)));
+            out.line(fmt::format("    Face volume ratio : minimum: {} average: {}", g(r.minRatio),
+                                 g(r.averageRatio)));
         if (r.failed)
-            out.line(fmt::format(" ***Faces with small volume ratio (< 0.01) found, number of faces: {}", r.faces.size()));
-        else out.line("    Face volume ratio check OK.");
-        out.add("volumeRatio", r.failed, true, "faces", r.faces, {{"minRatio", r.minRatio}, {"averageRatio", r.averageRatio}},
+            out.line(
+                fmt::format(" ***Faces with small volume ratio (< 0.01) found, number of faces: {}",
+                            r.faces.size()));
+        else
+            out.line("    Face volume ratio check OK.");
+        out.add("volumeRatio", r.failed, true, "faces", r.faces,
+                {{"minRatio", r.minRatio}, {"averageRatio", r.averageRatio}},
                 "faces with low volume ratio cells");
     }
 }
@@ -464,32 +580,41 @@ void polyhedral(const PolyMesh& mesh, Report& out)
     {
         const auto r = checkStarShaped(mesh);
         if (r.failed)
-            out.line(fmt::format("   *Cells not star-shaped about their centre (a face-centre/cell-centre tet of volume <= 0): {}."
+            out.line(fmt::format("   *Cells not star-shaped about their centre (a "
+                                 "face-centre/cell-centre tet of volume <= 0): {}."
                                  " Min tet volume ratio = {}",
                                  r.cells.size(), g(r.minTetVolumeRatio)));
-        else out.line(fmt::format("    Star-shaped cells (all face-centre/cell-centre tets positive): min tet volume ratio = {} OK.",
-                                  g(r.minTetVolumeRatio)));
-        out.add("starShaped", r.failed, false, "cells", r.cells, {{"minTetVolumeRatio", r.minTetVolumeRatio}},
-                "cells not star-shaped");
+        else
+            out.line(fmt::format("    Star-shaped cells (all face-centre/cell-centre tets "
+                                 "positive): min tet volume ratio = {} OK.",
+                                 g(r.minTetVolumeRatio)));
+        out.add("starShaped", r.failed, false, "cells", r.cells,
+                {{"minTetVolumeRatio", r.minTetVolumeRatio}}, "cells not star-shaped");
     }
     {
         const auto r = checkFacePlanarity(mesh);
         if (r.failed)
-            out.line(fmt::format("   *Faces warped more than 30 degrees: {}. Max warp angle = {} degrees.", r.faces.size(),
+            out.line(fmt::format(
+                "   *Faces warped more than 30 degrees: {}. Max warp angle = {} degrees.",
+                r.faces.size(), g(r.maxWarpDegrees)));
+        else
+            out.line(fmt::format("    Face planarity: max warp angle = {} degrees OK.",
                                  g(r.maxWarpDegrees)));
-        else out.line(fmt::format("    Face planarity: max warp angle = {} degrees OK.", g(r.maxWarpDegrees)));
-        out.add("facePlanarity", r.failed, false, "faces", r.faces, {{"maxWarpDegrees", r.maxWarpDegrees}}, "warped faces");
+        out.add("facePlanarity", r.failed, false, "faces", r.faces,
+                {{"maxWarpDegrees", r.maxWarpDegrees}}, "warped faces");
     }
     {
         const auto r = checkOrthogonalQuality(mesh);
         if (r.failed)
-            out.line(fmt::format("   *Cells with orthogonal quality < 0.01: {}. Min orthogonal quality = {} average: {}",
+            out.line(fmt::format("   *Cells with orthogonal quality < 0.01: {}. Min orthogonal "
+                                 "quality = {} average: {}",
                                  r.cells.size(), g(r.minQuality), g(r.averageQuality)));
         else
-            out.line(fmt::format("    Orthogonal quality (Fluent) : minimum: {} average: {} OK.", g(r.minQuality),
-                                 g(r.averageQuality)));
+            out.line(fmt::format("    Orthogonal quality (Fluent) : minimum: {} average: {} OK.",
+                                 g(r.minQuality), g(r.averageQuality)));
         out.add("orthogonalQuality", r.failed, false, "cells", r.cells,
-                {{"minQuality", r.minQuality}, {"averageQuality", r.averageQuality}}, "cells of low orthogonal quality");
+                {{"minQuality", r.minQuality}, {"averageQuality", r.averageQuality}},
+                "cells of low orthogonal quality");
     }
 }
 
@@ -528,8 +653,10 @@ MeshCheckResult runMeshChecks(const PolyMesh& mesh, const MeshCheckOptions& opti
     geometry(mesh, options, out);
     polyhedral(mesh, out);
     out.line("");
-    if (result.ok()) out.line("Mesh OK.");
-    else out.line(fmt::format("Failed {} mesh checks.", result.nFailedChecks));
+    if (result.ok())
+        out.line("Mesh OK.");
+    else
+        out.line(fmt::format("Failed {} mesh checks.", result.nFailedChecks));
     return result;
 }
 
@@ -540,12 +667,15 @@ void writeCheckJson(const MeshCheckResult& result, const std::string& file)
     os << "{\n  \"ok\": " << (result.ok() ? "true" : "false") << ",\n";
     os << "  \"failedChecks\": " << result.nFailedChecks << ",\n  \"mesh\": {";
     for (std::size_t i = 0; i < result.stats.size(); ++i)
-        os << (i ? ", " : "") << jsonString(result.stats[i].first) << ": " << jsonNumber(result.stats[i].second);
+        os << (i ? ", " : "") << jsonString(result.stats[i].first) << ": "
+           << jsonNumber(result.stats[i].second);
     const CellShapesReport& s = result.shapes;
-    os << "},\n  \"cellTypes\": {\"hexahedra\": " << s.nHex << ", \"prisms\": " << s.nPrism << ", \"wedges\": " << s.nWedge
-       << ", \"pyramids\": " << s.nPyramid << ", \"tetWedges\": " << s.nTetWedge << ", \"tetrahedra\": " << s.nTet
+    os << "},\n  \"cellTypes\": {\"hexahedra\": " << s.nHex << ", \"prisms\": " << s.nPrism
+       << ", \"wedges\": " << s.nWedge << ", \"pyramids\": " << s.nPyramid
+       << ", \"tetWedges\": " << s.nTetWedge << ", \"tetrahedra\": " << s.nTet
        << ", \"polyhedra\": " << s.nPolyhedra << "},\n";
-    auto histogram = [&](const char* name, const std::map<label, label>& h) {
+    auto histogram = [&](const char* name, const std::map<label, label>& h)
+    {
         os << "  " << jsonString(name) << ": {";
         bool first = true;
         for (const auto& [k, v] : h)
@@ -562,7 +692,8 @@ void writeCheckJson(const MeshCheckResult& result, const std::string& file)
     {
         const CheckOutcome& c = result.checks[i];
         os << "    " << jsonString(c.name) << ": {\"failed\": " << (c.failed ? "true" : "false")
-           << ", \"counted\": " << (c.counted ? "true" : "false") << ", \"entity\": " << jsonString(c.entity);
+           << ", \"counted\": " << (c.counted ? "true" : "false")
+           << ", \"entity\": " << jsonString(c.entity);
         for (const auto& [k, v] : c.figures) os << ", " << jsonString(k) << ": " << jsonNumber(v);
         os << ", \"ids\": [";
         for (std::size_t j = 0; j < c.ids.size(); ++j) os << (j ? "," : "") << c.ids[j];
@@ -572,7 +703,8 @@ void writeCheckJson(const MeshCheckResult& result, const std::string& file)
     if (!os) throw std::runtime_error("cannot write " + file);
 }
 
-label writeOffendingCellsVtu(const PolyMesh& mesh, const MeshCheckResult& result, const std::string& file)
+label writeOffendingCellsVtu(const PolyMesh& mesh, const MeshCheckResult& result,
+                             const std::string& file)
 {
     // Cells of each failed check: its cells, or the owner and neighbour of its faces.
     std::vector<const CheckOutcome*> failed;
@@ -583,7 +715,8 @@ label writeOffendingCellsVtu(const PolyMesh& mesh, const MeshCheckResult& result
         std::vector<label> cells;
         for (label id : c.ids)
         {
-            if (c.entity == "cells") cells.push_back(id);
+            if (c.entity == "cells")
+                cells.push_back(id);
             else
             {
                 cells.push_back(mesh.owner[id]);
@@ -611,11 +744,16 @@ label writeOffendingCellsVtu(const PolyMesh& mesh, const MeshCheckResult& result
 
     std::ofstream os(file);
     if (!os) throw std::runtime_error("cannot write " + file);
-    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-       << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\"" << cells.size() << "\">\n";
+    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+          "byte_order=\"LittleEndian\">\n"
+       << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\""
+       << cells.size() << "\">\n";
     os << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (label p : points) os << fmt::format("{:.17g} {:.17g} {:.17g}\n", mesh.points[p].x, mesh.points[p].y, mesh.points[p].z);
-    os << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (label p : points)
+        os << fmt::format("{:.17g} {:.17g} {:.17g}\n", mesh.points[p].x, mesh.points[p].y,
+                          mesh.points[p].z);
+    os << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" "
+          "format=\"ascii\">\n";
     for (label c : cells)
     {
         for (label p : cellPoints[c]) os << pointId[p] << ' ';
@@ -649,13 +787,15 @@ label writeOffendingCellsVtu(const PolyMesh& mesh, const MeshCheckResult& result
     }
     os << "</DataArray>\n<DataArray type=\"Int32\" Name=\"faceoffsets\" format=\"ascii\">\n";
     for (long o : faceOffsets) os << o << '\n';
-    os << "</DataArray>\n</Cells>\n<CellData Scalars=\"cellId\">\n<DataArray type=\"Int32\" Name=\"cellId\" format=\"ascii\">\n";
+    os << "</DataArray>\n</Cells>\n<CellData Scalars=\"cellId\">\n<DataArray type=\"Int32\" "
+          "Name=\"cellId\" format=\"ascii\">\n";
     for (label c : cells) os << c << '\n';
     os << "</DataArray>\n";
     for (std::size_t k = 0; k < failed.size(); ++k)
     {
         os << "<DataArray type=\"UInt8\" Name=\"" << failed[k]->name << "\" format=\"ascii\">\n";
-        for (label c : cells) os << (std::binary_search(cellsOf[k].begin(), cellsOf[k].end(), c) ? 1 : 0) << '\n';
+        for (label c : cells)
+            os << (std::binary_search(cellsOf[k].begin(), cellsOf[k].end(), c) ? 1 : 0) << '\n';
         os << "</DataArray>\n";
     }
     os << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";

@@ -20,20 +20,20 @@ struct MeshCheckOptions
 // What one check found, in a form the JSON and VTK writers share.
 struct CheckOutcome
 {
-    std::string name;                                   // e.g. "nonOrthogonality"
-    bool failed = false;                                // the check reports a problem
-    bool counted = false;                               // ... and checkMesh counts it as failed
-    std::string entity;                                 // "cells", "faces" or "points"
-    std::vector<label> ids;                             // offending entities, ascending
+    std::string name;       // e.g. "nonOrthogonality"
+    bool failed = false;    // the check reports a problem
+    bool counted = false;   // ... and checkMesh counts it as failed
+    std::string entity;     // "cells", "faces" or "points"
+    std::vector<label> ids; // offending entities, ascending
     std::vector<std::pair<std::string, double>> figures;
 };
 
 struct MeshCheckResult
 {
-    std::string text;                    // the report, checkMesh's layout
-    label nFailedChecks = 0;             // as "Failed N mesh checks."
-    std::vector<CheckOutcome> checks;    // every check run, in report order
-    std::vector<std::pair<std::string, double>> stats;   // mesh statistics (counts, volume)
+    std::string text;                                  // the report, checkMesh's layout
+    label nFailedChecks = 0;                           // as "Failed N mesh checks."
+    std::vector<CheckOutcome> checks;                  // every check run, in report order
+    std::vector<std::pair<std::string, double>> stats; // mesh statistics (counts, volume)
     CellShapesReport shapes;
     bool ok() const { return nFailedChecks == 0; }
     const CheckOutcome* find(const std::string& name) const;
@@ -48,6 +48,7 @@ void writeCheckJson(const MeshCheckResult& result, const std::string& file);
 // The cells that failed a check (cell checks, and both cells of failed faces) as a VTK
 // unstructured grid of polyhedra (.vtu, ASCII), with the cell id and one 0/1 array per failed
 // check. Returns the number of cells written.
-label writeOffendingCellsVtu(const PolyMesh& mesh, const MeshCheckResult& result, const std::string& file);
+label writeOffendingCellsVtu(const PolyMesh& mesh, const MeshCheckResult& result,
+                             const std::string& file);
 
 } // namespace pd::check

@@ -14,7 +14,8 @@ namespace pd::detail
 {
 [[noreturn]] inline void assertFailed(const char* expr, const char* file, int line)
 {
-    std::fprintf(stderr, "polyDual internal error: assertion '%s' failed at %s:%d\n", expr, file, line);
+    std::fprintf(stderr, "polyDual internal error: assertion '%s' failed at %s:%d\n", expr, file,
+                 line);
     std::abort();
 }
 } // namespace pd::detail

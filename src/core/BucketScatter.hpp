@@ -23,11 +23,12 @@ constexpr int bucketScatterChunks = 8;
 // The same, with the storage the caller's: allocate(total) sizes it, store(position, item)
 // writes one item (to several arrays side by side, say).
 template <class Item, class Produce, class Allocate, class Store>
-void bucketScatterTo(label nBuckets, label nSources, Produce&& produce, std::vector<label>& bucketStart, Allocate&& allocate,
-                     Store&& store)
+void bucketScatterTo(label nBuckets, label nSources, Produce&& produce,
+                     std::vector<label>& bucketStart, Allocate&& allocate, Store&& store)
 {
     constexpr int nChunks = bucketScatterChunks;
-    auto chunkBegin = [&](int k) { return static_cast<label>(static_cast<long>(nSources) * k / nChunks); };
+    auto chunkBegin = [&](int k)
+    { return static_cast<label>(static_cast<long>(nSources) * k / nChunks); };
     // cursor[k * nBuckets + b]: chunk k's count in bucket b, then its first position there.
     RawVector<label> cursor(static_cast<std::size_t>(nChunks) * static_cast<std::size_t>(nBuckets));
 #pragma omp parallel for schedule(static, 1)
@@ -35,7 +36,8 @@ void bucketScatterTo(label nBuckets, label nSources, Produce&& produce, std::vec
     {
         label* count = cursor.data() + static_cast<std::size_t>(k) * nBuckets;
         std::fill(count, count + nBuckets, 0);
-        for (label s = chunkBegin(k); s < chunkBegin(k + 1); ++s) produce(s, [&](label bucket, const Item&) { ++count[bucket]; });
+        for (label s = chunkBegin(k); s < chunkBegin(k + 1); ++s)
+            produce(s, [&](label bucket, const Item&) { ++count[bucket]; });
     }
     bucketStart.assign(nBuckets + 1, 0);
     label total = 0;
@@ -57,12 +59,14 @@ void bucketScatterTo(label nBuckets, label nSources, Produce&& produce, std::vec
     {
         label* at = cursor.data() + static_cast<std::size_t>(k) * nBuckets;
         for (label s = chunkBegin(k); s < chunkBegin(k + 1); ++s)
-            produce(s, [&](label bucket, const Item& item) { store(static_cast<std::size_t>(at[bucket]++), item); });
+            produce(s, [&](label bucket, const Item& item)
+                    { store(static_cast<std::size_t>(at[bucket]++), item); });
     }
 }
 
 template <class Item, class Produce>
-void bucketScatter(label nBuckets, label nSources, Produce&& produce, std::vector<label>& bucketStart, RawVector<Item>& items)
+void bucketScatter(label nBuckets, label nSources, Produce&& produce,
+                   std::vector<label>& bucketStart, RawVector<Item>& items)
 {
     bucketScatterTo<Item>(
         nBuckets, nSources, produce, bucketStart, [&](std::size_t total) { items.resize(total); },

@@ -16,7 +16,7 @@ namespace pd
 
 template <class T> class CompactList
 {
-public:
+  public:
     RawVector<label> offsets{0};
     RawVector<T> values;
 
@@ -68,7 +68,7 @@ public:
 // startFill(), then fill(row, value) for the same entries; rows keep their fill order.
 template <class T> class CompactListBuilder
 {
-public:
+  public:
     explicit CompactListBuilder(label nRows) : counts_(nRows + 1, 0) {}
     void count(label row, label n = 1) { counts_[row + 1] += n; }
     void startFill()
@@ -87,7 +87,7 @@ public:
         return std::move(list_);
     }
 
-private:
+  private:
     std::vector<label> counts_;
     std::vector<label> cursor_;
     CompactList<T> list_;

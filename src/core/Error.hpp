@@ -9,7 +9,7 @@ namespace pd
 
 class InputError : public std::runtime_error
 {
-public:
+  public:
     // line = 0 when the error is about the file as a whole (or a byte offset in a binary part).
     InputError(const std::string& file, long line, const std::string& what)
         : std::runtime_error(format(file, line, what)), file_(file), line_(line)
@@ -18,7 +18,7 @@ public:
     const std::string& file() const { return file_; }
     long line() const { return line_; }
 
-private:
+  private:
     static std::string format(const std::string& file, long line, const std::string& what)
     {
         return line > 0 ? file + ":" + std::to_string(line) + ": " + what : file + ": " + what;
@@ -29,7 +29,7 @@ private:
 
 class UsageError : public std::runtime_error
 {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 

@@ -27,9 +27,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <string>
 #include <malloc.h>
 #include <new>
+#include <string>
 #include <sys/mman.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -52,7 +52,8 @@ std::size_t peakResidentBytes()
         char line[256];
         long kilobytes = -1;
         while (kilobytes < 0 && std::fgets(line, sizeof line, status))
-            if (std::strncmp(line, "VmHWM:", 6) == 0) kilobytes = std::strtol(line + 6, nullptr, 10);
+            if (std::strncmp(line, "VmHWM:", 6) == 0)
+                kilobytes = std::strtol(line + 6, nullptr, 10);
         std::fclose(status);
         if (kilobytes >= 0) return static_cast<std::size_t>(kilobytes) * 1024;
     }
@@ -71,8 +72,10 @@ void reexecWithHugePages(char** argv)
     if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
     execv("/proc/self/exe", argv);
     // Still here: the exec failed; restore the environment and go on.
-    if (given) setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
-    else unsetenv("GLIBC_TUNABLES");
+    if (given)
+        setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
+    else
+        unsetenv("GLIBC_TUNABLES");
 #else
     (void)argv;
 #endif
@@ -90,7 +93,8 @@ void* operator new(std::size_t size)
     {
         const auto begin = (reinterpret_cast<std::uintptr_t>(p) + hugePage - 1) & ~(hugePage - 1);
         const auto end = (reinterpret_cast<std::uintptr_t>(p) + size) & ~(hugePage - 1);
-        if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only
+        if (end > begin)
+            madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only
     }
     return p;
 }

@@ -12,13 +12,13 @@ bool profilingEnabled();
 
 class ProfileScope
 {
-public:
+  public:
     explicit ProfileScope(const char* name);
     ~ProfileScope();
     ProfileScope(const ProfileScope&) = delete;
     ProfileScope& operator=(const ProfileScope&) = delete;
 
-private:
+  private:
     const char* name_;
     std::chrono::steady_clock::time_point begin_;
     double cpuBegin_ = 0;

@@ -28,7 +28,9 @@ void StageTimer::stop()
     stages_.push_back({current_, s});
     running_ = false;
     // Peak memory so far: shows which stage sets the process's peak.
-    if (verbose_) fmt::print("  {:<28s} {:8.3f} s   peak {:6.0f} MB\n", current_, s, peakResidentBytes() / 1048576.0);
+    if (verbose_)
+        fmt::print("  {:<28s} {:8.3f} s   peak {:6.0f} MB\n", current_, s,
+                   peakResidentBytes() / 1048576.0);
 }
 
 double StageTimer::total() const
@@ -37,6 +39,5 @@ double StageTimer::total() const
     for (const auto& s : stages_) t += s.seconds;
     return t;
 }
-
 
 } // namespace pd

@@ -15,7 +15,7 @@ std::size_t peakResidentBytes();
 // when `verbose` is set.
 class StageTimer
 {
-public:
+  public:
     explicit StageTimer(bool verbose = true) : verbose_(verbose) {}
     void start(const std::string& name);
     void stop();
@@ -27,7 +27,7 @@ public:
     };
     const std::vector<Stage>& stages() const { return stages_; }
 
-private:
+  private:
     using clock = std::chrono::steady_clock;
     bool verbose_;
     bool running_ = false;
@@ -35,6 +35,5 @@ private:
     clock::time_point begin_;
     std::vector<Stage> stages_;
 };
-
 
 } // namespace pd

@@ -21,7 +21,10 @@ class FileBytes
 {
   public:
     FileBytes() = default;
-    explicit FileBytes(std::vector<char> bytes) : owned_(std::move(bytes)), data_(owned_.data()), size_(owned_.size()) {}
+    explicit FileBytes(std::vector<char> bytes)
+        : owned_(std::move(bytes)), data_(owned_.data()), size_(owned_.size())
+    {
+    }
     FileBytes(const char* mapped, std::size_t size) : data_(mapped), size_(size), mapped_(true) {}
     FileBytes(FileBytes&& other) noexcept { *this = std::move(other); }
     FileBytes& operator=(FileBytes&& other) noexcept;

@@ -11,7 +11,7 @@ namespace pd
 
 class UnionFind
 {
-public:
+  public:
     explicit UnionFind(std::size_t n) : parent_(n) { reset(); }
     void reset() { std::iota(parent_.begin(), parent_.end(), label{0}); }
     label find(label x)
@@ -21,7 +21,7 @@ public:
     }
     void unite(label a, label b) { parent_[find(a)] = find(b); }
 
-private:
+  private:
     std::vector<label> parent_;
 };
 

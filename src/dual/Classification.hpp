@@ -32,12 +32,14 @@ struct Classification
 {
     std::vector<std::uint8_t> edgeFlags; // (nEdges) EdgeFlags bits
     // Bytes, not std::vector<bool>: the loops filling them run in parallel.
-    std::vector<std::uint8_t> featurePoint; // (nPoints) corners: feature lines end, branch, turn or 3+ patches
-    std::vector<std::uint8_t> keepPoint;    // (nPoints) the primal point itself is a dual point
-    std::vector<std::uint8_t> concaveEdge;  // (nEdges) feature edges where the boundary is re-entrant
+    std::vector<std::uint8_t>
+        featurePoint; // (nPoints) corners: feature lines end, branch, turn or 3+ patches
+    std::vector<std::uint8_t> keepPoint; // (nPoints) the primal point itself is a dual point
+    std::vector<std::uint8_t>
+        concaveEdge; // (nEdges) feature edges where the boundary is re-entrant
     // The boundary addressing the classification reads and the dual's boundary faces reuse.
     labelCompactList pointBoundaryFaces; // (nPoints) boundary faces (mesh face ids) at each point
-    labelCompactList boundaryFaceEdges;  // (nBoundaryFaces) the edge of side i of each boundary face
+    labelCompactList boundaryFaceEdges; // (nBoundaryFaces) the edge of side i of each boundary face
     label nFeatureEdges = 0;
     label nFeaturePoints = 0;
     label nSplitEdges = 0;
@@ -52,7 +54,8 @@ struct SidesAtPoint
     label leaving;
     label arriving;
 };
-inline SidesAtPoint boundarySidesAt(const Classification& cls, const PolyMesh& mesh, label f, label p)
+inline SidesAtPoint boundarySidesAt(const Classification& cls, const PolyMesh& mesh, label f,
+                                    label p)
 {
     const auto loop = mesh.faces[f];
     const auto sideEdges = cls.boundaryFaceEdges[f - mesh.nInternalFaces()];

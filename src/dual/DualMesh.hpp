@@ -16,9 +16,10 @@ namespace pd
 struct DualOptions
 {
     double featureAngle = 30;
-    CentreRule centre = CentreRule::hybrid; // best checkMesh figures on the corpus (bench/CENTRE_RULES.md)
+    CentreRule centre =
+        CentreRule::hybrid; // best checkMesh figures on the corpus (bench/CENTRE_RULES.md)
     bool preserveBoundary = true;
-    bool repair = true;          // repair cells that fail `limits` (barycentric refinement)
+    bool repair = true; // repair cells that fail `limits` (barycentric refinement)
     QualityLimits limits;
     int maxRepairRounds = 4;
     // For duals built piecewise (regions, see buildRegionDual): primal points always kept as
@@ -54,8 +55,8 @@ struct DualReport
 {
     label featureEdges = 0;
     label featurePoints = 0;
-    label splitEdges = 0;  // boundary edges that contribute a midpoint
-    label keptPoints = 0;  // primal points that are dual points
+    label splitEdges = 0;    // boundary edges that contribute a midpoint
+    label keptPoints = 0;    // primal points that are dual points
     label liftedCapTets = 0; // flat tets on the wall whose central point was lifted off it
     label nonManifoldEdges = 0;
     label primalEdges = 0; // edges of the primal mesh (for the summary)
@@ -69,17 +70,17 @@ struct DualReport
     int repairRounds = 0;
     struct RepairSite
     {
-        label point;   // primal point whose dual cell was repaired
+        label point; // primal point whose dual cell was repaired
         Vec3 location;
-        bool split;    // split into sectors (else refined)
+        bool split; // split into sectors (else refined)
     };
     std::vector<RepairSite> repairSites;
     double maxNonOrthogonality = 0; // after repair, degrees
     double maxSkewness = 0;
     std::vector<DualPointOrigin> pointOrigins; // (dual nPoints) when recordPointOrigins
-    std::vector<label> cellStart;              // (primal nPoints + 1) first dual cell of each point, likewise
-    label unsplitCutPoints = 0;                // points on cut faces whose cell could not be split
-    label surfacePoints = 0;                   // points on cut faces whose cell was split into sides
+    std::vector<label> cellStart; // (primal nPoints + 1) first dual cell of each point, likewise
+    label unsplitCutPoints = 0;   // points on cut faces whose cell could not be split
+    label surfacePoints = 0;      // points on cut faces whose cell was split into sides
 };
 
 // Dual points of a primal cell and a primal boundary face by `rule` (tets and triangles; other

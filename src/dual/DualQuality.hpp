@@ -18,7 +18,7 @@ struct QualityLimits
 
 struct CellQuality
 {
-    std::vector<bool> bad;   // (nCells) violates a limit or has a non-positive volume/pyramid
+    std::vector<bool> bad; // (nCells) violates a limit or has a non-positive volume/pyramid
     label nBad = 0;
     label nNegativePyramids = 0; // faces
     label nNonOrthogonal = 0;    // faces above the limit

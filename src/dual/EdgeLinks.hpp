@@ -28,9 +28,18 @@ struct EdgeLinks
 };
 
 // The code of boundary face b in a link, and back.
-constexpr label outsideCode(label b) { return -2 - b; }
-constexpr bool isOutside(label x) { return x <= -2; }
-constexpr label outsideFace(label x) { return -2 - x; }
+constexpr label outsideCode(label b)
+{
+    return -2 - b;
+}
+constexpr bool isOutside(label x)
+{
+    return x <= -2;
+}
+constexpr label outsideFace(label x)
+{
+    return -2 - x;
+}
 
 // The links of every edge of `mesh`. When the mesh's edges are not built yet they are made
 // in the same pass (and cached in the mesh, without faceEdges, which the dual's fast path does

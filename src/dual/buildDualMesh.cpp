@@ -1,5 +1,5 @@
-#include "dual/DualMesh.hpp"
 #include "core/Profile.hpp"
+#include "dual/DualMesh.hpp"
 
 #include "dual/Sectors.hpp"
 
@@ -13,11 +13,11 @@
 #include "mesh/orderFaces.hpp"
 
 #include <algorithm>
-#include <tuple>
 #include <exception>
 #include <numeric>
 #include <optional>
 #include <string>
+#include <tuple>
 
 namespace pd
 {
@@ -41,8 +41,10 @@ int edgeDirection(std::span<const label> loop, label a, label b)
 
 [[noreturn]] void nonManifold(const std::string& what, label e, label a, label b)
 {
-    throw InputError("primal mesh", 0, what + " around edge " + std::to_string(e) + " (points " + std::to_string(a) +
-                                           ", " + std::to_string(b) + "): the mesh is not a valid manifold volume mesh");
+    throw InputError("primal mesh", 0,
+                     what + " around edge " + std::to_string(e) + " (points " + std::to_string(a) +
+                         ", " + std::to_string(b) +
+                         "): the mesh is not a valid manifold volume mesh");
 }
 
 // The primal data every assembly round shares.
@@ -50,10 +52,12 @@ struct DualInputs
 {
     Classification cls;
     bool recordOrigins = false;
-    const std::vector<std::uint8_t>* cutFaces = nullptr; // internal surfaces (DualOptions::cutFaces)
+    const std::vector<std::uint8_t>* cutFaces =
+        nullptr;                       // internal surfaces (DualOptions::cutFaces)
     std::vector<Vec3> cellCentres;     // (nCells) central points
     std::vector<Vec3> boundaryCentres; // (nBoundaryFaces) central points
-    std::optional<EdgeLinks> links;    // made with the edges, for the first assembly's rings (which drops them)
+    std::optional<EdgeLinks>
+        links; // made with the edges, for the first assembly's rings (which drops them)
 };
 
 // Which dual cell each (primal point, primal cell around it) pair belongs to: one per point,
@@ -76,7 +80,10 @@ CellSplit unsplit(label nPoints)
 constexpr int nChunks = 64;
 
 // First item of chunk k of n items.
-label chunkBegin(label n, int k) { return static_cast<label>(static_cast<long>(n) * k / nChunks); }
+label chunkBegin(label n, int k)
+{
+    return static_cast<label>(static_cast<long>(n) * k / nChunks);
+}
 
 // About one face of ~6 vertices per edge: the chunk's set grows once, not per face.
 void reserveForEdgeRings(FaceSet& out, label nEdgesHere)
@@ -121,12 +128,15 @@ template <class Body> void forEachChunk(int n, Body&& body)
 // `loop` as a face to the chunk's own set.
 template <class Body> void assembleInChunks(std::vector<FaceSet>& sets, Body&& body)
 {
-    forEachChunk(static_cast<int>(sets.size()), [&](int chunk) {
-        std::vector<label> loop;
-        loop.reserve(64);
-        auto emit = [&](label back, label front, label patch) { appendFace(sets[chunk], loop, back, front, patch); };
-        body(chunk, loop, emit);
-    });
+    forEachChunk(static_cast<int>(sets.size()),
+                 [&](int chunk)
+                 {
+                     std::vector<label> loop;
+                     loop.reserve(64);
+                     auto emit = [&](label back, label front, label patch)
+                     { appendFace(sets[chunk], loop, back, front, patch); };
+                     body(chunk, loop, emit);
+                 });
 }
 
 // Assembles the dual mesh. Internal primal faces flagged in `insertFaceCentre` contribute their
@@ -135,8 +145,9 @@ template <class Body> void assembleInChunks(std::vector<FaceSet>& sets, Body&& b
 // the kites [p, mid(e1), centre(f), mid(e2)] of the primal faces between sectors.
 // The cell centres move into the dual's points (they are its first nCells points), so
 // in.cellCentres is empty afterwards.
-PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<bool>& insertFaceCentre,
-                      const CellSplit& split, DualReport& report)
+PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
+                      const std::vector<bool>& insertFaceCentre, const CellSplit& split,
+                      DualReport& report)
 {
     PD_PROFILE("assemble dual");
     std::optional<ProfileScope> setupScope(std::in_place, "dual points");
@@ -158,10 +169,13 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     const labelCompactList* pointCells = anySplit ? &primal.pointCells() : nullptr;
     const std::vector<label> facePatch = primal.boundaryFacePatch();
     for (label b = 0; b < nBoundary; ++b)
-        if (facePatch[b] == NO_INDEX) throw InputError("primal mesh", 0, "boundary face " + std::to_string(nInternal + b) + " is in no patch");
+        if (facePatch[b] == NO_INDEX)
+            throw InputError("primal mesh", 0,
+                             "boundary face " + std::to_string(nInternal + b) + " is in no patch");
 
     const Classification& cls = in.cls;
-    auto dualCell = [&](label p, label c) {
+    auto dualCell = [&](label p, label c)
+    {
         const auto row = split.sector[p];
         if (row.empty()) return split.cellStart[p];
         const auto cells = (*pointCells)[p];
@@ -190,10 +204,12 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     std::vector<Vec3> dualPoints = std::move(in.cellCentres);
     in.cellCentres.clear();
     dualPoints.resize(nDualPoints);
-    std::copy(in.boundaryCentres.begin(), in.boundaryCentres.end(), dualPoints.begin() + boundaryFaceBase);
+    std::copy(in.boundaryCentres.begin(), in.boundaryCentres.end(),
+              dualPoints.begin() + boundaryFaceBase);
     for (label e = 0; e < nEdges; ++e)
         if (edgeMidpoint[e] != NO_INDEX)
-            dualPoints[edgeMidpoint[e]] = 0.5 * (primal.points[edges[e].start] + primal.points[edges[e].end]);
+            dualPoints[edgeMidpoint[e]] =
+                0.5 * (primal.points[edges[e].start] + primal.points[edges[e].end]);
     for (label p = 0; p < nPoints; ++p)
         if (keptPoint[p] != NO_INDEX) dualPoints[keptPoint[p]] = primal.points[p];
     for (label f = 0; f < static_cast<label>(faceCentrePoint.size()); ++f)
@@ -204,11 +220,13 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         }
     // Midpoints of the internal edges whose dual face is cut are allocated after the parallel
     // assembly (in edge order): meanwhile faces hold the placeholder -2 - e.
-    auto midpointOf = [&](label e) {
+    auto midpointOf = [&](label e)
+    {
         if (edgeMidpoint[e] == NO_INDEX)
         {
             edgeMidpoint[e] = static_cast<label>(dualPoints.size());
-            dualPoints.push_back(0.5 * (primal.points[edges[e].start] + primal.points[edges[e].end]));
+            dualPoints.push_back(0.5 *
+                                 (primal.points[edges[e].start] + primal.points[edges[e].end]));
         }
         return edgeMidpoint[e];
     };
@@ -251,7 +269,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                     continue;
                 }
                 std::size_t chains = 0;
-                for (label j = links.offsets[e]; j < links.offsets[e + 1]; ++j) chains += isOutside(links.links[j].before) ? 1 : 0;
+                for (label j = links.offsets[e]; j < links.offsets[e + 1]; ++j)
+                    chains += isOutside(links.links[j].before) ? 1 : 0;
                 nf += chains;
                 nv += static_cast<std::size_t>(m) + chains * (edgeMidpoint[e] != NO_INDEX ? 2 : 1);
             }
@@ -276,273 +295,312 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             cells->reserve(chunkFace.back() + corners);
             cells->resize(chunkFace.back(), NO_INDEX);
         }
-        forEachChunk(nChunks, [&](int chunk) {
-            label& nonManifoldHere = chunkNonManifold[chunk];
-            const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
-            std::size_t face = chunkFace[chunk], value = chunkValue[chunk];
-            std::vector<label> loop;
-            loop.reserve(64);
-            std::vector<std::size_t> starts;
-            for (label e = first; e < last; ++e)
+        forEachChunk(
+            nChunks,
+            [&](int chunk)
             {
-                const label a = edges[e].start, b = edges[e].end;
-                // The counts came from the links; a walk that disagrees is caught at the edge's
-                // end at the latest, but must not write past the chunk meanwhile.
-                auto emit = [&](label back, label front) {
-                    if (face == chunkFace[chunk + 1] || value + loop.size() > chunkValue[chunk + 1])
-                        nonManifold("several cell fans", e, a, b);
-                    std::copy(loop.begin(), loop.end(), ringSet.faces.values.begin() + static_cast<std::ptrdiff_t>(value));
-                    value += loop.size();
-                    ringSet.faces.offsets[face + 1] = static_cast<label>(value);
-                    ringSet.backCell[face] = back;
-                    ringSet.frontCell[face] = front;
-                    ++face;
-                };
-                const EdgeLink* row = links.links.data() + links.offsets[e];
-                const int m = static_cast<int>(links.offsets[e + 1] - links.offsets[e]);
-                // The link that leaves `cell`, or -1.
-                auto leaving = [&](label cell) {
-                    for (int j = 0; j < m; ++j)
-                        if (row[j].before == cell) return j;
-                    return -1;
-                };
-                if (!(cls.edgeFlags[e] & boundaryEdge))
+                label& nonManifoldHere = chunkNonManifold[chunk];
+                const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
+                std::size_t face = chunkFace[chunk], value = chunkValue[chunk];
+                std::vector<label> loop;
+                loop.reserve(64);
+                std::vector<std::size_t> starts;
+                for (label e = first; e < last; ++e)
                 {
-                    // Cyclic ring, started at its lowest cell so the face does not depend on
-                    // the order the links were filled in.
-                    int start = 0;
-                    for (int j = 1; j < m; ++j)
-                        if (row[j].after < row[start].after) start = j;
-                    if (m < 3 || isOutside(row[start].after)) nonManifold("fewer than 3 cells", e, a, b);
-                    loop.clear();
-                    int j = start;
-                    for (int step = 0; step < m; ++step)
+                    const label a = edges[e].start, b = edges[e].end;
+                    // The counts came from the links; a walk that disagrees is caught at the edge's
+                    // end at the latest, but must not write past the chunk meanwhile.
+                    auto emit = [&](label back, label front)
                     {
-                        const label cell = row[j].after;
-                        loop.push_back(cell);
-                        j = leaving(cell);
-                        if (j < 0) nonManifold("open cell fan", e, a, b);
-                        if (j == start) break;
-                    }
-                    if (j != start || static_cast<int>(loop.size()) != m) nonManifold("several cell fans", e, a, b);
-                    emit(a, b);
-                    continue;
-                }
-                // Boundary edge: one chain per boundary face the walk enters the mesh through,
-                // in the order of those faces.
-                starts.clear();
-                for (int j = 0; j < m; ++j)
-                    if (isOutside(row[j].before)) starts.push_back(static_cast<std::size_t>(j));
-                std::sort(starts.begin(), starts.end(), [&](std::size_t x, std::size_t y) { return row[x].before > row[y].before; });
-                int visited = 0;
-                for (std::size_t s : starts)
-                {
-                    loop.assign({boundaryFaceBase + outsideFace(row[s].before)});
-                    int j = static_cast<int>(s);
-                    ++visited;
-                    for (int step = 0;; ++step)
+                        if (face == chunkFace[chunk + 1] ||
+                            value + loop.size() > chunkValue[chunk + 1])
+                            nonManifold("several cell fans", e, a, b);
+                        std::copy(loop.begin(), loop.end(),
+                                  ringSet.faces.values.begin() +
+                                      static_cast<std::ptrdiff_t>(value));
+                        value += loop.size();
+                        ringSet.faces.offsets[face + 1] = static_cast<label>(value);
+                        ringSet.backCell[face] = back;
+                        ringSet.frontCell[face] = front;
+                        ++face;
+                    };
+                    const EdgeLink* row = links.links.data() + links.offsets[e];
+                    const int m = static_cast<int>(links.offsets[e + 1] - links.offsets[e]);
+                    // The link that leaves `cell`, or -1.
+                    auto leaving = [&](label cell)
                     {
-                        const label cell = row[j].after;
-                        if (isOutside(cell) || step == m) nonManifold("open cell fan", e, a, b);
-                        loop.push_back(cell);
-                        j = leaving(cell);
-                        if (j < 0) nonManifold("open cell fan", e, a, b);
-                        ++visited;
-                        if (isOutside(row[j].after))
+                        for (int j = 0; j < m; ++j)
+                            if (row[j].before == cell) return j;
+                        return -1;
+                    };
+                    if (!(cls.edgeFlags[e] & boundaryEdge))
+                    {
+                        // Cyclic ring, started at its lowest cell so the face does not depend on
+                        // the order the links were filled in.
+                        int start = 0;
+                        for (int j = 1; j < m; ++j)
+                            if (row[j].after < row[start].after) start = j;
+                        if (m < 3 || isOutside(row[start].after))
+                            nonManifold("fewer than 3 cells", e, a, b);
+                        loop.clear();
+                        int j = start;
+                        for (int step = 0; step < m; ++step)
                         {
-                            loop.push_back(boundaryFaceBase + outsideFace(row[j].after));
-                            break;
+                            const label cell = row[j].after;
+                            loop.push_back(cell);
+                            j = leaving(cell);
+                            if (j < 0) nonManifold("open cell fan", e, a, b);
+                            if (j == start) break;
                         }
+                        if (j != start || static_cast<int>(loop.size()) != m)
+                            nonManifold("several cell fans", e, a, b);
+                        emit(a, b);
+                        continue;
                     }
-                    if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
-                    emit(a, b);
+                    // Boundary edge: one chain per boundary face the walk enters the mesh through,
+                    // in the order of those faces.
+                    starts.clear();
+                    for (int j = 0; j < m; ++j)
+                        if (isOutside(row[j].before)) starts.push_back(static_cast<std::size_t>(j));
+                    std::sort(starts.begin(), starts.end(),
+                              [&](std::size_t x, std::size_t y)
+                              { return row[x].before > row[y].before; });
+                    int visited = 0;
+                    for (std::size_t s : starts)
+                    {
+                        loop.assign({boundaryFaceBase + outsideFace(row[s].before)});
+                        int j = static_cast<int>(s);
+                        ++visited;
+                        for (int step = 0;; ++step)
+                        {
+                            const label cell = row[j].after;
+                            if (isOutside(cell) || step == m) nonManifold("open cell fan", e, a, b);
+                            loop.push_back(cell);
+                            j = leaving(cell);
+                            if (j < 0) nonManifold("open cell fan", e, a, b);
+                            ++visited;
+                            if (isOutside(row[j].after))
+                            {
+                                loop.push_back(boundaryFaceBase + outsideFace(row[j].after));
+                                break;
+                            }
+                        }
+                        if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
+                        emit(a, b);
+                    }
+                    if (starts.empty()) nonManifold("no boundary face starts a fan", e, a, b);
+                    if (visited != m) nonManifold("several cell fans", e, a, b);
+                    if (starts.size() > 1) ++nonManifoldHere;
                 }
-                if (starts.empty()) nonManifold("no boundary face starts a fan", e, a, b);
-                if (visited != m) nonManifold("several cell fans", e, a, b);
-                if (starts.size() > 1) ++nonManifoldHere;
-            }
-            PD_ASSERT(face == chunkFace[chunk + 1] && value == chunkValue[chunk + 1]);
-        });
+                PD_ASSERT(face == chunkFace[chunk + 1] && value == chunkValue[chunk + 1]);
+            });
         in.links.reset(); // their only use: gone before the boundary faces and the join
     }
     else
     {
-    const auto& edgeFaces = primal.edgeFaces();
-    assembleInChunks(chunkSets, [&](int chunk, std::vector<label>& loop, auto& emit) {
-            auto midpointOf = [&](label e) {
-                if (edgeMidpoint[e] != NO_INDEX) return edgeMidpoint[e];
-                needsMidpoint[e] = 1;
-                return -2 - e;
-            };
-            label& nonManifoldHere = chunkNonManifold[chunk];
-            std::vector<signed char> direction;
-            std::vector<char> used;
-            std::vector<label> ringFaces, ringCells;
-            const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
-            reserveForEdgeRings(chunkSets[chunk], last - first);
-            for (label e = first; e < last; ++e)
+        const auto& edgeFaces = primal.edgeFaces();
+        assembleInChunks(
+            chunkSets,
+            [&](int chunk, std::vector<label>& loop, auto& emit)
             {
-                const label a = edges[e].start, b = edges[e].end;
-                const auto ef = edgeFaces[e];
-                const int m = static_cast<int>(ef.size());
-                direction.resize(m);
-                used.assign(m, 0);
-                for (int i = 0; i < m; ++i)
+                auto midpointOrPlaceholder = [&](label e)
                 {
-                    direction[i] = static_cast<signed char>(edgeDirection(faces[ef[i]], a, b));
-                    if (direction[i] == 0) nonManifold("inconsistent face/edge addressing", e, a, b);
-                }
-                // Cell entered when crossing face i in the walking direction, and the cell left.
-                auto cellAfter = [&](int i) { return direction[i] > 0 ? (ef[i] < nInternal ? neighbour[ef[i]] : NO_INDEX) : owner[ef[i]]; };
-                auto cellBefore = [&](int i) { return direction[i] > 0 ? owner[ef[i]] : (ef[i] < nInternal ? neighbour[ef[i]] : NO_INDEX); };
-                auto nextFace = [&](int i, label cell) {
-                    for (int j = 0; j < m; ++j)
-                        if (j != i && !used[j] && cellBefore(j) == cell) return j;
-                    return -1;
+                    if (edgeMidpoint[e] != NO_INDEX) return edgeMidpoint[e];
+                    needsMidpoint[e] = 1;
+                    return -2 - e;
                 };
-                // Emits the faces of one ring: split into pieces between dual-cell changes (cuts).
-                auto emitRing = [&](bool cyclic) {
-                    const int k = static_cast<int>(ringCells.size());
-                    auto keyOf = [&](int i) { return std::pair{dualCell(a, ringCells[i]), dualCell(b, ringCells[i])}; };
-                    auto facePoint = [&](label f) { return f >= nInternal ? boundaryFaceBase + f - nInternal : (faceCentrePoint.empty() ? NO_INDEX : faceCentrePoint[f]); };
-                    // cut[i]: the face between ringCells[i-1] and ringCells[i] separates dual cells.
-                    int firstCut = -1, nCuts = 0;
-                    for (int i = cyclic ? 0 : 1; anySplit && i < k; ++i)
+                label& nonManifoldHere = chunkNonManifold[chunk];
+                std::vector<signed char> direction;
+                std::vector<char> used;
+                std::vector<label> ringFaces, ringCells;
+                const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
+                reserveForEdgeRings(chunkSets[chunk], last - first);
+                for (label e = first; e < last; ++e)
+                {
+                    const label a = edges[e].start, b = edges[e].end;
+                    const auto ef = edgeFaces[e];
+                    const int m = static_cast<int>(ef.size());
+                    direction.resize(m);
+                    used.assign(m, 0);
+                    for (int i = 0; i < m; ++i)
                     {
-                        const int prev = i == 0 ? k - 1 : i - 1;
-                        if (keyOf(prev) != keyOf(i))
-                        {
-                            if (firstCut < 0) firstCut = i;
-                            ++nCuts;
-                        }
+                        direction[i] = static_cast<signed char>(edgeDirection(faces[ef[i]], a, b));
+                        if (direction[i] == 0)
+                            nonManifold("inconsistent face/edge addressing", e, a, b);
                     }
-                    if (nCuts == 0)
+                    // Cell entered when crossing face i in the walking direction, and the cell
+                    // left.
+                    auto cellAfter = [&](int i) {
+                        return direction[i] > 0 ? (ef[i] < nInternal ? neighbour[ef[i]] : NO_INDEX)
+                                                : owner[ef[i]];
+                    };
+                    auto cellBefore = [&](int i) {
+                        return direction[i] > 0 ? owner[ef[i]]
+                                                : (ef[i] < nInternal ? neighbour[ef[i]] : NO_INDEX);
+                    };
+                    auto nextFace = [&](int i, label cell)
                     {
-                        loop.clear();
-                        if (!cyclic) loop.push_back(facePoint(ringFaces[0]));
-                        for (int i = 0; i < k; ++i)
+                        for (int j = 0; j < m; ++j)
+                            if (j != i && !used[j] && cellBefore(j) == cell) return j;
+                        return -1;
+                    };
+                    // Emits the faces of one ring: split into pieces between dual-cell changes
+                    // (cuts).
+                    auto emitRing = [&](bool cyclic)
+                    {
+                        const int k = static_cast<int>(ringCells.size());
+                        auto keyOf = [&](int i) {
+                            return std::pair{dualCell(a, ringCells[i]), dualCell(b, ringCells[i])};
+                        };
+                        auto facePoint = [&](label f)
                         {
-                            if (cyclic || i > 0)
-                                if (const label x = facePoint(ringFaces[i]); x != NO_INDEX) loop.push_back(x);
-                            loop.push_back(ringCells[i]);
+                            return f >= nInternal
+                                       ? boundaryFaceBase + f - nInternal
+                                       : (faceCentrePoint.empty() ? NO_INDEX : faceCentrePoint[f]);
+                        };
+                        // cut[i]: the face between ringCells[i-1] and ringCells[i] separates dual
+                        // cells.
+                        int firstCut = -1, nCuts = 0;
+                        for (int i = cyclic ? 0 : 1; anySplit && i < k; ++i)
+                        {
+                            const int prev = i == 0 ? k - 1 : i - 1;
+                            if (keyOf(prev) != keyOf(i))
+                            {
+                                if (firstCut < 0) firstCut = i;
+                                ++nCuts;
+                            }
                         }
+                        if (nCuts == 0)
+                        {
+                            loop.clear();
+                            if (!cyclic) loop.push_back(facePoint(ringFaces[0]));
+                            for (int i = 0; i < k; ++i)
+                            {
+                                if (cyclic || i > 0)
+                                    if (const label x = facePoint(ringFaces[i]); x != NO_INDEX)
+                                        loop.push_back(x);
+                                loop.push_back(ringCells[i]);
+                            }
+                            if (!cyclic)
+                            {
+                                loop.push_back(facePoint(ringFaces[k]));
+                                if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
+                            }
+                            if (loop.size() < 3) nonManifold("degenerate dual face", e, a, b);
+                            const auto key = keyOf(0);
+                            emit(key.first, key.second, NO_INDEX);
+                            return;
+                        }
+                        const label mid = midpointOrPlaceholder(e);
+                        auto cutPoint = [&](int i)
+                        {
+                            const label x = facePoint(ringFaces[i]);
+                            PD_ASSERT(x !=
+                                      NO_INDEX); // the driver inserts the centres of all cut faces
+                            return x;
+                        };
                         if (!cyclic)
                         {
-                            loop.push_back(facePoint(ringFaces[k]));
-                            if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
+                            PD_ASSERT(cls.edgeFlags[e] & splitEdge);
+                            // First piece from the entry boundary face to the first cut.
+                            loop.assign({facePoint(ringFaces[0])});
+                            int i = 0;
+                            for (;;)
+                            {
+                                loop.push_back(ringCells[i]);
+                                const auto key = keyOf(i);
+                                ++i;
+                                if (i == k)
+                                {
+                                    // The last piece started at a cut, so it already begins with
+                                    // mid.
+                                    loop.push_back(facePoint(ringFaces[k]));
+                                    emit(key.first, key.second, NO_INDEX);
+                                    break;
+                                }
+                                if (keyOf(i) != key)
+                                {
+                                    loop.push_back(cutPoint(i));
+                                    loop.push_back(mid);
+                                    emit(key.first, key.second, NO_INDEX);
+                                    loop.assign({mid, cutPoint(i)});
+                                }
+                                else if (const label x = facePoint(ringFaces[i]); x != NO_INDEX)
+                                    loop.push_back(x);
+                            }
+                            return;
                         }
-                        if (loop.size() < 3) nonManifold("degenerate dual face", e, a, b);
-                        const auto key = keyOf(0);
-                        emit(key.first, key.second, NO_INDEX);
-                        return;
-                    }
-                    const label mid = midpointOf(e);
-                    auto cutPoint = [&](int i) {
-                        const label x = facePoint(ringFaces[i]);
-                        PD_ASSERT(x != NO_INDEX); // the driver inserts the centres of all cut faces
-                        return x;
-                    };
-                    if (!cyclic)
-                    {
-                        PD_ASSERT(cls.edgeFlags[e] & splitEdge);
-                        // First piece from the entry boundary face to the first cut.
-                        loop.assign({facePoint(ringFaces[0])});
-                        int i = 0;
-                        for (;;)
+                        // Cyclic: pieces from cut to cut, starting at the first.
+                        loop.assign({mid, cutPoint(firstCut)});
+                        for (int step = 0; step < k; ++step)
                         {
+                            const int i = (firstCut + step) % k;
                             loop.push_back(ringCells[i]);
                             const auto key = keyOf(i);
-                            ++i;
-                            if (i == k)
+                            const int next = (i + 1) % k;
+                            if (keyOf(next) != key)
                             {
-                                // The last piece started at a cut, so it already begins with mid.
-                                loop.push_back(facePoint(ringFaces[k]));
+                                loop.push_back(cutPoint(next));
                                 emit(key.first, key.second, NO_INDEX);
-                                break;
+                                loop.assign({mid, cutPoint(next)});
                             }
-                            if (keyOf(i) != key)
-                            {
-                                loop.push_back(cutPoint(i));
-                                loop.push_back(mid);
-                                emit(key.first, key.second, NO_INDEX);
-                                loop.assign({mid, cutPoint(i)});
-                            }
-                            else if (const label x = facePoint(ringFaces[i]); x != NO_INDEX)
+                            else if (const label x = facePoint(ringFaces[next]); x != NO_INDEX)
                                 loop.push_back(x);
                         }
-                        return;
-                    }
-                    // Cyclic: pieces from cut to cut, starting at the first.
-                    loop.assign({mid, cutPoint(firstCut)});
-                    for (int step = 0; step < k; ++step)
+                    };
+                    const bool onBoundary = cls.edgeFlags[e] & boundaryEdge;
+                    if (!onBoundary)
                     {
-                        const int i = (firstCut + step) % k;
-                        loop.push_back(ringCells[i]);
-                        const auto key = keyOf(i);
-                        const int next = (i + 1) % k;
-                        if (keyOf(next) != key)
+                        ringFaces.clear();
+                        ringCells.clear();
+                        int i = 0;
+                        used[0] = true;
+                        for (;;)
                         {
-                            loop.push_back(cutPoint(next));
-                            emit(key.first, key.second, NO_INDEX);
-                            loop.assign({mid, cutPoint(next)});
+                            const label cell = cellAfter(i);
+                            ringFaces.push_back(ef[i]);
+                            ringCells.push_back(cell);
+                            const int j = nextFace(i, cell);
+                            if (j < 0)
+                            {
+                                // Closed when the next face is the first one.
+                                if (cellBefore(0) == cell) break;
+                                nonManifold("open cell fan", e, a, b);
+                            }
+                            used[j] = true;
+                            i = j;
                         }
-                        else if (const label x = facePoint(ringFaces[next]); x != NO_INDEX)
-                            loop.push_back(x);
+                        if (ringCells.size() < 3) nonManifold("fewer than 3 cells", e, a, b);
+                        emitRing(true);
+                        continue;
                     }
-                };
-                const bool onBoundary = cls.edgeFlags[e] & boundaryEdge;
-                if (!onBoundary)
-                {
-                    ringFaces.clear();
-                    ringCells.clear();
-                    int i = 0;
-                    used[0] = true;
-                    for (;;)
+                    // Boundary edge: one chain per boundary face the walk enters the mesh through.
+                    int chains = 0;
+                    for (int s = 0; s < m; ++s)
                     {
-                        const label cell = cellAfter(i);
-                        ringFaces.push_back(ef[i]);
-                        ringCells.push_back(cell);
-                        const int j = nextFace(i, cell);
-                        if (j < 0)
+                        if (ef[s] < nInternal || direction[s] > 0 || used[s]) continue;
+                        ringFaces.assign({ef[s]});
+                        ringCells.clear();
+                        used[s] = true;
+                        int i = s;
+                        for (;;)
                         {
-                            // Closed when the next face is the first one.
-                            if (cellBefore(0) == cell) break;
-                            nonManifold("open cell fan", e, a, b);
+                            const label cell = cellAfter(i);
+                            ringCells.push_back(cell);
+                            const int j = nextFace(i, cell);
+                            if (j < 0) nonManifold("open cell fan", e, a, b);
+                            used[j] = true;
+                            i = j;
+                            ringFaces.push_back(ef[j]);
+                            if (ef[j] >= nInternal) break;
                         }
-                        used[j] = true;
-                        i = j;
+                        emitRing(false);
+                        ++chains;
                     }
-                    if (ringCells.size() < 3) nonManifold("fewer than 3 cells", e, a, b);
-                    emitRing(true);
-                    continue;
+                    if (chains == 0) nonManifold("no boundary face starts a fan", e, a, b);
+                    if (chains > 1) ++nonManifoldHere;
                 }
-                // Boundary edge: one chain per boundary face the walk enters the mesh through.
-                int chains = 0;
-                for (int s = 0; s < m; ++s)
-                {
-                    if (ef[s] < nInternal || direction[s] > 0 || used[s]) continue;
-                    ringFaces.assign({ef[s]});
-                    ringCells.clear();
-                    used[s] = true;
-                    int i = s;
-                    for (;;)
-                    {
-                        const label cell = cellAfter(i);
-                        ringCells.push_back(cell);
-                        const int j = nextFace(i, cell);
-                        if (j < 0) nonManifold("open cell fan", e, a, b);
-                        used[j] = true;
-                        i = j;
-                        ringFaces.push_back(ef[j]);
-                        if (ef[j] >= nInternal) break;
-                    }
-                    emitRing(false);
-                    ++chains;
-                }
-                if (chains == 0) nonManifold("no boundary face starts a fan", e, a, b);
-                if (chains > 1) ++nonManifoldHere;
-            }
-    });
+            });
     }
     ringsScope.reset();
     for (label nm : chunkNonManifold) report.nonManifoldEdges += nm;
@@ -553,9 +611,10 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     // primal's addressing is dropped.
     std::optional<ProfileScope> boundaryScope(std::in_place, "kites and boundary faces");
     std::vector<FaceSet> kiteSets(1), boundarySets(nChunks);
-    std::vector<label> loop;
-    loop.reserve(64);
-    auto emit = [&](label back, label front, label patch) { appendFace(kiteSets[0], loop, back, front, patch); };
+    std::vector<label> kiteLoop;
+    kiteLoop.reserve(64);
+    auto emitKite = [&](label back, label front, label patch)
+    { appendFace(kiteSets[0], kiteLoop, back, front, patch); };
 
     // Faces between the dual cells of one multi-cell point: the kites [p, mid(e1), centre(f),
     // mid(e2)] of the primal faces whose two cells are in different sectors, chained through
@@ -579,7 +638,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
             if (back == front) continue;
             const auto face = faces[f];
             const label k = static_cast<label>(face.size());
-            const label i = static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
+            const label i =
+                static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
             const auto fe = primal.faceEdges()[f];
             PD_ASSERT(!faceCentrePoint.empty() && faceCentrePoint[f] != NO_INDEX);
             label start = midpointOf(fe[i]), end = midpointOf(fe[(i + k - 1) % k]);
@@ -589,44 +649,50 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
         }
         // Kites on an internal surface make faces of their own (the surface's faceZone or
         // baffles), apart from the kites of the faces that continue it beyond a free edge.
-        std::sort(kites.begin(), kites.end(), [](const Kite& x, const Kite& y) {
-            return std::tie(x.back, x.front, x.surface, x.start) < std::tie(y.back, y.front, y.surface, y.start);
-        });
+        std::sort(kites.begin(), kites.end(),
+                  [](const Kite& x, const Kite& y)
+                  {
+                      return std::tie(x.back, x.front, x.surface, x.start) <
+                             std::tie(y.back, y.front, y.surface, y.start);
+                  });
         for (std::size_t g = 0; g < kites.size();)
         {
             std::size_t h = g;
-            while (h < kites.size() && kites[h].back == kites[g].back && kites[h].front == kites[g].front &&
-                   kites[h].surface == kites[g].surface)
+            while (h < kites.size() && kites[h].back == kites[g].back &&
+                   kites[h].front == kites[g].front && kites[h].surface == kites[g].surface)
                 ++h;
             // Chain the group's kites: each starts where another ends, except a chain's first.
             std::vector<bool> done(h - g, false);
-            auto isEnd = [&](label point) {
+            auto isEnd = [&](label point)
+            {
                 for (std::size_t x = g; x < h; ++x)
                     if (kites[x].end == point) return true;
                 return false;
             };
-            auto emitChain = [&](std::size_t first) {
-                loop.assign({keptPoint[p], kites[first].start});
+            auto emitChain = [&](std::size_t first)
+            {
+                kiteLoop.assign({keptPoint[p], kites[first].start});
                 std::size_t x = first;
                 for (;;)
                 {
                     done[x - g] = true;
-                    loop.push_back(kites[x].centre);
-                    loop.push_back(kites[x].end);
+                    kiteLoop.push_back(kites[x].centre);
+                    kiteLoop.push_back(kites[x].end);
                     std::size_t next = h;
                     for (std::size_t y = g; y < h; ++y)
                         if (!done[y - g] && kites[y].start == kites[x].end) next = y;
                     if (next == h) break;
                     x = next;
                 }
-                if (loop.back() == loop[1])
+                if (kiteLoop.back() == kiteLoop[1])
                 {
                     // A closed ring around p (an internal point on a surface): p is inside it.
-                    loop.pop_back();
-                    loop.erase(loop.begin());
+                    kiteLoop.pop_back();
+                    kiteLoop.erase(kiteLoop.begin());
                 }
-                PD_ASSERT(loop.front() != NO_INDEX); // an open fan of kites starts at p, a dual point
-                emit(kites[first].back, kites[first].front, NO_INDEX);
+                PD_ASSERT(kiteLoop.front() !=
+                          NO_INDEX); // an open fan of kites starts at p, a dual point
+                emitKite(kites[first].back, kites[first].front, NO_INDEX);
             };
             for (std::size_t x = g; x < h; ++x)
                 if (!isEnd(kites[x].start)) emitChain(x);
@@ -646,7 +712,10 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     };
     // Only the boundary faces around each point and their edges (the classification made them).
     const labelCompactList& pointBoundaryFaces = cls.pointBoundaryFaces;
-    assembleInChunks(boundarySets, [&](int chunk, std::vector<label>& loop, auto& emit) {
+    assembleInChunks(
+        boundarySets,
+        [&](int chunk, std::vector<label>& loop, auto& emit)
+        {
             std::vector<Corner> corners;
             std::vector<bool> visited;
             const label first = chunkBegin(nPoints, chunk), last = chunkBegin(nPoints, chunk + 1);
@@ -663,9 +732,11 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                 // A point with a single split edge has one dual face around it; the edge's midpoint
                 // is a vertex of it (a fan cannot be cut open along one slit).
                 int nSplitHere = 0;
-                for (const Corner& c : corners) nSplitHere += (cls.edgeFlags[c.nextEdge] & splitEdge) ? 1 : 0;
+                for (const Corner& c : corners)
+                    nSplitHere += (cls.edgeFlags[c.nextEdge] & splitEdge) ? 1 : 0;
                 const bool cutsFan = nSplitHere > 1;
-                auto following = [&](std::size_t c) -> std::size_t {
+                auto following = [&](std::size_t c) -> std::size_t
+                {
                     // The corner across c's end side, if that side is not a split edge.
                     const label e = corners[c].prevEdge;
                     if (cutsFan && (cls.edgeFlags[e] & splitEdge)) return corners.size();
@@ -673,7 +744,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                         if (d != c && corners[d].nextEdge == e) return d;
                     return corners.size();
                 };
-                auto walk = [&](std::size_t start, bool wedge) {
+                auto walk = [&](std::size_t start, bool wedge)
+                {
                     loop.clear();
                     if (wedge)
                     {
@@ -688,24 +760,31 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
                         const std::size_t d = following(c);
                         if (d == corners.size())
                         {
-                            if (!wedge) nonManifold("open boundary fan at a point", corners[c].prevEdge, p, p);
+                            if (!wedge)
+                                nonManifold("open boundary fan at a point", corners[c].prevEdge, p,
+                                            p);
                             loop.push_back(edgeMidpoint[corners[c].prevEdge]);
                             break;
                         }
-                        if (!cutsFan && (cls.edgeFlags[corners[c].prevEdge] & splitEdge)) loop.push_back(edgeMidpoint[corners[c].prevEdge]);
+                        if (!cutsFan && (cls.edgeFlags[corners[c].prevEdge] & splitEdge))
+                            loop.push_back(edgeMidpoint[corners[c].prevEdge]);
                         if (d == start || visited[d]) break;
                         c = d;
                     }
                     if (loop.size() < 3)
-                        throw InputError("primal mesh", 0, "degenerate dual boundary face at point " + std::to_string(p));
-                    emit(dualCell(p, owner[corners[start].face]), NO_INDEX, facePatch[corners[start].face - nInternal]);
+                        throw InputError("primal mesh", 0,
+                                         "degenerate dual boundary face at point " +
+                                             std::to_string(p));
+                    emit(dualCell(p, owner[corners[start].face]), NO_INDEX,
+                         facePatch[corners[start].face - nInternal]);
                 };
                 for (std::size_t c = 0; c < corners.size(); ++c)
-                    if (!visited[c] && cutsFan && (cls.edgeFlags[corners[c].nextEdge] & splitEdge)) walk(c, true);
+                    if (!visited[c] && cutsFan && (cls.edgeFlags[corners[c].nextEdge] & splitEdge))
+                        walk(c, true);
                 for (std::size_t c = 0; c < corners.size(); ++c)
                     if (!visited[c]) walk(c, false);
             }
-    });
+        });
 
     boundaryScope.reset();
     std::optional<ProfileScope> joinScope(std::in_place, "join face sets");
@@ -721,7 +800,8 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     for (auto* sets : {&chunkSets, &kiteSets, &boundarySets})
         for (FaceSet& c : *sets) parts.push_back(&c);
     FaceSet set = std::move(ringSet);
-    std::vector<std::size_t> faceStart(parts.size() + 1, set.backCell.size()), valueStart(parts.size() + 1, set.faces.values.size());
+    std::vector<std::size_t> faceStart(parts.size() + 1, set.backCell.size()),
+        valueStart(parts.size() + 1, set.faces.values.size());
     for (std::size_t i = 0; i < parts.size(); ++i)
     {
         faceStart[i + 1] = faceStart[i] + parts[i]->backCell.size();
@@ -753,21 +833,26 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const std::vector<
     if (in.recordOrigins)
     {
         std::vector<DualPointOrigin>& origins = report.pointOrigins;
-        origins.assign(dualPoints.size(), DualPointOrigin{DualPointKind::cellCentre, NO_INDEX, NO_INDEX});
+        origins.assign(dualPoints.size(),
+                       DualPointOrigin{DualPointKind::cellCentre, NO_INDEX, NO_INDEX});
         for (label c = 0; c < nCells; ++c) origins[c] = {DualPointKind::cellCentre, c, NO_INDEX};
-        for (label b = 0; b < nBoundary; ++b) origins[boundaryFaceBase + b] = {DualPointKind::faceCentre, nInternal + b, NO_INDEX};
+        for (label b = 0; b < nBoundary; ++b)
+            origins[boundaryFaceBase + b] = {DualPointKind::faceCentre, nInternal + b, NO_INDEX};
         for (label e = 0; e < nEdges; ++e)
-            if (edgeMidpoint[e] != NO_INDEX) origins[edgeMidpoint[e]] = {DualPointKind::edgeMidpoint, edgeList[e].start, edgeList[e].end};
+            if (edgeMidpoint[e] != NO_INDEX)
+                origins[edgeMidpoint[e]] = {DualPointKind::edgeMidpoint, edgeList[e].start,
+                                            edgeList[e].end};
         for (label p = 0; p < nPoints; ++p)
-            if (keptPoint[p] != NO_INDEX) origins[keptPoint[p]] = {DualPointKind::primalPoint, p, NO_INDEX};
+            if (keptPoint[p] != NO_INDEX)
+                origins[keptPoint[p]] = {DualPointKind::primalPoint, p, NO_INDEX};
         for (label f = 0; f < static_cast<label>(faceCentrePoint.size()); ++f)
-            if (faceCentrePoint[f] != NO_INDEX) origins[faceCentrePoint[f]] = {DualPointKind::faceCentre, f, NO_INDEX};
+            if (faceCentrePoint[f] != NO_INDEX)
+                origins[faceCentrePoint[f]] = {DualPointKind::faceCentre, f, NO_INDEX};
     }
     joinScope.reset();
     PD_PROFILE("order faces");
     return orderFaces(std::move(dualPoints), std::move(set), std::move(patches));
 }
-
 
 // The sectors of a multi-cell point p: its boundary faces grouped between feature edges; the
 // sectors touching a re-entrant edge each take the cells around p that lie furthest behind
@@ -784,7 +869,8 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
     // Union-find of the boundary faces across non-feature edges at p.
     UnionFind sets(boundary.size());
     auto find = [&](int x) { return static_cast<int>(sets.find(x)); };
-    auto edgesAtP = [&](label f, label out[2]) {
+    auto edgesAtP = [&](label f, label out[2])
+    {
         const auto face = faces[f];
         const label k = static_cast<label>(face.size());
         const label i = static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
@@ -798,7 +884,8 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
             edgesAtP(boundary[x], ex);
             edgesAtP(boundary[y], ey);
             for (label e : ex)
-                if ((e == ey[0] || e == ey[1]) && !(cls.edgeFlags[e] & featureEdge)) sets.unite(int(x), int(y));
+                if ((e == ey[0] || e == ey[1]) && !(cls.edgeFlags[e] & featureEdge))
+                    sets.unite(int(x), int(y));
         }
     std::vector<Vec3> normal(boundary.size());
     std::vector<bool> concave(boundary.size(), false);
@@ -832,11 +919,13 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
     // Face-connected components of each group.
     std::vector<int> component(cells.size());
     std::iota(component.begin(), component.end(), 0);
-    auto root = [&](int x) {
+    auto root = [&](int x)
+    {
         while (component[x] != x) x = component[x] = component[component[x]];
         return x;
     };
-    auto indexOf = [&](label c) { return int(std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()); };
+    auto indexOf = [&](label c)
+    { return int(std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()); };
     for (label f : primal.pointFaces()[p])
     {
         if (f >= nInternal) continue;
@@ -859,15 +948,17 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
 // The dual cell a dual cell id belongs to.
 label pointOfDualCell(const CellSplit& split, label d)
 {
-    return static_cast<label>(std::upper_bound(split.cellStart.begin(), split.cellStart.end(), d) - split.cellStart.begin()) - 1;
+    return static_cast<label>(std::upper_bound(split.cellStart.begin(), split.cellStart.end(), d) -
+                              split.cellStart.begin()) -
+           1;
 }
 
 // Makes `split` give the points flagged in multiCell the cells sectorsOf(p) describes (row
 // aligned with pointCells[p], sector ids from 0), and flags for insertion the centres of the
 // primal faces between two sectors of a point (every such face is cut).
 template <class SectorsOf>
-void applySectors(const PolyMesh& primal, const std::vector<bool>& multiCell, SectorsOf&& sectorsOf, CellSplit& split,
-                  std::vector<bool>& insert)
+void applySectors(const PolyMesh& primal, const std::vector<bool>& multiCell, SectorsOf&& sectorsOf,
+                  CellSplit& split, std::vector<bool>& insert)
 {
     const label nPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
@@ -897,9 +988,11 @@ void applySectors(const PolyMesh& primal, const std::vector<bool>& multiCell, Se
         if (!multiCell[p]) continue;
         const auto cells = primal.pointCells()[p];
         const auto row = split.sector[p];
-        auto sectorOf = [&](label c) { return row[std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()]; };
+        auto sectorOf = [&](label c)
+        { return row[std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()]; };
         for (label f : pointFaces[p])
-            if (f < nInternal && sectorOf(primal.owner[f]) != sectorOf(primal.neighbour[f])) insert[f] = true;
+            if (f < nInternal && sectorOf(primal.owner[f]) != sectorOf(primal.neighbour[f]))
+                insert[f] = true;
     }
 }
 
@@ -915,7 +1008,8 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     report.primalEdges = static_cast<label>(primal.edges().size());
     {
         PD_PROFILE("classify boundary");
-        in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, nullptr, &options.keepPoints});
+        in.cls = classifyBoundary(
+            primal, {options.featureAngle, options.preserveBoundary, nullptr, &options.keepPoints});
     }
     in.recordOrigins = options.recordPointOrigins;
     report.featureEdges = in.cls.nFeatureEdges;
@@ -925,9 +1019,12 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         PD_PROFILE("central points");
         // The cell centres become the dual's first points and the assembly appends the rest:
         // room for all of them up front spares it a reallocation of the whole array.
-        const auto nKept = std::count_if(in.cls.keepPoint.begin(), in.cls.keepPoint.end(), [](std::uint8_t k) { return k != 0; });
-        in.cellCentres.reserve(static_cast<std::size_t>(primal.nCells() + primal.nBoundaryFaces() + in.cls.nSplitEdges + nKept));
-        report.liftedCapTets = computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
+        const auto nKept = std::count_if(in.cls.keepPoint.begin(), in.cls.keepPoint.end(),
+                                         [](std::uint8_t k) { return k != 0; });
+        in.cellCentres.reserve(static_cast<std::size_t>(primal.nCells() + primal.nBoundaryFaces() +
+                                                        in.cls.nSplitEdges + nKept));
+        report.liftedCapTets =
+            computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
     }
 
     in.cutFaces = &options.cutFaces;
@@ -941,26 +1038,32 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     if (!options.cutFaces.empty())
     {
         std::vector<std::uint8_t> extension, onFreeEdge;
-        surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge, report.unsplitCutPoints);
+        surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge,
+                                          report.unsplitCutPoints);
         for (label p = 0; p < nPoints; ++p) multiCell[p] = !surfaceSectors[p].empty();
-        applySectors(primal, multiCell, [&](label p) { return surfaceSectors[p]; }, split, insert);
-        // Points on a free edge are vertices of their sides' faces; inside the surface they are not.
+        applySectors(
+            primal, multiCell, [&](label p) { return surfaceSectors[p]; }, split, insert);
+        // Points on a free edge are vertices of their sides' faces; inside the surface they are
+        // not.
         keepPoints = options.keepPoints;
         keepPoints.resize(nPoints, 0);
         for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
-        in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
+        in.cls = classifyBoundary(
+            primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
     }
     // Made while the primal's edges are still built (the first assembly drops them).
     std::vector<bool> pointHasConcaveEdge(nPoints, false);
     {
         const auto& edges = primal.edges();
         for (label e = 0; e < static_cast<label>(edges.size()); ++e)
-            if (in.cls.concaveEdge[e]) pointHasConcaveEdge[edges[e].start] = pointHasConcaveEdge[edges[e].end] = true;
+            if (in.cls.concaveEdge[e])
+                pointHasConcaveEdge[edges[e].start] = pointHasConcaveEdge[edges[e].end] = true;
     }
     // No face centres to insert (the usual first round): an empty list spares assembleDual a
     // per-face table.
     const bool anyInsert = std::find(insert.begin(), insert.end(), true) != insert.end();
-    PolyMesh dual = assembleDual(primal, in, anyInsert ? insert : std::vector<bool>{}, split, report);
+    PolyMesh dual =
+        assembleDual(primal, in, anyInsert ? insert : std::vector<bool>{}, split, report);
     if (options.recordPointOrigins) report.cellStart = split.cellStart;
     report.surfacePoints = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
     if (!options.repair) return dual;
@@ -976,13 +1079,18 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     // The primal's addressing is not needed to assess the dual: dropped here, it does not add
     // to the peak; a repair rebuilds what it uses.
     primal.releaseDerived();
-    CellQuality quality = [&] { PD_PROFILE("assess cells"); return assessCells(dual, options.limits); }();
+    CellQuality quality = [&]
+    {
+        PD_PROFILE("assess cells");
+        return assessCells(dual, options.limits);
+    }();
     report.badCellsBeforeRepair = quality.nBad;
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {
         const auto& pointFaces = primal.pointFaces();
         if (round == 0 && options.centre != CentreRule::centroid)
-            computeCentralPoints(primal, CentreRule::centroid, centroidCentres, centroidBoundaryCentres);
+            computeCentralPoints(primal, CentreRule::centroid, centroidCentres,
+                                 centroidBoundaryCentres);
         // The central points as the last assembly used them (its first nCells points).
         in.cellCentres.assign(dual.points.begin(), dual.points.begin() + primal.nCells());
         bool changed = false, newSplits = false;
@@ -1012,7 +1120,8 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
             }
             if (!centroidCentres.empty())
                 for (label c : primal.pointCells()[p])
-                    if (!(in.cellCentres[c] == centroidCentres[c])) in.cellCentres[c] = centroidCentres[c], changed = true;
+                    if (!(in.cellCentres[c] == centroidCentres[c]))
+                        in.cellCentres[c] = centroidCentres[c], changed = true;
         }
         if (!changed) break;
         if (newSplits)
@@ -1023,12 +1132,15 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
             for (label p = 0; p < nPoints; ++p)
                 if (multiCell[p])
                 {
-                    sectors[p] = !surfaceSectors.empty() && !surfaceSectors[p].empty() ? surfaceSectors[p]
-                                                                                        : sectorsOfPoint(primal, in.cls, p);
+                    sectors[p] = !surfaceSectors.empty() && !surfaceSectors[p].empty()
+                                     ? surfaceSectors[p]
+                                     : sectorsOfPoint(primal, in.cls, p);
                     if (sectors[p].empty()) multiCell[p] = false;
                 }
-            applySectors(primal, multiCell, [&](label p) { return sectors[p]; }, split, insert);
-            in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
+            applySectors(
+                primal, multiCell, [&](label p) { return sectors[p]; }, split, insert);
+            in.cls = classifyBoundary(
+                primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
         }
         dual = assembleDual(primal, in, insert, split, report);
         quality = assessCells(dual, options.limits);

@@ -1,7 +1,7 @@
 #include "dual/EdgeLinks.hpp"
 
-#include "core/Profile.hpp"
 #include "core/BucketScatter.hpp"
+#include "core/Profile.hpp"
 #include "core/RawVector.hpp"
 #include "mesh/Addressing.hpp"
 
@@ -15,7 +15,10 @@ namespace
 
 // The crossing of face f's side v_i -> v_i+1 about its edge (lower point -> higher): the face
 // runs with the edge when v_i is the lower, and then the walk crosses from back to front.
-EdgeLink crossing(bool along, label back, label front) { return along ? EdgeLink{back, front} : EdgeLink{front, back}; }
+EdgeLink crossing(bool along, label back, label front)
+{
+    return along ? EdgeLink{back, front} : EdgeLink{front, back};
+}
 
 // From the cached faceEdges: each face's sides scattered into their edges' rows.
 EdgeLinks linksFromFaceEdges(const PolyMesh& mesh)
@@ -26,17 +29,19 @@ EdgeLinks linksFromFaceEdges(const PolyMesh& mesh)
     const label nFaces = mesh.nFaces();
     const label nInternal = mesh.nInternalFaces();
     EdgeLinks result;
-    bucketScatter<EdgeLink>(nEdges, nFaces,
-                            [&](label f, auto&& emit) {
-                                const auto loop = faces[f];
-                                const auto fe = faceEdges[f];
-                                const label back = mesh.owner[f];
-                                const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
-                                const std::size_t k = loop.size();
-                                for (std::size_t i = 0; i < k; ++i)
-                                    emit(fe[i], crossing(loop[i] < loop[i + 1 < k ? i + 1 : 0], back, front));
-                            },
-                            result.offsets, result.links);
+    bucketScatter<EdgeLink>(
+        nEdges, nFaces,
+        [&](label f, auto&& emit)
+        {
+            const auto loop = faces[f];
+            const auto fe = faceEdges[f];
+            const label back = mesh.owner[f];
+            const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
+            const std::size_t k = loop.size();
+            for (std::size_t i = 0; i < k; ++i)
+                emit(fe[i], crossing(loop[i] < loop[i + 1 < k ? i + 1 : 0], back, front));
+        },
+        result.offsets, result.links);
     return result;
 }
 
@@ -61,16 +66,19 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
     RawVector<EdgeLink>& links = result.links;
     bucketFaceSidesTo<Side>(
         faces, nPoints,
-        [&](label f, std::size_t, label a, label b) {
+        [&](label f, std::size_t, label a, label b)
+        {
             const label front = f < nInternal ? mesh.neighbour[f] : outsideCode(f - nInternal);
             return Side{std::max(a, b), crossing(a < b, mesh.owner[f], front)};
         },
         bucketStart,
-        [&](std::size_t total) {
+        [&](std::size_t total)
+        {
             upper.resize(total);
             links.resize(total);
         },
-        [&](std::size_t at, const Side& side) {
+        [&](std::size_t at, const Side& side)
+        {
             upper[at] = side.upper;
             links[at] = side.link;
         });
@@ -86,7 +94,8 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
             const label first = bucketStart[p], last = bucketStart[p + 1];
             bucket.clear();
             for (label s = first; s < last; ++s) bucket.push_back({upper[s], links[s]});
-            std::sort(bucket.begin(), bucket.end(), [](const Side& x, const Side& y) { return x.upper < y.upper; });
+            std::sort(bucket.begin(), bucket.end(),
+                      [](const Side& x, const Side& y) { return x.upper < y.upper; });
             label n = 0;
             for (std::size_t i = 0; i < bucket.size(); ++i)
             {

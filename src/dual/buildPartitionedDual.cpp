@@ -109,15 +109,17 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
     PartitionedDual out;
     // The usual case, one region and no internal surfaces: no per-cell or per-face work (and
     // memory) beyond the dual's own.
-    const bool oneRegion = !partition.regions || primal.cellZones.empty() ||
-                           (primal.cellZones.size() == 1 &&
-                            static_cast<label>(primal.cellZones[0].labels.size()) == primal.nCells());
+    const bool oneRegion =
+        !partition.regions || primal.cellZones.empty() ||
+        (primal.cellZones.size() == 1 &&
+         static_cast<label>(primal.cellZones[0].labels.size()) == primal.nCells());
     if (primal.faceZones.empty() && oneRegion)
     {
         out.mesh = buildDualMesh(primal, options, report);
         if (partition.regions && primal.cellZones.size() == 1)
         {
-            out.mesh.cellZones.push_back(zoneOfAllCells(primal.cellZones[0].name, out.mesh.nCells()));
+            out.mesh.cellZones.push_back(
+                zoneOfAllCells(primal.cellZones[0].name, out.mesh.nCells()));
         }
         return out;
     }
@@ -148,8 +150,7 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         for (label f = 0; f < nInternal; ++f)
         {
             const label o = primal.owner[f], n = primal.neighbour[f];
-            if (region[o] == region[n] && cutZone[f] == NO_INDEX)
-                sets.unite(o, n);
+            if (region[o] == region[n] && cutZone[f] == NO_INDEX) sets.unite(o, n);
         }
         std::vector<bool> leaky(primal.faceZones.size(), false);
         for (label f = 0; f < nInternal; ++f)
@@ -207,10 +208,11 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         }
         PolyMesh dual = buildDualMesh(primal, cutOptions, report);
         if (report.unsplitCutPoints > 0)
-            out.notes.push_back(std::to_string(report.unsplitCutPoints) +
-                                " points of internal surfaces (where the surface branches, or a free "
-                                "edge meets the wall but not along the surface's edge in it) "
-                                "keep one dual cell: the surface is open there");
+            out.notes.push_back(
+                std::to_string(report.unsplitCutPoints) +
+                " points of internal surfaces (where the surface branches, or a free "
+                "edge meets the wall but not along the surface's edge in it) "
+                "keep one dual cell: the surface is open there");
         std::vector<Zone> cellZones;
         if (!regionNames[0].empty())
         {

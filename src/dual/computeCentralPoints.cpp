@@ -20,10 +20,11 @@ namespace
 // deg). Lifted along the walls' inward normal to the height a regular tet's centroid would
 // have above its base (a quarter of the height, 0.2 edge lengths), the point gives that face
 // its area across the edge. Only internal dual points move: the boundary and the volume stay.
-constexpr double capCosine = 0.9;      // the boundary faces' normals within 26 deg
-constexpr double liftPerEdge = 0.204;  // sqrt(2/3) / 4: a regular tet's centroid height per edge
+constexpr double capCosine = 0.9;     // the boundary faces' normals within 26 deg
+constexpr double liftPerEdge = 0.204; // sqrt(2/3) / 4: a regular tet's centroid height per edge
 
-label liftCapTets(const PolyMesh& primal, const std::vector<char>& isTet, std::vector<Vec3>& cellCentres)
+label liftCapTets(const PolyMesh& primal, const std::vector<char>& isTet,
+                  std::vector<Vec3>& cellCentres)
 {
     const label nInternal = primal.nInternalFaces();
     const auto& points = primal.points;
@@ -45,14 +46,17 @@ label liftCapTets(const PolyMesh& primal, const std::vector<char>& isTet, std::v
         i = end;
         if (!two || !isTet[c]) continue;
         const auto f0 = faces[face0], f1 = faces[face1];
-        const Vec3 n0 = normalised(newellNormal(f0, points)), n1 = normalised(newellNormal(f1, points));
+        const Vec3 n0 = normalised(newellNormal(f0, points)),
+                   n1 = normalised(newellNormal(f1, points));
         if (dot(n0, n1) < capCosine) continue;
         const Vec3 inward = -1.0 * normalised(n0 + n1);
         double edgeSum = 0;
         for (int k = 0; k < 3; ++k)
-            edgeSum += mag(points[f0[(k + 1) % 3]] - points[f0[k]]) + mag(points[f1[(k + 1) % 3]] - points[f1[k]]);
+            edgeSum += mag(points[f0[(k + 1) % 3]] - points[f0[k]]) +
+                       mag(points[f1[(k + 1) % 3]] - points[f1[k]]);
         // Height above the plane through a ridge point (a point both faces share).
-        const Vec3& ridge = std::find(f1.begin(), f1.end(), f0[0]) != f1.end() ? points[f0[0]] : points[f0[1]];
+        const Vec3& ridge =
+            std::find(f1.begin(), f1.end(), f0[0]) != f1.end() ? points[f0[0]] : points[f0[1]];
         const double target = liftPerEdge * edgeSum / 6.0;
         const double height = dot(cellCentres[c] - ridge, inward);
         if (height < target) cellCentres[c] = cellCentres[c] + inward * (target - height);
@@ -83,7 +87,9 @@ label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<
         const bool tet = v.size() == 4;
         isTet[c] = tet;
         nOther += tet ? 0 : 1;
-        if (tet) cellCentres[c] = tetCentre(points[v[0]], points[v[1]], points[v[2]], points[v[3]], rule);
+        if (tet)
+            cellCentres[c] =
+                tetCentre(points[v[0]], points[v[1]], points[v[2]], points[v[3]], rule);
     }
     if (nOther > 0)
     {
@@ -101,7 +107,8 @@ label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<
     {
         const auto face = faces[nInternal + b];
         if (face.size() == 3)
-            boundaryFaceCentres[b] = triangleCentre(points[face[0]], points[face[1]], points[face[2]], rule);
+            boundaryFaceCentres[b] =
+                triangleCentre(points[face[0]], points[face[1]], points[face[2]], rule);
         else
         {
             Vec3 area;

@@ -213,9 +213,8 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
             ++unsplit;
             continue;
         }
-        auto isTarget = [&](label n) {
-            return onBoundary ? nodes[n] != ends[0] && onRim(nodes[n]) : n == target;
-        };
+        auto isTarget = [&](label n)
+        { return onBoundary ? nodes[n] != ends[0] && onRim(nodes[n]) : n == target; };
         std::vector<char> forbidden(nodes.size(), 0);
         for (label q : inner)
             if (const label n = node(q); n != NO_INDEX) forbidden[n] = 1;

@@ -19,8 +19,10 @@ Vec3 tetCircumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
     const double det = 2.0 * dot(u, cross(v, w));
     const Vec3 centroid = (a + b + c + d) / 4.0;
     const double scale = magSqr(u) + magSqr(v) + magSqr(w);
-    if (std::abs(det) <= 1e-14 * scale * std::sqrt(scale)) return centroid; // scale^1.5, without pow
-    const Vec3 x = (magSqr(u) * cross(v, w) + magSqr(v) * cross(w, u) + magSqr(w) * cross(u, v)) / det;
+    if (std::abs(det) <= 1e-14 * scale * std::sqrt(scale))
+        return centroid; // scale^1.5, without pow
+    const Vec3 x =
+        (magSqr(u) * cross(v, w) + magSqr(v) * cross(w, u) + magSqr(w) * cross(u, v)) / det;
     return a + x;
 }
 
@@ -84,7 +86,8 @@ Vec3 tetCentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Centr
     const double rate[4] = {dot(gradA, u), dot(gradB, u), dot(gradC, u), dot(gradD, u)};
     const double toBoundary = exitDistance(rate);
     const double circumRadius = mag(circum - a);
-    const double rho = circumRadius > 0 ? std::clamp(3.0 * tetInradius(a, b, c, d) / circumRadius, 0.0, 1.0) : 0.0;
+    const double rho =
+        circumRadius > 0 ? std::clamp(3.0 * tetInradius(a, b, c, d) / circumRadius, 0.0, 1.0) : 0.0;
     return centroid + u * std::min(dist, rho * toBoundary);
 }
 
@@ -106,7 +109,9 @@ Vec3 triangleCentre(const Vec3& a, const Vec3& b, const Vec3& c, CentreRule rule
                             dot(cross(n, b - a), u) / n2};
     const double toBoundary = exitDistance(rate);
     const double circumRadius = mag(circum - a);
-    const double rho = circumRadius > 0 ? std::clamp(2.0 * triangleInradius(a, b, c) / circumRadius, 0.0, 1.0) : 0.0;
+    const double rho = circumRadius > 0
+                           ? std::clamp(2.0 * triangleInradius(a, b, c) / circumRadius, 0.0, 1.0)
+                           : 0.0;
     return centroid + u * std::min(dist, rho * toBoundary);
 }
 

@@ -22,12 +22,14 @@ struct FoamWriteOptions
     std::string region; // non-empty: write constant/<region>/polyMesh (multi-region cases)
 };
 
-// Writes `mesh` to `caseDir`/constant[/region]/polyMesh atomically: into a temporary directory beside
-// it, renamed into place at the end (a failure leaves any previous mesh untouched).
-void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir, const FoamWriteOptions& options);
+// Writes `mesh` to `caseDir`/constant[/region]/polyMesh atomically: into a temporary directory
+// beside it, renamed into place at the end (a failure leaves any previous mesh untouched).
+void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir,
+                   const FoamWriteOptions& options);
 
 // Writes into an existing directory `dir` (no atomic rename): used by writeFoamMesh.
-void writeFoamMeshFiles(const PolyMesh& mesh, const std::string& dir, const FoamWriteOptions& options);
+void writeFoamMeshFiles(const PolyMesh& mesh, const std::string& dir,
+                        const FoamWriteOptions& options);
 
 // Reads a polyMesh: `path` is a case directory (reads constant/polyMesh) or a polyMesh
 // directory. Each file may be plain or .gz, ASCII or binary. Throws InputError.

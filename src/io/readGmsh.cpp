@@ -663,7 +663,8 @@ class GmshReader
         cellEntity_.resize(c0 + n, entity);
         cellVertices_.values.resize(v0 + n * corners);
         cellVertices_.offsets.resize(c0 + n + 1);
-        auto word = [&](std::size_t e, std::size_t k) {
+        auto word = [&](std::size_t e, std::size_t k)
+        {
             std::uint64_t x;
             std::memcpy(&x, p + (e * words + k) * sizeof x, sizeof x);
             return x;
@@ -681,7 +682,8 @@ class GmshReader
             }
         }
         if (firstBad < n)
-            for (std::size_t k = 0; k < static_cast<std::size_t>(et.nodes); ++k) node(word(firstBad, 1 + k), word(firstBad, 0));
+            for (std::size_t k = 0; k < static_cast<std::size_t>(et.nodes); ++k)
+                node(word(firstBad, 1 + k), word(firstBad, 0));
         for (std::size_t e = 0; e < n; ++e) addCellTag(word(e, 0));
         if (et.higherOrder) info_.higherOrderElements += static_cast<label>(n);
     }
@@ -815,8 +817,10 @@ class GmshReader
                 if (et.higherOrder) ++c.higherOrder;
                 if (et.dim == 3)
                 {
-                    if (c.cells == 0) c.firstCellTag = tag;
-                    else if (tag != c.firstCellTag + c.cells) c.consecutiveCellTags = false;
+                    if (c.cells == 0)
+                        c.firstCellTag = tag;
+                    else if (tag != c.firstCellTag + c.cells)
+                        c.consecutiveCellTags = false;
                     ++c.cells;
                     c.cellValues += static_cast<std::size_t>(et.corners);
                 }
@@ -866,7 +870,9 @@ class GmshReader
         const std::size_t c0 = cellShape_.size(), cv0 = cellVertices_.values.size();
         const std::size_t f0 = boundaryFaces_.size(), fv0 = boundaryFaces_.values.size();
         const std::size_t t0 = cellTag_.size();
-        auto resizeAll = [&](std::size_t nc, std::size_t ncv, std::size_t nf, std::size_t nfv, std::size_t nt) {
+        auto resizeAll =
+            [&](std::size_t nc, std::size_t ncv, std::size_t nf, std::size_t nfv, std::size_t nt)
+        {
             cellShape_.resize(nc);
             cellPhysical_.resize(nc);
             cellEntity_.resize(nc);
@@ -922,7 +928,9 @@ class GmshReader
                     cellPhysical_[cell] = physical;
                     cellEntity_[cell] = entity;
                     if (!countTags) cellTag_[t0 + cell - c0] = tag;
-                    std::copy(nodes, nodes + et.corners, cellVertices_.values.begin() + static_cast<std::ptrdiff_t>(cellValue));
+                    std::copy(nodes, nodes + et.corners,
+                              cellVertices_.values.begin() +
+                                  static_cast<std::ptrdiff_t>(cellValue));
                     cellValue += static_cast<std::size_t>(et.corners);
                     cellVertices_.offsets[++cell] = static_cast<label>(cellValue);
                 }
@@ -932,7 +940,9 @@ class GmshReader
                     if (!ok) break;
                     boundaryPhysical_[face] = physical;
                     boundaryEntity_[face] = entity;
-                    std::copy(nodes, nodes + et.corners, boundaryFaces_.values.begin() + static_cast<std::ptrdiff_t>(faceValue));
+                    std::copy(nodes, nodes + et.corners,
+                              boundaryFaces_.values.begin() +
+                                  static_cast<std::ptrdiff_t>(faceValue));
                     faceValue += static_cast<std::size_t>(et.corners);
                     boundaryFaces_.offsets[++face] = static_cast<label>(faceValue);
                 }

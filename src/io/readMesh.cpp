@@ -25,8 +25,13 @@ PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order)
     if (ext == ".msh")
     {
         GmshInfo info;
-        ShapeMesh shapes = [&] { PD_PROFILE("parse Gmsh file"); return readGmsh(path, info); }();
-        report.format = std::string("Gmsh ") + (info.version < 4 ? "2.2" : "4.1") + (info.binary ? " binary" : " ASCII");
+        ShapeMesh shapes = [&]
+        {
+            PD_PROFILE("parse Gmsh file");
+            return readGmsh(path, info);
+        }();
+        report.format = std::string("Gmsh ") + (info.version < 4 ? "2.2" : "4.1") +
+                        (info.binary ? " binary" : " ASCII");
         report.higherOrderElements = info.higherOrderElements;
         PD_PROFILE("faces from elements");
         return polyMeshFromShapes(std::move(shapes), path, report.conversion, order);
@@ -34,12 +39,15 @@ PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order)
     if (ext == ".vol" || ext == ".neu")
     {
         NetgenInfo info;
-        ShapeMesh shapes = ext == ".vol" ? readNetgenVol(path, info) : readNetgenNeutral(path, info);
+        ShapeMesh shapes =
+            ext == ".vol" ? readNetgenVol(path, info) : readNetgenNeutral(path, info);
         report.format = ext == ".vol" ? "NETGEN .vol" : "NETGEN neutral";
         report.higherOrderElements = info.higherOrderElements;
         return polyMeshFromShapes(std::move(shapes), path, report.conversion, order);
     }
-    throw InputError(path, 0, "unknown input format '" + ext + "': expected .msh, .vol, .neu or an OpenFOAM case directory");
+    throw InputError(path, 0,
+                     "unknown input format '" + ext +
+                         "': expected .msh, .vol, .neu or an OpenFOAM case directory");
 }
 
 } // namespace pd

@@ -11,12 +11,13 @@ namespace pd
 
 struct InputReport
 {
-    std::string format;          // "Gmsh 2.2 ASCII", "OpenFOAM polyMesh", ...
+    std::string format; // "Gmsh 2.2 ASCII", "OpenFOAM polyMesh", ...
     label higherOrderElements = 0;
     ConversionReport conversion;
 };
 
-// order: how a Gmsh or NETGEN mesh's points and cells are numbered (an OpenFOAM mesh keeps its own).
+// order: how a Gmsh or NETGEN mesh's points and cells are numbered (an OpenFOAM mesh keeps its
+// own).
 PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order = MeshOrder::input);
 
 } // namespace pd

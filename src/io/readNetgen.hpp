@@ -17,7 +17,7 @@ struct NetgenInfo
 {
     label higherOrderElements = 0; // elements read by their corner nodes only
     label pointsRead = 0;
-    label tetsReoriented = 0;      // NETGEN's tets are left-handed in Gmsh's numbering
+    label tetsReoriented = 0; // NETGEN's tets are left-handed in Gmsh's numbering
 };
 
 ShapeMesh readNetgenVol(const std::string& path, NetgenInfo& info);
@@ -29,11 +29,21 @@ inline std::optional<CellShape> netgenVolumeShape(int nodes)
 {
     switch (nodes)
     {
-    case 4: case 10: return CellShape::tet;
-    case 5: case 13: return CellShape::pyramid;
-    case 6: case 12: case 15: return CellShape::prism;
-    case 8: case 20: return CellShape::hex;
-    default: return {};
+    case 4:
+    case 10:
+        return CellShape::tet;
+    case 5:
+    case 13:
+        return CellShape::pyramid;
+    case 6:
+    case 12:
+    case 15:
+        return CellShape::prism;
+    case 8:
+    case 20:
+        return CellShape::hex;
+    default:
+        return {};
     }
 }
 
@@ -42,9 +52,14 @@ inline int netgenSurfaceCorners(int nodes)
 {
     switch (nodes)
     {
-    case 3: case 6: return 3;
-    case 4: case 8: return 4;
-    default: return 0;
+    case 3:
+    case 6:
+        return 3;
+    case 4:
+    case 8:
+        return 4;
+    default:
+        return 0;
     }
 }
 

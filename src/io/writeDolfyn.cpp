@@ -28,7 +28,9 @@ constexpr std::size_t regionNameLength = 32;
 // A Fortran 'i8' field: values beyond 8 characters would run into the next field.
 long i8(long v)
 {
-    if (v > 99'999'999 || v < -9'999'999) throw std::runtime_error("DOLFYN: number " + std::to_string(v) + " does not fit an i8 field");
+    if (v > 99'999'999 || v < -9'999'999)
+        throw std::runtime_error("DOLFYN: number " + std::to_string(v) +
+                                 " does not fit an i8 field");
     return v;
 }
 
@@ -36,16 +38,17 @@ long i8(long v)
 // digits (Fortran drops the 'E' for three), so magnitudes below 1e-99 are written as zero.
 double e16(double v)
 {
-    if (!std::isfinite(v) || std::abs(v) >= 1e99) throw std::runtime_error("DOLFYN: value " + std::to_string(v) + " cannot be written");
+    if (!std::isfinite(v) || std::abs(v) >= 1e99)
+        throw std::runtime_error("DOLFYN: value " + std::to_string(v) + " cannot be written");
     return std::abs(v) < 1e-99 ? 0.0 : v;
 }
 
 // Geometry the DOLFYN solver reads, by the formulas of formats/dolfyn.md.
 struct DolfynGeometry
 {
-    std::vector<Vec3> cellCentre;    // (nCells) vertex average
-    std::vector<Vec3> faceCentre;    // (nFaces) vertex average
-    std::vector<double> lambda;      // (nFaces) d1/(d1+d2), -1 on boundary faces
+    std::vector<Vec3> cellCentre;     // (nCells) vertex average
+    std::vector<Vec3> faceCentre;     // (nFaces) vertex average
+    std::vector<double> lambda;       // (nFaces) d1/(d1+d2), -1 on boundary faces
     std::vector<double> wallDistance; // (nBoundaryFaces) n̂·(xf - xP)
 };
 
@@ -78,7 +81,8 @@ DolfynGeometry dolfynGeometry(const PolyMesh& mesh)
     }
     g.wallDistance.resize(mesh.nBoundaryFaces());
     for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
-        g.wallDistance[f - mesh.nInternalFaces()] = dot(normalised(S[f]), g.faceCentre[f] - g.cellCentre[mesh.owner[f]]);
+        g.wallDistance[f - mesh.nInternalFaces()] =
+            dot(normalised(S[f]), g.faceCentre[f] - g.cellCentre[mesh.owner[f]]);
     return g;
 }
 
@@ -114,7 +118,7 @@ std::string regionName(const std::string& name, DolfynReport& report)
 // One sequential record: int32 length, payload, int32 length.
 class FortranRecords
 {
-public:
+  public:
     template <class... T> void record(const T&... items)
     {
         const std::size_t start = out_.size();
@@ -135,11 +139,23 @@ public:
     }
     std::string& str() { return out_; }
 
-private:
+  private:
     void raw(const void* p, std::size_t n) { out_.append(static_cast<const char*>(p), n); }
-    void put(int v) { const std::int32_t x = v; raw(&x, 4); }
-    void put(long v) { const std::int32_t x = static_cast<std::int32_t>(v); raw(&x, 4); }
-    void put(double v) { const float x = static_cast<float>(v); raw(&x, 4); }
+    void put(int v)
+    {
+        const std::int32_t x = v;
+        raw(&x, 4);
+    }
+    void put(long v)
+    {
+        const std::int32_t x = static_cast<std::int32_t>(v);
+        raw(&x, 4);
+    }
+    void put(double v)
+    {
+        const float x = static_cast<float>(v);
+        raw(&x, 4);
+    }
     void put(const char* s) { raw(s, std::strlen(s)); }
     void put(const std::string& s) { raw(s.data(), s.size()); }
     std::string out_;
@@ -153,8 +169,8 @@ std::string padded(const std::string& s, std::size_t width)
 }
 
 // ------------------------------------------------------------------ the .dge file
-std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::vector<int>& ctid, bool binary, bool ngon,
-                    DolfynReport& report)
+std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::vector<int>& ctid,
+                    bool binary, bool ngon, DolfynReport& report)
 {
     const label nCells = mesh.nCells(), nFaces = mesh.nFaces(), nInternal = mesh.nInternalFaces();
     const labelCompactList& cellFaces = mesh.cellFaces();
@@ -162,7 +178,8 @@ std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::ve
     const auto& volume = mesh.cellVolumes();
     const std::vector<label> facePatch = mesh.boundaryFacePatch();
     const int maxRid = static_cast<int>(mesh.patches.size());
-    auto cell2 = [&](label f) { return f < nInternal ? static_cast<long>(mesh.neighbour[f]) + 1 : 0L; };
+    auto cell2 = [&](label f)
+    { return f < nInternal ? static_cast<long>(mesh.neighbour[f]) + 1 : 0L; };
     auto bnd = [&](label f) { return f < nInternal ? 0L : static_cast<long>(f - nInternal) + 1; };
     std::vector<std::string> names{"Default"};
     for (const Patch& p : mesh.patches) names.push_back(regionName(p.name, report));
@@ -188,25 +205,29 @@ std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::ve
             for (label f : cellFaces[c]) out.record(i8(f + 1));
         }
         out.record(ngon ? "fcn:" : "fc: ");
-        if (ngon) out.record(i8(nFaces), report.maxFaceVertices);
-        else out.record(i8(nFaces));
+        if (ngon)
+            out.record(i8(nFaces), report.maxFaceVertices);
+        else
+            out.record(i8(nFaces));
         std::vector<std::int32_t> ints;
         std::vector<float> reals;
         for (label f = 0; f < nFaces; ++f)
         {
             const auto loop = mesh.faces[f];
-            ints.assign({static_cast<std::int32_t>(f + 1), static_cast<std::int32_t>(bnd(f)), mesh.owner[f] + 1,
-                         static_cast<std::int32_t>(cell2(f))});
+            ints.assign({static_cast<std::int32_t>(f + 1), static_cast<std::int32_t>(bnd(f)),
+                         mesh.owner[f] + 1, static_cast<std::int32_t>(cell2(f))});
             if (ngon)
             {
                 ints.push_back(static_cast<std::int32_t>(loop.size()));
                 for (label p : loop) ints.push_back(p + 1);
             }
             else
-                for (long v : fourVertices(loop, false)) ints.push_back(static_cast<std::int32_t>(v));
+                for (long v : fourVertices(loop, false))
+                    ints.push_back(static_cast<std::int32_t>(v));
             const Vec3& n = S[f];
             const Vec3& x = g.faceCentre[f];
-            reals.assign({float(n.x), float(n.y), float(n.z), float(x.x), float(x.y), float(x.z), float(g.lambda[f])});
+            reals.assign({float(n.x), float(n.y), float(n.z), float(x.x), float(x.y), float(x.z),
+                          float(g.lambda[f])});
             out.recordOf(ints, reals);
         }
         out.record("bn: ");
@@ -214,8 +235,8 @@ std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::ve
         for (label f = nInternal; f < nFaces; ++f)
         {
             const auto v = fourVertices(mesh.faces[f], true);
-            out.record(i8(f - nInternal + 1), i8(f + 1), v[0], v[1], v[2], v[3], facePatch[f - nInternal] + 1,
-                       g.wallDistance[f - nInternal]);
+            out.record(i8(f - nInternal + 1), i8(f + 1), v[0], v[1], v[2], v[3],
+                       facePatch[f - nInternal] + 1, g.wallDistance[f - nInternal]);
         }
         out.record("vr: ");
         out.record(i8(mesh.nPoints()));
@@ -238,7 +259,8 @@ std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::ve
     for (label c = 0; c < nCells; ++c)
     {
         const Vec3& x = g.cellCentre[c];
-        fmt::format_to(it, "{:8d} {:8d} {:16.9E} {:16.9E} {:16.9E} {:16.9E}\n", i8(c + 1), ctid[c], e16(x.x), e16(x.y), e16(x.z), e16(volume[c]));
+        fmt::format_to(it, "{:8d} {:8d} {:16.9E} {:16.9E} {:16.9E} {:16.9E}\n", i8(c + 1), ctid[c],
+                       e16(x.x), e16(x.y), e16(x.z), e16(volume[c]));
     }
     text(ngon ? "cfn: cell faces, n-gon layout\n" : "cf: cell faces\n");
     fmt::format_to(it, "{:8d}\n", report.maxCellFaces);
@@ -248,12 +270,16 @@ std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::ve
         for (label f : cellFaces[c]) fmt::format_to(it, " {:8d}", i8(f + 1));
         text("\n");
     }
-    if (ngon) fmt::format_to(it, "fcn: faces, n-gon layout\n{:8d} {:8d}\n", i8(nFaces), report.maxFaceVertices);
-    else fmt::format_to(it, "fc: faces\n{:8d}\n", i8(nFaces));
+    if (ngon)
+        fmt::format_to(it, "fcn: faces, n-gon layout\n{:8d} {:8d}\n", i8(nFaces),
+                       report.maxFaceVertices);
+    else
+        fmt::format_to(it, "fc: faces\n{:8d}\n", i8(nFaces));
     for (label f = 0; f < nFaces; ++f)
     {
         const auto loop = mesh.faces[f];
-        fmt::format_to(it, "{:8d} {:8d} {:8d} {:8d}", i8(f + 1), bnd(f), i8(mesh.owner[f] + 1), i8(cell2(f)));
+        fmt::format_to(it, "{:8d} {:8d} {:8d} {:8d}", i8(f + 1), bnd(f), i8(mesh.owner[f] + 1),
+                       i8(cell2(f)));
         if (ngon)
         {
             fmt::format_to(it, " {:8d}", loop.size());
@@ -263,22 +289,26 @@ std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::ve
             for (long v : fourVertices(loop, false)) fmt::format_to(it, " {:8d}", i8(v));
         const Vec3& n = S[f];
         const Vec3& x = g.faceCentre[f];
-        fmt::format_to(it, " {:16.9E} {:16.9E} {:16.9E} {:16.9E} {:16.9E} {:16.9E} {:16.9E}\n", e16(n.x), e16(n.y), e16(n.z), e16(x.x),
-            e16(x.y), e16(x.z), e16(g.lambda[f]));
+        fmt::format_to(it, " {:16.9E} {:16.9E} {:16.9E} {:16.9E} {:16.9E} {:16.9E} {:16.9E}\n",
+                       e16(n.x), e16(n.y), e16(n.z), e16(x.x), e16(x.y), e16(x.z),
+                       e16(g.lambda[f]));
     }
     fmt::format_to(it, "bn: boundaries\n{:8d} {:8d}\n", i8(mesh.nBoundaryFaces()), maxRid);
     for (label f = nInternal; f < nFaces; ++f)
     {
         const auto v = fourVertices(mesh.faces[f], true);
         // '(7(i8,1x),1(e12.5,1x))': 12 characters hold a sign, 6 digits and a 2-digit exponent.
-        fmt::format_to(it, "{:8d} {:8d} {:8d} {:8d} {:8d} {:8d} {:8d} {:12.5E}\n", i8(f - nInternal + 1), i8(f + 1), i8(v[0]), i8(v[1]),
-            i8(v[2]), i8(v[3]), facePatch[f - nInternal] + 1, e16(g.wallDistance[f - nInternal]));
+        fmt::format_to(it, "{:8d} {:8d} {:8d} {:8d} {:8d} {:8d} {:8d} {:12.5E}\n",
+                       i8(f - nInternal + 1), i8(f + 1), i8(v[0]), i8(v[1]), i8(v[2]), i8(v[3]),
+                       facePatch[f - nInternal] + 1, e16(g.wallDistance[f - nInternal]));
     }
     fmt::format_to(it, "vr: vertices\n{:8d}\n", i8(mesh.nPoints()));
     for (label p = 0; p < mesh.nPoints(); ++p)
-        fmt::format_to(it, "{:8d} {:16.9E} {:16.9E} {:16.9E}\n", i8(p + 1), e16(mesh.points[p].x), e16(mesh.points[p].y), e16(mesh.points[p].z));
+        fmt::format_to(it, "{:8d} {:16.9E} {:16.9E} {:16.9E}\n", i8(p + 1), e16(mesh.points[p].x),
+                       e16(mesh.points[p].y), e16(mesh.points[p].z));
     fmt::format_to(it, "rd: regions\n{:8d}\n", maxRid);
-    for (int r = 0; r <= maxRid; ++r) fmt::format_to(it, "{:8d} {}\n", r, padded(names[r], regionNameLength));
+    for (int r = 0; r <= maxRid; ++r)
+        fmt::format_to(it, "{:8d} {}\n", r, padded(names[r], regionNameLength));
     text("eof\n");
     return fmt::to_string(out);
 }
@@ -299,8 +329,10 @@ std::string vrtFile(const PolyMesh& mesh)
     for (label p = 0; p < mesh.nPoints(); ++p)
     {
         const Vec3& x = mesh.points[p];
-        if (p + 1 > 999'999'999) throw std::runtime_error("DOLFYN: too many vertices for the .vrt i9 field");
-        fmt::format_to(std::back_inserter(out), "{:9d}      {:16.9E}{:16.9E}{:16.9E}\n", p + 1, e16(x.x), e16(x.y), e16(x.z));
+        if (p + 1 > 999'999'999)
+            throw std::runtime_error("DOLFYN: too many vertices for the .vrt i9 field");
+        fmt::format_to(std::back_inserter(out), "{:9d}      {:16.9E}{:16.9E}{:16.9E}\n", p + 1,
+                       e16(x.x), e16(x.y), e16(x.z));
     }
     return fmt::to_string(out);
 }
@@ -313,7 +345,8 @@ std::string celFile(const CellShapes& shapes, const std::vector<int>& ctid)
         const auto v = shapes.vertices[c];
         const int* layout = celLayout[static_cast<int>(shapes.shape[c])];
         fmt::format_to(std::back_inserter(out), "{:8d}", c + 1);
-        for (int k = 0; k < 8; ++k) fmt::format_to(std::back_inserter(out), " {:8d}", v[layout[k]] + 1);
+        for (int k = 0; k < 8; ++k)
+            fmt::format_to(std::back_inserter(out), " {:8d}", v[layout[k]] + 1);
         fmt::format_to(std::back_inserter(out), " {:8d}\n", ctid[c]);
     }
     return fmt::to_string(out);
@@ -326,8 +359,9 @@ std::string bndFile(const PolyMesh& mesh)
     for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
     {
         const auto v = fourVertices(mesh.faces[f], true);
-        fmt::format_to(std::back_inserter(out), "{:8d} {:8d} {:8d} {:8d} {:8d} {:8d}\n", f - mesh.nInternalFaces() + 1, v[0],
-                       v[1], v[2], v[3], facePatch[f - mesh.nInternalFaces()] + 1);
+        fmt::format_to(std::back_inserter(out), "{:8d} {:8d} {:8d} {:8d} {:8d} {:8d}\n",
+                       f - mesh.nInternalFaces() + 1, v[0], v[1], v[2], v[3],
+                       facePatch[f - mesh.nInternalFaces()] + 1);
     }
     return fmt::to_string(out);
 }
@@ -336,7 +370,8 @@ std::string inpFile(const PolyMesh& mesh, DolfynReport& report)
 {
     fmt::memory_buffer out;
     for (std::size_t r = 0; r < mesh.patches.size(); ++r)
-        fmt::format_to(std::back_inserter(out), "rname,{},{}\n", r + 1, regionName(mesh.patches[r].name, report));
+        fmt::format_to(std::back_inserter(out), "rname,{},{}\n", r + 1,
+                       regionName(mesh.patches[r].name, report));
     return fmt::to_string(out);
 }
 
@@ -367,7 +402,8 @@ void writeAll(const std::vector<std::pair<std::string, std::string>>& files)
 
 } // namespace
 
-void writeDolfyn(const PolyMesh& mesh, const std::string& name, const DolfynOptions& options, DolfynReport& report)
+void writeDolfyn(const PolyMesh& mesh, const std::string& name, const DolfynOptions& options,
+                 DolfynReport& report)
 {
     report = DolfynReport{};
     report.faceLimit = options.binary ? stockBinaryFaces : stockAsciiFaces;
@@ -388,7 +424,8 @@ void writeDolfyn(const PolyMesh& mesh, const std::string& name, const DolfynOpti
     const DolfynGeometry geometry = dolfynGeometry(mesh);
     const std::vector<int> ctid = cellTableIds(mesh);
     std::vector<std::pair<std::string, std::string>> files;
-    files.emplace_back(name + ".dge", dgeFile(mesh, geometry, ctid, options.binary, report.ngon, report));
+    files.emplace_back(name + ".dge",
+                       dgeFile(mesh, geometry, ctid, options.binary, report.ngon, report));
 
     const CellShapes shapes = recogniseCellShapes(mesh);
     report.polyhedra = shapes.count(CellType::polyhedron);
@@ -408,30 +445,37 @@ DolfynMessages describeDolfyn(const DolfynReport& report, const DolfynOptions& o
     DolfynMessages m;
     std::string files;
     for (const auto& f : report.files) files += (files.empty() ? "" : ", ") + f;
-    m.notes.push_back(fmt::format("DOLFYN: wrote {} ({} .dge, {} layout)", files, options.binary ? "binary" : "ASCII",
+    m.notes.push_back(fmt::format("DOLFYN: wrote {} ({} .dge, {} layout)", files,
+                                  options.binary ? "binary" : "ASCII",
                                   report.ngon ? "n-gon extension" : "stock 0.527"));
     if (report.polyhedra > 0)
-        m.notes.push_back(fmt::format("DOLFYN: {} cells are polyhedra (not tet/pyramid/prism/hex): no preprocessor input "
-                                      "(.vrt/.cel/.bnd/.inp) written, the .dge is the complete geometry",
-                                      report.polyhedra));
+        m.notes.push_back(fmt::format(
+            "DOLFYN: {} cells are polyhedra (not tet/pyramid/prism/hex): no preprocessor input "
+            "(.vrt/.cel/.bnd/.inp) written, the .dge is the complete geometry",
+            report.polyhedra));
     if (report.cellsWithNgonFaces > 0)
-        m.warnings.push_back(fmt::format("DOLFYN: {} cells have faces with more than 4 vertices (up to {}): stock 0.527 "
-                                         "stores at most 4 vertices per face",
-                                         report.cellsWithNgonFaces, report.maxFaceVertices));
+        m.warnings.push_back(fmt::format(
+            "DOLFYN: {} cells have faces with more than 4 vertices (up to {}): stock 0.527 "
+            "stores at most 4 vertices per face",
+            report.cellsWithNgonFaces, report.maxFaceVertices));
     if (report.cellsOverFaceLimit > 0)
-        m.warnings.push_back(fmt::format("DOLFYN: {} cells have more than {} faces (up to {}): stock 0.527's {} reader "
-                                         "holds at most {} faces per cell",
-                                         report.cellsOverFaceLimit, report.faceLimit, report.maxCellFaces,
-                                         options.binary ? "binary" : "ASCII", report.faceLimit));
+        m.warnings.push_back(fmt::format(
+            "DOLFYN: {} cells have more than {} faces (up to {}): stock 0.527's {} reader "
+            "holds at most {} faces per cell",
+            report.cellsOverFaceLimit, report.faceLimit, report.maxCellFaces,
+            options.binary ? "binary" : "ASCII", report.faceLimit));
     if (report.ngon)
-        m.warnings.push_back("DOLFYN: the .dge is written in the n-gon extension layout (sections cfn:/fcn:, see README "
+        m.warnings.push_back("DOLFYN: the .dge is written in the n-gon extension layout (sections "
+                             "cfn:/fcn:, see README "
                              "'DOLFYN n-gon extension'), which stock DOLFYN 0.527 cannot read");
     else if (report.cellsOverSixFaces > 0)
-        m.notes.push_back(fmt::format("DOLFYN: {} cells have more than 6 faces: stock 0.527 reads them but warns "
-                                      "'Unsupported feature'",
-                                      report.cellsOverSixFaces));
+        m.notes.push_back(
+            fmt::format("DOLFYN: {} cells have more than 6 faces: stock 0.527 reads them but warns "
+                        "'Unsupported feature'",
+                        report.cellsOverSixFaces));
     if (report.namesTruncated > 0)
-        m.warnings.push_back(fmt::format("DOLFYN: {} region names cut to DOLFYN's 32 characters", report.namesTruncated));
+        m.warnings.push_back(fmt::format("DOLFYN: {} region names cut to DOLFYN's 32 characters",
+                                         report.namesTruncated));
     return m;
 }
 

@@ -275,9 +275,11 @@ void writeBoundary(const PolyMesh& mesh, const std::string& dir)
         if (!groups.empty())
             fmt::format_to(std::back_inserter(b), "        inGroups        List<word> {}({});\n",
                            groups.size(), fmt::join(groups, " "));
-        fmt::format_to(std::back_inserter(b), "        nFaces          {};\n        startFace       {};\n", p.size,
+        fmt::format_to(std::back_inserter(b),
+                       "        nFaces          {};\n        startFace       {};\n", p.size,
                        p.start);
-        for (const auto& [key, value] : p.entries) fmt::format_to(std::back_inserter(b), "        {:<15s} {};\n", key, value);
+        for (const auto& [key, value] : p.entries)
+            fmt::format_to(std::back_inserter(b), "        {:<15s} {};\n", key, value);
         b.append(std::string_view("    }\n"));
     }
     b.append(std::string_view(
@@ -362,7 +364,8 @@ void removeLeftovers(const fs::path& constant)
 
 void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir, const FoamWriteOptions& opt)
 {
-    const fs::path constant = opt.region.empty() ? fs::path(caseDir) / "constant" : fs::path(caseDir) / "constant" / opt.region;
+    const fs::path constant = opt.region.empty() ? fs::path(caseDir) / "constant"
+                                                 : fs::path(caseDir) / "constant" / opt.region;
     const fs::path target = constant / "polyMesh";
     std::error_code ec;
     fs::create_directories(constant, ec);

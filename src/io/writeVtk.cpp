@@ -24,7 +24,8 @@ constexpr std::uint8_t vtkPolyhedron = 42;
 // VTK's inline binary: base64 of (UInt32 byte count, raw little-endian data).
 void appendBase64(std::string& out, const void* data, std::size_t bytes)
 {
-    static constexpr char table[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    static constexpr char table[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string raw(4 + bytes, '\0');
     const std::uint32_t n = static_cast<std::uint32_t>(bytes);
     std::memcpy(raw.data(), &n, 4);
@@ -52,14 +53,28 @@ void appendBase64(std::string& out, const void* data, std::size_t bytes)
 }
 
 template <class T> const char* vtkType();
-template <> const char* vtkType<double>() { return "Float64"; }
-template <> const char* vtkType<std::int64_t>() { return "Int64"; }
-template <> const char* vtkType<std::int32_t>() { return "Int32"; }
-template <> const char* vtkType<std::uint8_t>() { return "UInt8"; }
-
-template <class T> void dataArray(std::string& out, const char* name, int components, const std::vector<T>& values)
+template <> const char* vtkType<double>()
 {
-    out += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">\n          ",
+    return "Float64";
+}
+template <> const char* vtkType<std::int64_t>()
+{
+    return "Int64";
+}
+template <> const char* vtkType<std::int32_t>()
+{
+    return "Int32";
+}
+template <> const char* vtkType<std::uint8_t>()
+{
+    return "UInt8";
+}
+
+template <class T>
+void dataArray(std::string& out, const char* name, int components, const std::vector<T>& values)
+{
+    out += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" "
+                       "format=\"binary\">\n          ",
                        vtkType<T>(), name, components);
     appendBase64(out, values.data(), values.size() * sizeof(T));
     out += "\n        </DataArray>\n";
@@ -93,7 +108,8 @@ std::string vtuFile(const PolyMesh& mesh)
             const auto loop = mesh.faces[f];
             const std::size_t n = loop.size();
             faces.push_back(static_cast<std::int64_t>(n));
-            if (mesh.owner[f] == c) faces.insert(faces.end(), loop.begin(), loop.end());
+            if (mesh.owner[f] == c)
+                faces.insert(faces.end(), loop.begin(), loop.end());
             else
                 for (std::size_t i = 0; i < n; ++i) faces.push_back(loop[(n - i) % n]);
         }
@@ -104,7 +120,8 @@ std::string vtuFile(const PolyMesh& mesh)
     out += "<?xml version=\"1.0\"?>\n";
     out += "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
     out += "  <UnstructuredGrid>\n";
-    out += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", mesh.nPoints(), nCells);
+    out += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", mesh.nPoints(),
+                       nCells);
     out += "      <Points>\n";
     dataArray(out, "Points", 3, flatPoints(mesh.points));
     out += "      </Points>\n      <Cells>\n";
@@ -147,9 +164,11 @@ std::string vtpFile(const PolyMesh& mesh)
     out += "<?xml version=\"1.0\"?>\n";
     out += "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
     out += "  <!-- patchId:";
-    for (std::size_t i = 0; i < mesh.patches.size(); ++i) out += fmt::format(" {}={}", i, mesh.patches[i].name);
+    for (std::size_t i = 0; i < mesh.patches.size(); ++i)
+        out += fmt::format(" {}={}", i, mesh.patches[i].name);
     out += " -->\n  <PolyData>\n";
-    out += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+    out += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
+                       "NumberOfStrips=\"0\" "
                        "NumberOfPolys=\"{}\">\n",
                        points.size(), patchId.size());
     out += "      <Points>\n";
@@ -174,24 +193,28 @@ std::vector<double> cellMaxNonOrthogonality(const PolyMesh& mesh)
     {
         const Vec3 d = C[mesh.neighbour[f]] - C[mesh.owner[f]];
         const double denominator = mag(d) * mag(S[f]);
-        const double cosine = denominator > 1e-300 ? std::clamp(dot(d, S[f]) / denominator, -1.0, 1.0) : 1.0;
+        const double cosine =
+            denominator > 1e-300 ? std::clamp(dot(d, S[f]) / denominator, -1.0, 1.0) : 1.0;
         minCos[mesh.owner[f]] = std::min(minCos[mesh.owner[f]], cosine);
         minCos[mesh.neighbour[f]] = std::min(minCos[mesh.neighbour[f]], cosine);
     }
     std::vector<double> degrees(mesh.nCells());
-    for (label c = 0; c < mesh.nCells(); ++c) degrees[c] = std::acos(minCos[c]) * 180.0 / std::numbers::pi;
+    for (label c = 0; c < mesh.nCells(); ++c)
+        degrees[c] = std::acos(minCos[c]) * 180.0 / std::numbers::pi;
     return degrees;
 }
 
 std::string vtkBoundaryPath(const std::string& vtuPath)
 {
-    const std::string stem = vtuPath.ends_with(".vtu") ? vtuPath.substr(0, vtuPath.size() - 4) : vtuPath;
+    const std::string stem =
+        vtuPath.ends_with(".vtu") ? vtuPath.substr(0, vtuPath.size() - 4) : vtuPath;
     return stem + "_boundary.vtp";
 }
 
 void writeVtk(const PolyMesh& mesh, const std::string& vtuPath)
 {
-    const std::pair<std::string, std::string> files[] = {{vtuPath, vtuFile(mesh)}, {vtkBoundaryPath(vtuPath), vtpFile(mesh)}};
+    const std::pair<std::string, std::string> files[] = {{vtuPath, vtuFile(mesh)},
+                                                         {vtkBoundaryPath(vtuPath), vtpFile(mesh)}};
     std::vector<std::string> temporaries;
     try
     {

@@ -26,12 +26,13 @@ labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nIn
 // item(f, i, v_i, v_i+1) makes the side's item. bucketStart (nPoints+1); items in face order
 // within each bucket. The edges are the distinct upper points of each bucket.
 template <class Item, class MakeItem, class Allocate, class Store>
-void bucketFaceSidesTo(const labelCompactList& faces, label nPoints, MakeItem&& item, std::vector<label>& bucketStart,
-                       Allocate&& allocate, Store&& store)
+void bucketFaceSidesTo(const labelCompactList& faces, label nPoints, MakeItem&& item,
+                       std::vector<label>& bucketStart, Allocate&& allocate, Store&& store)
 {
     bucketScatterTo<Item>(
         nPoints, faces.size(),
-        [&](label f, auto&& emit) {
+        [&](label f, auto&& emit)
+        {
             const auto face = faces[f];
             const std::size_t k = face.size();
             for (std::size_t i = 0; i < k; ++i)
@@ -44,8 +45,8 @@ void bucketFaceSidesTo(const labelCompactList& faces, label nPoints, MakeItem&& 
 }
 
 template <class Item, class MakeItem>
-void bucketFaceSides(const labelCompactList& faces, label nPoints, MakeItem&& item, std::vector<label>& bucketStart,
-                     RawVector<Item>& items)
+void bucketFaceSides(const labelCompactList& faces, label nPoints, MakeItem&& item,
+                     std::vector<label>& bucketStart, RawVector<Item>& items)
 {
     bucketFaceSidesTo<Item>(
         faces, nPoints, item, bucketStart, [&](std::size_t total) { items.resize(total); },
@@ -54,7 +55,8 @@ void bucketFaceSides(const labelCompactList& faces, label nPoints, MakeItem&& it
 
 // Keeps only the points some label of `vertexLabels` names, in their order; returns the new
 // label of every old point (NO_INDEX for the dropped ones).
-std::vector<label> compactUsedPoints(std::vector<Vec3>& points, std::span<const label> vertexLabels);
+std::vector<label> compactUsedPoints(std::vector<Vec3>& points,
+                                     std::span<const label> vertexLabels);
 
 // Drops the points no face uses (renumbering faces); returns how many were dropped.
 label removeUnusedPoints(PolyMesh& mesh);
@@ -67,17 +69,19 @@ label countEdges(const labelCompactList& faces, label nPoints);
 labelCompactList invertCompactList(const labelCompactList& list, label nTargets);
 // The same for rows [firstRow, lastRow) only (e.g. the boundary faces: result[v] holds the
 // boundary faces using point or edge v).
-labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow, label lastRow);
+labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow,
+                                   label lastRow);
 
 // pointEdges (nPoints): edges at each point, ascending.
 labelCompactList buildPointEdges(const std::vector<Edge>& edges, label nPoints);
 
 // cellFaces (nCells): faces of each cell, ascending.
-labelCompactList buildCellFaces(const std::vector<label>& owner, const std::vector<label>& neighbour,
-                                label nCells);
+labelCompactList buildCellFaces(const std::vector<label>& owner,
+                                const std::vector<label>& neighbour, label nCells);
 
 // pointCells (nPoints): cells around each point, ascending and unique, from cellFaces.
-labelCompactList buildPointCells(const labelCompactList& cellFaces, const labelCompactList& faces, label nPoints);
+labelCompactList buildPointCells(const labelCompactList& cellFaces, const labelCompactList& faces,
+                                 label nPoints);
 
 // cellPoints (nCells): points of each cell, ascending and unique.
 labelCompactList buildCellPoints(const labelCompactList& cellFaces, const labelCompactList& faces,

@@ -38,9 +38,15 @@ PolyMesh::Derived& PolyMesh::derived() const
     return *derived_;
 }
 
-void PolyMesh::clearDerived() { derived_.reset(); }
+void PolyMesh::clearDerived()
+{
+    derived_.reset();
+}
 
-void PolyMesh::releaseDerived() const { derived_.reset(); }
+void PolyMesh::releaseDerived() const
+{
+    derived_.reset();
+}
 
 void PolyMesh::primeEdges(std::vector<Edge> edges) const
 {
@@ -48,7 +54,10 @@ void PolyMesh::primeEdges(std::vector<Edge> edges) const
     derived().edges = std::move(edges);
 }
 
-bool PolyMesh::hasEdges() const { return derived().edges.has_value(); }
+bool PolyMesh::hasEdges() const
+{
+    return derived().edges.has_value();
+}
 
 void PolyMesh::primeCellPoints(labelCompactList cellPoints) const
 {

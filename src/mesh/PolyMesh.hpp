@@ -57,7 +57,7 @@ struct Edge
 
 class PolyMesh
 {
-public:
+  public:
     std::vector<Vec3> points;
     labelCompactList faces;
     std::vector<label> owner;
@@ -85,20 +85,20 @@ public:
     std::vector<label> boundaryFacePatch() const;
 
     // Derived addressing (built on first use, cached).
-    const std::vector<Edge>& edges() const;                 // (nEdges) sorted lexicographically
-    const labelCompactList& faceEdges() const;              // (nFaces) edge of (v_i, v_{i+1})
-    const labelCompactList& edgeFaces() const;              // (nEdges) faces using the edge
-    const labelCompactList& pointEdges() const;             // (nPoints) edges at the point
-    const labelCompactList& pointFaces() const;             // (nPoints) faces using the point
-    const labelCompactList& pointCells() const;             // (nPoints) cells using the point
-    const labelCompactList& cellFaces() const;              // (nCells) faces of the cell
-    const labelCompactList& cellPoints() const;             // (nCells) points of the cell
+    const std::vector<Edge>& edges() const;     // (nEdges) sorted lexicographically
+    const labelCompactList& faceEdges() const;  // (nFaces) edge of (v_i, v_{i+1})
+    const labelCompactList& edgeFaces() const;  // (nEdges) faces using the edge
+    const labelCompactList& pointEdges() const; // (nPoints) edges at the point
+    const labelCompactList& pointFaces() const; // (nPoints) faces using the point
+    const labelCompactList& pointCells() const; // (nPoints) cells using the point
+    const labelCompactList& cellFaces() const;  // (nCells) faces of the cell
+    const labelCompactList& cellPoints() const; // (nCells) points of the cell
 
     // Derived geometry (OpenFOAM's formulas, see formats/openfoam-polymesh.md).
-    const std::vector<Vec3>& faceCentres() const;           // (nFaces)
-    const std::vector<Vec3>& faceAreas() const;             // (nFaces) area vectors
-    const std::vector<Vec3>& cellCentres() const;           // (nCells)
-    const std::vector<double>& cellVolumes() const;         // (nCells)
+    const std::vector<Vec3>& faceCentres() const;   // (nFaces)
+    const std::vector<Vec3>& faceAreas() const;     // (nFaces) area vectors
+    const std::vector<Vec3>& cellCentres() const;   // (nCells)
+    const std::vector<double>& cellVolumes() const; // (nCells)
     double totalVolume() const;
 
     // Sets the cellPoints cache from a source that already knows it (a mesh made from element
@@ -114,8 +114,7 @@ public:
     // References obtained from the getters before the call dangle after it.
     void releaseDerived() const;
 
-
-private:
+  private:
     struct Derived;
     mutable std::unique_ptr<Derived> derived_;
     Derived& derived() const;

@@ -4,7 +4,8 @@
 //   points             (nPoints)
 //   cellShape          (nCells)          tet, pyramid, prism or hex, Gmsh vertex order
 //   cellVertices       (nCells) CSR      corner vertices
-//   cellTag            (nCells or 0)     the element's number in the file, for messages (when empty:
+//   cellTag            (nCells or 0)     the element's number in the file, for messages (when
+//   empty:
 //                                        firstCellTag + c)
 //   cellRegion         (nCells)          index into regionNames, NO_INDEX when none
 //   boundaryFaces      (nElements) CSR   triangle / quad loops of the surface elements
@@ -66,8 +67,8 @@ enum class MeshOrder
 // lowest vertex), boundary faces matched to surface elements the same way; unused points
 // dropped; patch "defaultFaces" appended when needed; empty patches dropped; one cellZone per
 // region. Throws InputError(fileName) for non-conforming meshes.
-PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName, ConversionReport& report,
-                            MeshOrder order = MeshOrder::input);
+PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
+                            ConversionReport& report, MeshOrder order = MeshOrder::input);
 
 // Outward-oriented local faces of each shape, in Gmsh vertex numbering.
 struct ShapeFaces

@@ -16,7 +16,8 @@ labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nIn
     const label nFaces = faces.size();
     labelCompactList result;
     result.offsets.resize(nFaces - nInternalFaces + 1);
-    for (label f = nInternalFaces; f <= nFaces; ++f) result.offsets[f - nInternalFaces] = faces.offsets[f] - faces.offsets[nInternalFaces];
+    for (label f = nInternalFaces; f <= nFaces; ++f)
+        result.offsets[f - nInternalFaces] = faces.offsets[f] - faces.offsets[nInternalFaces];
     result.values.resize(result.offsets.back());
 #pragma omp parallel for schedule(static)
     for (label f = nInternalFaces; f < nFaces; ++f)
@@ -28,9 +29,11 @@ labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nIn
         {
             const label a = std::min(face[i], face[i + 1 < k ? i + 1 : 0]);
             const label b = std::max(face[i], face[i + 1 < k ? i + 1 : 0]);
-            const auto first = edges.begin() + edgeStart[a], last = edges.begin() + edgeStart[a + 1];
+            const auto first = edges.begin() + edgeStart[a],
+                       last = edges.begin() + edgeStart[a + 1];
             const auto it = std::lower_bound(first, last, Edge{a, b});
-            out[i] = it != last && *it == Edge{a, b} ? static_cast<label>(it - edges.begin()) : NO_INDEX;
+            out[i] =
+                it != last && *it == Edge{a, b} ? static_cast<label>(it - edges.begin()) : NO_INDEX;
         }
     }
     return result;

@@ -3,8 +3,8 @@
 namespace pd
 {
 
-labelCompactList buildCellFaces(const std::vector<label>& owner, const std::vector<label>& neighbour,
-                                label nCells)
+labelCompactList buildCellFaces(const std::vector<label>& owner,
+                                const std::vector<label>& neighbour, label nCells)
 {
     CompactListBuilder<label> builder(nCells);
     const label nFaces = static_cast<label>(owner.size());

@@ -13,7 +13,8 @@ labelCompactList buildCellPoints(const labelCompactList& cellFaces, const labelC
     const label nCells = cellFaces.size();
     labelCompactList result;
     result.offsets.assign(nCells + 1, 0);
-    auto collect = [&](label c, std::vector<label>& scratch) {
+    auto collect = [&](label c, std::vector<label>& scratch)
+    {
         scratch.clear();
         for (label f : cellFaces[c])
             for (label v : faces[f]) scratch.push_back(v);

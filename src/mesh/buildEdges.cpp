@@ -20,8 +20,10 @@ void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>&
     // faster than sorting pairs with a comparator, and the order is the same.
     bucketFaceSides<std::uint64_t>(
         faces, nPoints,
-        [&](label f, std::size_t i, label a, label b) {
-            return static_cast<std::uint64_t>(std::max(a, b)) << 32 | static_cast<std::uint32_t>(faces.offsets[f] + static_cast<label>(i));
+        [&](label f, std::size_t i, label a, label b)
+        {
+            return static_cast<std::uint64_t>(std::max(a, b)) << 32 |
+                   static_cast<std::uint32_t>(faces.offsets[f] + static_cast<label>(i));
         },
         bucketStart, sides);
 
@@ -59,7 +61,8 @@ void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>&
         for (label s = bucketStart[p]; s < bucketStart[p + 1]; ++s)
         {
             const auto upper = static_cast<std::uint32_t>(sides[s] >> 32);
-            if (s == bucketStart[p] || upper != previous) edges[++e] = {p, static_cast<label>(upper)};
+            if (s == bucketStart[p] || upper != previous)
+                edges[++e] = {p, static_cast<label>(upper)};
             previous = upper;
             faceEdges.values[static_cast<std::uint32_t>(sides[s])] = e;
         }

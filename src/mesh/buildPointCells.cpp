@@ -5,7 +5,8 @@
 namespace pd
 {
 
-labelCompactList buildPointCells(const labelCompactList& cellFaces, const labelCompactList& faces, label nPoints)
+labelCompactList buildPointCells(const labelCompactList& cellFaces, const labelCompactList& faces,
+                                 label nPoints)
 {
     // Count-then-fill over the cells in ascending order: a point meets a cell through several
     // faces, and `last[p]` (the last cell counted at p) drops the repeats, so rows come out

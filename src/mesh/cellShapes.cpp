@@ -25,7 +25,8 @@ struct LocalCell
 int otherNeighbours(const LocalCell& cell, label v, std::span<const label> exclude, label* out)
 {
     int n = 0;
-    auto add = [&](label w) {
+    auto add = [&](label w)
+    {
         if (w == NO_INDEX || w == v) return;
         if (std::find(exclude.begin(), exclude.end(), w) != exclude.end()) return;
         if (std::find(out, out + n, w) != out + n) return;
@@ -95,18 +96,23 @@ CellType recognise(const LocalCell& cell, label* v)
     int tris = 0, quads = 0;
     for (int f = 0; f < cell.nFaces; ++f)
     {
-        if (cell.size[f] == 3) ++tris;
-        else if (cell.size[f] == 4) ++quads;
-        else return CellType::polyhedron;
+        if (cell.size[f] == 3)
+            ++tris;
+        else if (cell.size[f] == 4)
+            ++quads;
+        else
+            return CellType::polyhedron;
     }
-    auto firstFace = [&](int size) {
+    auto firstFace = [&](int size)
+    {
         for (int f = 0; f < cell.nFaces; ++f)
             if (cell.size[f] == size) return f;
         return -1;
     };
     // Gmsh's outward base faces are {0,2,1} (tet, prism) and {0,3,2,1} (pyramid, hex): the
     // corners 0,1,2(,3) run around the base in the reverse of its outward loop.
-    auto reversedBase = [&](int f) {
+    auto reversedBase = [&](int f)
+    {
         const int n = cell.size[f];
         v[0] = cell.vertex[f][0];
         for (int i = 1; i < n; ++i) v[i] = cell.vertex[f][n - i];
@@ -125,7 +131,8 @@ CellType recognise(const LocalCell& cell, label* v)
     {
         reversedBase(firstFace(4));
         label apex[maxCorners];
-        if (otherNeighbours(cell, v[0], std::span<const label>(v, 4), apex) != 1) return CellType::polyhedron;
+        if (otherNeighbours(cell, v[0], std::span<const label>(v, 4), apex) != 1)
+            return CellType::polyhedron;
         v[4] = apex[0];
         return facesMatch(cell, CellShape::pyramid, v) ? CellType::pyramid : CellType::polyhedron;
     }
@@ -150,11 +157,15 @@ CellShape toCellShape(CellType type)
 {
     switch (type)
     {
-    case CellType::tet: return CellShape::tet;
-    case CellType::pyramid: return CellShape::pyramid;
-    case CellType::prism: return CellShape::prism;
+    case CellType::tet:
+        return CellShape::tet;
+    case CellType::pyramid:
+        return CellShape::pyramid;
+    case CellType::prism:
+        return CellShape::prism;
     case CellType::hex:
-    case CellType::polyhedron: break;
+    case CellType::polyhedron:
+        break;
     }
     return CellShape::hex;
 }
@@ -189,10 +200,12 @@ CellShapes recogniseCellShapes(const PolyMesh& mesh)
             cell.size[cell.nFaces] = n;
             // Outward loop: as stored for the owner, reversed for the neighbour.
             const bool owned = mesh.owner[f] == c;
-            for (int i = 0; i < n; ++i) cell.vertex[cell.nFaces][i] = owned ? loop[i] : loop[(n - i) % n];
+            for (int i = 0; i < n; ++i)
+                cell.vertex[cell.nFaces][i] = owned ? loop[i] : loop[(n - i) % n];
             ++cell.nFaces;
         }
-        label v[maxCorners] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+        label v[maxCorners] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX,
+                               NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
         const CellType type = simple ? recognise(cell, v) : CellType::polyhedron;
         result.shape[c] = type;
         const int nCorners = type == CellType::polyhedron ? 0 : shapeVertexCount(toCellShape(type));

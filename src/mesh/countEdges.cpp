@@ -15,7 +15,9 @@ label countEdges(const labelCompactList& faces, label nPoints)
     // bucket, buckets sorted and their distinct values counted.
     std::vector<label> start;
     RawVector<label> upper;
-    bucketFaceSides<label>(faces, nPoints, [](label, std::size_t, label a, label b) { return std::max(a, b); }, start, upper);
+    bucketFaceSides<label>(
+        faces, nPoints, [](label, std::size_t, label a, label b) { return std::max(a, b); }, start,
+        upper);
     long nEdges = 0;
 #pragma omp parallel for schedule(dynamic, 4096) reduction(+ : nEdges)
     for (label p = 0; p < nPoints; ++p)

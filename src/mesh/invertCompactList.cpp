@@ -8,7 +8,8 @@ labelCompactList invertCompactList(const labelCompactList& list, label nTargets)
     return invertCompactList(list, nTargets, 0, list.size());
 }
 
-labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow, label lastRow)
+labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow,
+                                   label lastRow)
 {
     CompactListBuilder<label> builder(nTargets);
     for (label r = firstRow; r < lastRow; ++r)

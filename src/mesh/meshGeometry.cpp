@@ -14,13 +14,13 @@ void computeFaceGeometry(const labelCompactList& faces, const std::vector<Vec3>&
     faceCentres.resize(nFaces);
     faceAreas.resize(nFaces);
 #pragma omp parallel for schedule(static)
-    for (label f = 0; f < nFaces; ++f) faceCentreAndArea(faces[f], points, faceCentres[f], faceAreas[f]);
+    for (label f = 0; f < nFaces; ++f)
+        faceCentreAndArea(faces[f], points, faceCentres[f], faceAreas[f]);
 }
 
 void computeCellGeometry(const std::vector<label>& owner, const labelCompactList& cellFaces,
-                         const std::vector<Vec3>& faceCentres,
-                         const std::vector<Vec3>& faceAreas, std::vector<Vec3>& cellCentres,
-                         std::vector<double>& cellVolumes)
+                         const std::vector<Vec3>& faceCentres, const std::vector<Vec3>& faceAreas,
+                         std::vector<Vec3>& cellCentres, std::vector<double>& cellVolumes)
 {
     // Cell by cell over its faces in ascending order: the same additions in the same order as
     // OpenFOAM's loop over faces (so the same bits), but independent per cell, so parallel.
@@ -53,17 +53,20 @@ void computeCellGeometry(const std::vector<label>& owner, const labelCompactList
     }
 }
 
-void computeBoundaryFaceGeometry(const labelCompactList& faces, label nInternalFaces, const std::vector<Vec3>& points,
-                                 std::vector<Vec3>& centres, std::vector<Vec3>& areas)
+void computeBoundaryFaceGeometry(const labelCompactList& faces, label nInternalFaces,
+                                 const std::vector<Vec3>& points, std::vector<Vec3>& centres,
+                                 std::vector<Vec3>& areas)
 {
     const label nBoundary = faces.size() - nInternalFaces;
     centres.resize(nBoundary);
     areas.resize(nBoundary);
 #pragma omp parallel for schedule(static)
-    for (label b = 0; b < nBoundary; ++b) faceCentreAndArea(faces[nInternalFaces + b], points, centres[b], areas[b]);
+    for (label b = 0; b < nBoundary; ++b)
+        faceCentreAndArea(faces[nInternalFaces + b], points, centres[b], areas[b]);
 }
 
-double volumeFromBoundary(const labelCompactList& faces, label nInternalFaces, const std::vector<Vec3>& points)
+double volumeFromBoundary(const labelCompactList& faces, label nInternalFaces,
+                          const std::vector<Vec3>& points)
 {
     std::vector<Vec3> centres, areas;
     computeBoundaryFaceGeometry(faces, nInternalFaces, points, centres, areas);

@@ -55,7 +55,8 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
             label* last = order.data() + ownerStart[c + 1];
             if (last - first > 32)
             {
-                std::stable_sort(first, last, [front](label a, label b) { return front[a] < front[b]; });
+                std::stable_sort(first, last,
+                                 [front](label a, label b) { return front[a] < front[b]; });
                 continue;
             }
             for (label* i = first + 1; i < last; ++i)
@@ -99,13 +100,15 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
     {
         const label firstValue = set.faces.offsets[nInternal];
         const RawVector<label> tail(set.faces.values.begin() + firstValue, set.faces.values.end());
-        const RawVector<label> tailOffsets(set.faces.offsets.begin() + nInternal, set.faces.offsets.end());
+        const RawVector<label> tailOffsets(set.faces.offsets.begin() + nInternal,
+                                           set.faces.offsets.end());
         const std::vector<label> tailOwner(set.backCell.begin() + nInternal, set.backCell.end());
         label at = firstValue;
         for (label i = nInternal; i < nFaces; ++i)
         {
             const label f = order[i] - nInternal;
-            for (label k = tailOffsets[f]; k < tailOffsets[f + 1]; ++k) set.faces.values[at++] = tail[k - firstValue];
+            for (label k = tailOffsets[f]; k < tailOffsets[f + 1]; ++k)
+                set.faces.values[at++] = tail[k - firstValue];
             set.faces.offsets[i + 1] = at;
             set.backCell[i] = tailOwner[f];
         }

@@ -3,8 +3,8 @@
 #include "mesh/Addressing.hpp"
 #include "mesh/SpatialOrder.hpp"
 
-#include "core/Profile.hpp"
 #include "core/BucketScatter.hpp"
+#include "core/Profile.hpp"
 #include "core/RawVector.hpp"
 
 #include "core/Error.hpp"
@@ -14,8 +14,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <map>
 #include <functional>
+#include <map>
 #include <optional>
 #include <span>
 
@@ -60,7 +60,10 @@ double shapeVolume(CellShape shape, std::span<const label> v, const std::vector<
 // double precision for any practical purpose (Gmsh's worst slivers are above 1e-6).
 constexpr double degenerateVolume = 1e-13;
 
-double cube(double x) { return x * x * x; }
+double cube(double x)
+{
+    return x * x * x;
+}
 
 double boxDiagonal(std::span<const label> v, const std::vector<Vec3>& points)
 {
@@ -95,8 +98,9 @@ const char* shapeName(CellShape shape)
 std::string elementName(const ShapeMesh& shapes, std::span<const label> inputCell, label c)
 {
     const label input = inputCell.empty() ? c : inputCell[c];
-    const std::uint64_t tag =
-        shapes.cellTag.empty() ? shapes.firstCellTag + static_cast<std::uint64_t>(input) : shapes.cellTag[input];
+    const std::uint64_t tag = shapes.cellTag.empty()
+                                  ? shapes.firstCellTag + static_cast<std::uint64_t>(input)
+                                  : shapes.cellTag[input];
     return "element " + std::to_string(tag) + " (" + shapeName(shapes.cellShape[c]) + ")";
 }
 
@@ -165,7 +169,7 @@ struct FaceGroup
     label cellFace[2] = {NO_INDEX, NO_INDEX}; // first two `who` of cells
     label element = NO_INDEX;                 // first surface element
     int nElements = 0;
-    bool winding[2] = {false, false};         // of the first two cells' loops
+    bool winding[2] = {false, false}; // of the first two cells' loops
     // Two cells on the same side of their shared face.
     bool overlapping() const { return nCellFaces == 2 && winding[0] == winding[1]; }
 };
@@ -235,9 +239,11 @@ RawVector<label> sortUniformCells(ShapeMesh& shapes, label nPoints, const RawVec
     RawVector<Row> rows;
     bucketScatter<Row>(
         nPoints, nCells,
-        [&](label c, auto&& emit) {
+        [&](label c, auto&& emit)
+        {
             Row r;
-            std::copy_n(shapes.cellVertices.values.data() + static_cast<std::size_t>(K) * c, K, r.vertex);
+            std::copy_n(shapes.cellVertices.values.data() + static_cast<std::size_t>(K) * c, K,
+                        r.vertex);
             r.region = hasRegions ? shapes.cellRegion[c] : NO_INDEX;
             r.input = c;
             emit(lowest[c], r);
@@ -247,7 +253,8 @@ RawVector<label> sortUniformCells(ShapeMesh& shapes, label nPoints, const RawVec
 #pragma omp parallel for schedule(static)
     for (label c = 0; c < nCells; ++c)
     {
-        std::copy_n(rows[c].vertex, K, shapes.cellVertices.values.data() + static_cast<std::size_t>(K) * c);
+        std::copy_n(rows[c].vertex, K,
+                    shapes.cellVertices.values.data() + static_cast<std::size_t>(K) * c);
         if (hasRegions) shapes.cellRegion[c] = rows[c].region;
         inputCell[c] = rows[c].input;
     }
@@ -266,18 +273,22 @@ RawVector<label> sortCellsByLowestPoint(ShapeMesh& shapes, label nPoints)
         const auto v = shapes.cellVertices[c];
         lowest[c] = *std::min_element(v.begin(), v.end());
     }
-    const bool oneShape = std::adjacent_find(shapes.cellShape.begin(), shapes.cellShape.end(), std::not_equal_to<>()) ==
-                          shapes.cellShape.end();
-    if (oneShape && shapes.cellShape[0] == CellShape::tet) return sortUniformCells<4>(shapes, nPoints, lowest);
-    if (oneShape && shapes.cellShape[0] == CellShape::hex) return sortUniformCells<8>(shapes, nPoints, lowest);
+    const bool oneShape = std::adjacent_find(shapes.cellShape.begin(), shapes.cellShape.end(),
+                                             std::not_equal_to<>()) == shapes.cellShape.end();
+    if (oneShape && shapes.cellShape[0] == CellShape::tet)
+        return sortUniformCells<4>(shapes, nPoints, lowest);
+    if (oneShape && shapes.cellShape[0] == CellShape::hex)
+        return sortUniformCells<8>(shapes, nPoints, lowest);
     std::vector<label> bucketStart;
     RawVector<label> inputCell;
-    bucketScatter<label>(nPoints, nCells, [&](label c, auto&& emit) { emit(lowest[c], c); }, bucketStart, inputCell);
+    bucketScatter<label>(
+        nPoints, nCells, [&](label c, auto&& emit) { emit(lowest[c], c); }, bucketStart, inputCell);
     RawVector<label>().swap(lowest);
     labelCompactList vertices;
     vertices.offsets.resize(nCells + 1);
     vertices.offsets[0] = 0;
-    for (label c = 0; c < nCells; ++c) vertices.offsets[c + 1] = vertices.offsets[c] + shapes.cellVertices.rowSize(inputCell[c]);
+    for (label c = 0; c < nCells; ++c)
+        vertices.offsets[c + 1] = vertices.offsets[c] + shapes.cellVertices.rowSize(inputCell[c]);
     vertices.values.resize(vertices.offsets.back());
     std::vector<CellShape> shape(nCells);
     const bool hasRegions = shapes.cellRegion.size() == static_cast<std::size_t>(nCells);
@@ -383,7 +394,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     if (firstDegenerate != labelMax)
     {
         label c = firstDegenerate;
-        if (!inputCell.empty()) c = static_cast<label>(std::find(inputCell.begin(), inputCell.end(), firstDegenerate) - inputCell.begin());
+        if (!inputCell.empty())
+            c = static_cast<label>(std::find(inputCell.begin(), inputCell.end(), firstDegenerate) -
+                                   inputCell.begin());
         throw InputError(fileName, 0,
                          elementName(shapes, inputCell, c) +
                              " has zero volume: " + describeElement(shapes, c) +
@@ -395,15 +408,18 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     // Every cell's local faces are slots, numbered cell by cell.
     std::vector<label> slotStart(nCells + 1);
     slotStart[0] = 0;
-    for (label c = 0; c < nCells; ++c) slotStart[c + 1] = slotStart[c] + shapeFaces(shapes.cellShape[c]).nFaces;
+    for (label c = 0; c < nCells; ++c)
+        slotStart[c + 1] = slotStart[c] + shapeFaces(shapes.cellShape[c]).nFaces;
 
     std::vector<bool> elementValid(nElements, true);
     for (label e = 0; e < nElements; ++e)
     {
         const auto loop = shapes.boundaryFaces[e];
         if (loop.size() != 3 && loop.size() != 4)
-            throw InputError(fileName, 0, "boundary element with " + std::to_string(loop.size()) + " vertices");
-        if (std::find(loop.begin(), loop.end(), NO_INDEX) != loop.end()) elementValid[e] = false; // uses a point no cell uses
+            throw InputError(fileName, 0,
+                             "boundary element with " + std::to_string(loop.size()) + " vertices");
+        if (std::find(loop.begin(), loop.end(), NO_INDEX) != loop.end())
+            elementValid[e] = false; // uses a point no cell uses
     }
 
     // Bucket all face occurrences (cell faces, then surface elements) by lowest vertex; each
@@ -422,15 +438,17 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         for (int i = 1; i < n; ++i)
             if (loop[i] < loop[lowest]) lowest = i;
         const bool winding = loop[(lowest + 1) % n] < loop[(lowest + n - 1) % n];
-        const std::uint64_t rest01 = static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
-                                     static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
+        const std::uint64_t rest01 =
+            static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
+            static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
         return std::pair{sorted[0], FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who}};
     };
     std::vector<label> bucketStart;
     RawVector<FaceKey> keys;
     bucketScatter<FaceKey>(
         nPoints, nCells + nElements,
-        [&](label s, auto&& emit) {
+        [&](label s, auto&& emit)
+        {
             if (s < nCells)
             {
                 const ShapeFaces& sf = shapeFaces(shapes.cellShape[s]);
@@ -446,7 +464,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             }
             const label e = s - nCells;
             if (!elementValid[e]) return;
-            const auto [bucket, key] = keyOf(shapes.boundaryFaces[e].data(), static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
+            const auto [bucket, key] =
+                keyOf(shapes.boundaryFaces[e].data(),
+                      static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
             emit(bucket, key);
         },
         bucketStart, keys);
@@ -471,7 +491,9 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     {
         auto first = keys.begin() + bucketStart[p];
         auto last = keys.begin() + bucketStart[p + 1];
-        std::sort(first, last, [](const FaceKey& a, const FaceKey& b) { return faceKeyLess(a, b); }); // a lambda inlines, a function pointer does not
+        std::sort(first, last,
+                  [](const FaceKey& a, const FaceKey& b)
+                  { return faceKeyLess(a, b); }); // a lambda inlines, a function pointer does not
         for (auto it = first; it != last;)
         {
             auto groupEnd = it + 1;
@@ -525,8 +547,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             if (g.overlapping())
                 throw InputError(
                     fileName, 0,
-                    "overlapping elements: " + elementName(shapes, inputCell, g.cellFace[1] / 8) + " and " +
-                        elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
+                    "overlapping elements: " + elementName(shapes, inputCell, g.cellFace[1] / 8) +
+                        " and " + elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
                         describeElement(shapes, g.cellFace[0] / 8) +
                         " lie on the same side of a shared face (a duplicated or folded element)");
         }
@@ -542,7 +564,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     // each cell's faces towards higher cells by neighbour (upper-triangular), the loop as the
     // owner sees it (outward, towards the neighbour); then boundary faces by patch, in cell
     // order. faceWho[i] is the owner's 8 * cell + local face of face i.
-    auto ownsFace = [&](label c, label s) {
+    auto ownsFace = [&](label c, label s)
+    {
         const label across = partner[s];
         if (across < 0) return false;
         const label other = across / 8;
@@ -570,7 +593,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     }
     const label nInternal = ownedStart.back();
     const label nPatches = defaultPatch + 1;
-    auto patchOfSlot = [&](label s) { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
+    auto patchOfSlot = [&](label s)
+    { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
     std::vector<label> boundaryWho(boundaryStart.back()); // 8 * cell + local face, in cell order
 #pragma omp parallel for schedule(static)
     for (label c = 0; c < nCells; ++c)
@@ -606,7 +630,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         for (label who : boundaryWho) faceWho[cursor[patchOfSlot(slotOf(who))]++] = who;
     }
     std::vector<label>().swap(boundaryWho);
-    auto faceSize = [&](label who) { return shapeFaces(shapes.cellShape[who / 8]).nVertices[who % 8]; };
+    auto faceSize = [&](label who)
+    { return shapeFaces(shapes.cellShape[who / 8]).nVertices[who % 8]; };
     PolyMesh mesh;
     mesh.faces.offsets.resize(nFaces + 1);
     mesh.faces.offsets[0] = 0;
@@ -637,13 +662,15 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     // Internal surfaces (surface elements on internal faces: embedded surfaces, interfaces):
     // their loops, to find their faces.
     std::sort(taggedInternal.begin(), taggedInternal.end());
-    std::map<std::vector<label>, std::pair<std::vector<label>, label>> internalSurface; // sorted loop -> (loop, patch)
+    std::map<std::vector<label>, std::pair<std::vector<label>, label>>
+        internalSurface; // sorted loop -> (loop, patch)
     for (label e : taggedInternal)
     {
         const auto loop = shapes.boundaryFaces[e];
         std::vector<label> sorted(loop.begin(), loop.end());
         std::sort(sorted.begin(), sorted.end());
-        internalSurface.try_emplace(std::move(sorted), std::vector<label>(loop.begin(), loop.end()), shapes.boundaryPatch[e]);
+        internalSurface.try_emplace(std::move(sorted), std::vector<label>(loop.begin(), loop.end()),
+                                    shapes.boundaryPatch[e]);
     }
     // The elements know their points: the cellPoints cache comes for free (the central points
     // of the dual read it; building it from the faces costs several random reads per cell).
@@ -667,7 +694,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
     std::vector<label>().swap(shapes.boundaryPatch);
 
     mesh.points = std::move(shapes.points);
-    for (const auto& name : shapes.patchNames) mesh.patches.push_back({name, "patch", 0, 0, {}, {}});
+    for (const auto& name : shapes.patchNames)
+        mesh.patches.push_back({name, "patch", 0, 0, {}, {}});
     mesh.patches.push_back({"defaultFaces", "patch", 0, 0, {}, {}});
     for (label q = 0; q < nPatches; ++q)
     {
@@ -689,7 +717,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             const auto it = internalSurface.find(sorted);
             if (it == internalSurface.end()) continue;
             const std::vector<label>& element = it->second.first;
-            const std::size_t at = static_cast<std::size_t>(std::find(element.begin(), element.end(), loop[0]) - element.begin());
+            const std::size_t at = static_cast<std::size_t>(
+                std::find(element.begin(), element.end(), loop[0]) - element.begin());
             const bool same = element[(at + 1) % element.size()] == loop[1];
             Zone& z = zones[it->second.second];
             z.name = mesh.patches[it->second.second].name;

@@ -15,7 +15,8 @@ inline void expectOpenFoamOrder(const PolyMesh& m)
         EXPECT_LT(m.owner[f], m.neighbour[f]) << "face " << f;
         if (f > 0)
         {
-            EXPECT_TRUE(m.owner[f - 1] < m.owner[f] || (m.owner[f - 1] == m.owner[f] && m.neighbour[f - 1] <= m.neighbour[f]))
+            EXPECT_TRUE(m.owner[f - 1] < m.owner[f] ||
+                        (m.owner[f - 1] == m.owner[f] && m.neighbour[f - 1] <= m.neighbour[f]))
                 << "face " << f;
         }
     }
@@ -46,10 +47,12 @@ inline void expectClosedAndOriented(const PolyMesh& m, double tolerance = 1e-12)
         {
             sum[m.neighbour[f]] -= S[f];
             area[m.neighbour[f]] += mag(S[f]);
-            EXPECT_GT(dot(S[f], C[m.neighbour[f]] - xf[f]), 0) << "face " << f << " points away from its neighbour";
+            EXPECT_GT(dot(S[f], C[m.neighbour[f]] - xf[f]), 0)
+                << "face " << f << " points away from its neighbour";
         }
     }
-    for (label c = 0; c < m.nCells(); ++c) EXPECT_LT(mag(sum[c]), tolerance * area[c]) << "cell " << c << " is open";
+    for (label c = 0; c < m.nCells(); ++c)
+        EXPECT_LT(mag(sum[c]), tolerance * area[c]) << "cell " << c << " is open";
 }
 
 } // namespace pd::test

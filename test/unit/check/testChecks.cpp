@@ -128,7 +128,8 @@ TEST(Checks, flippedInternalFaceIsCaughtByPyramidsAndNonOrthogonality)
     EXPECT_FALSE(checkCellsZipUp(m).failed);
     const auto report = runMeshChecks(m, {true, true});
     EXPECT_FALSE(report.ok());
-    EXPECT_NE(report.text.find(" ***Error in face pyramids: 2 faces are incorrectly oriented."), std::string::npos);
+    EXPECT_NE(report.text.find(" ***Error in face pyramids: 2 faces are incorrectly oriented."),
+              std::string::npos);
 }
 
 TEST(Checks, missingFaceOpensItsCell)
@@ -151,7 +152,7 @@ TEST(Checks, missingFaceOpensItsCell)
     EXPECT_EQ(zip.cells, std::vector<label>{cell});
     EXPECT_EQ(zip.nOpenCells, 1);
     EXPECT_FALSE(checkIllegalCells(m).failed); // 5 faces are still >= 4
-    EXPECT_FALSE(checkUnusedPoints(m).failed);  // its corners belong to other faces
+    EXPECT_FALSE(checkUnusedPoints(m).failed); // its corners belong to other faces
 }
 
 TEST(Checks, unusedPoint)
@@ -178,7 +179,8 @@ TEST(Checks, internalFacesOutOfOrder)
     // Swap internal faces 0 and 1 (both owned by cell 0, to neighbours 1 and 2).
     ASSERT_EQ(m.owner[0], m.owner[1]);
     ASSERT_LT(m.neighbour[0], m.neighbour[1]);
-    std::vector<label> f0(m.faces[0].begin(), m.faces[0].end()), f1(m.faces[1].begin(), m.faces[1].end());
+    std::vector<label> f0(m.faces[0].begin(), m.faces[0].end()),
+        f1(m.faces[1].begin(), m.faces[1].end());
     ASSERT_EQ(f0.size(), f1.size());
     std::copy(f1.begin(), f1.end(), m.faces[0].begin());
     std::copy(f0.begin(), f0.end(), m.faces[1].begin());
@@ -313,7 +315,9 @@ TEST(Checks, jsonAndVtuAreWritten)
     const label n = writeOffendingCellsVtu(m, r, dir + "/cells.vtu");
     EXPECT_EQ(n, 2); // owner and neighbour of the flipped face
     std::ifstream json(dir + "/check.json");
-    const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
-    EXPECT_NE(text.find("\"facePyramids\": {\"failed\": true, \"counted\": true"), std::string::npos);
+    const std::string text((std::istreambuf_iterator<char>(json)),
+                           std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"facePyramids\": {\"failed\": true, \"counted\": true"),
+              std::string::npos);
     EXPECT_NE(text.find("\"ok\": false"), std::string::npos);
 }

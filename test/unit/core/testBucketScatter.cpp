@@ -15,7 +15,8 @@ TEST(BucketScatter, bucketsInSourceOrder)
         RawVector<std::pair<label, label>> items; // (source, k)
         bucketScatter<std::pair<label, label>>(
             nBuckets, nSources,
-            [&](label s, auto&& emit) {
+            [&](label s, auto&& emit)
+            {
                 for (label k = 0; k < s % 3; ++k) emit((s * 5 + k) % nBuckets, std::pair{s, k});
             },
             start, items);

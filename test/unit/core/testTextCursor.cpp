@@ -1,7 +1,7 @@
 #include "core/TextCursor.hpp"
 
-#include <gtest/gtest.h>
 #include <cstdio>
+#include <gtest/gtest.h>
 #include <string>
 
 using namespace pd;

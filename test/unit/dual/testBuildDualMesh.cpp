@@ -12,7 +12,8 @@ namespace
 
 bool hasPoint(const PolyMesh& m, const Vec3& x)
 {
-    return std::any_of(m.points.begin(), m.points.end(), [&](const Vec3& p) { return mag(p - x) < 1e-14; });
+    return std::any_of(m.points.begin(), m.points.end(),
+                       [&](const Vec3& p) { return mag(p - x) < 1e-14; });
 }
 
 } // namespace

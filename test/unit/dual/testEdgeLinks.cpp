@@ -17,7 +17,8 @@ std::vector<std::vector<std::pair<label, label>>> sortedRows(const EdgeLinks& li
     std::vector<std::vector<std::pair<label, label>>> rows(links.offsets.size() - 1);
     for (std::size_t e = 0; e + 1 < links.offsets.size(); ++e)
     {
-        for (label s = links.offsets[e]; s < links.offsets[e + 1]; ++s) rows[e].push_back({links.links[s].before, links.links[s].after});
+        for (label s = links.offsets[e]; s < links.offsets[e + 1]; ++s)
+            rows[e].push_back({links.links[s].before, links.links[s].after});
         std::sort(rows[e].begin(), rows[e].end());
     }
     return rows;
@@ -48,10 +49,12 @@ TEST(EdgeLinks, withTheEdgesOrFromFaceEdgesAgree)
         for (label f : faces)
         {
             const auto loop = built.faces[f];
-            const std::size_t i = static_cast<std::size_t>(std::find(loop.begin(), loop.end(), edges[e].start) - loop.begin());
+            const std::size_t i = static_cast<std::size_t>(
+                std::find(loop.begin(), loop.end(), edges[e].start) - loop.begin());
             const bool along = loop[(i + 1) % loop.size()] == edges[e].end;
             const label front = f < nInternal ? built.neighbour[f] : outsideCode(f - nInternal);
-            expected.push_back(along ? std::pair{built.owner[f], front} : std::pair{front, built.owner[f]});
+            expected.push_back(along ? std::pair{built.owner[f], front}
+                                     : std::pair{front, built.owner[f]});
         }
         std::sort(expected.begin(), expected.end());
         EXPECT_EQ(sortedRows(apart)[e], expected) << "edge " << e;

@@ -1,7 +1,7 @@
 // Cell shape recognition: standard shapes found with right-handed Gmsh corners, polyhedra not.
+#include "../meshes.hpp"
 #include "dual/DualMesh.hpp"
 #include "mesh/cellShapes.hpp"
-#include "../meshes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,8 @@ namespace
 // Signed volume of the tet (a, b, c, d) times 6.
 double tet6(const PolyMesh& m, label a, label b, label c, label d)
 {
-    return dot(cross(m.points[b] - m.points[a], m.points[c] - m.points[a]), m.points[d] - m.points[a]);
+    return dot(cross(m.points[b] - m.points[a], m.points[c] - m.points[a]),
+               m.points[d] - m.points[a]);
 }
 
 TEST(CellShapes, TetsAreRightHanded)
@@ -29,7 +30,8 @@ TEST(CellShapes, TetsAreRightHanded)
         ASSERT_EQ(v.size(), 4u);
         EXPECT_NEAR(tet6(m, v[0], v[1], v[2], v[3]) / 6, m.cellVolumes()[c], 1e-14);
         const auto points = m.cellPoints()[c];
-        EXPECT_EQ(std::set<label>(v.begin(), v.end()), std::set<label>(points.begin(), points.end()));
+        EXPECT_EQ(std::set<label>(v.begin(), v.end()),
+                  std::set<label>(points.begin(), points.end()));
     }
 }
 
@@ -68,7 +70,10 @@ TEST(CellShapes, DualOfTetsIsPolyhedral)
     EXPECT_GT(s.count(CellType::polyhedron), 0);
     for (label c = 0; c < dual.nCells(); ++c)
     {
-        if (s.shape[c] == CellType::polyhedron) { EXPECT_EQ(s.vertices.rowSize(c), 0); }
+        if (s.shape[c] == CellType::polyhedron)
+        {
+            EXPECT_EQ(s.vertices.rowSize(c), 0);
+        }
     }
 }
 

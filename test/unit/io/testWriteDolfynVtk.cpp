@@ -1,9 +1,9 @@
 // DOLFYN and VTK writers on a hex block: the files appear together, stock layout for hexes,
 // the n-gon layout (and its reasons) for a polyhedral dual, non-orthogonality zero on a block.
+#include "../meshes.hpp"
 #include "dual/DualMesh.hpp"
 #include "io/writeDolfyn.hpp"
 #include "io/writeVtk.hpp"
-#include "../meshes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -42,7 +42,8 @@ TEST(WriteDolfyn, HexBlockStockLayout)
     EXPECT_FALSE(report.ngon);
     EXPECT_EQ(report.polyhedra, 0);
     EXPECT_EQ(report.files.size(), 5u);
-    for (const char* ext : {".dge", ".vrt", ".cel", ".bnd", ".inp"}) EXPECT_TRUE(fs::exists(name + ext)) << ext;
+    for (const char* ext : {".dge", ".vrt", ".cel", ".bnd", ".inp"})
+        EXPECT_TRUE(fs::exists(name + ext)) << ext;
     const std::string dge = slurp(name + ".dge");
     EXPECT_EQ(dge.substr(0, 13), "dolfyn asc g\n");
     EXPECT_NE(dge.find("\ncf: cell faces\n"), std::string::npos);
@@ -67,7 +68,8 @@ TEST(WriteDolfyn, PolyhedralDualNgonLayoutWithWarnings)
     EXPECT_FALSE(fs::exists(name + ".cel"));
     const DolfynMessages messages = describeDolfyn(report, options);
     ASSERT_FALSE(messages.warnings.empty());
-    EXPECT_NE(messages.warnings[0].find(std::to_string(report.cellsWithNgonFaces) + " cells have faces with more than 4"),
+    EXPECT_NE(messages.warnings[0].find(std::to_string(report.cellsWithNgonFaces) +
+                                        " cells have faces with more than 4"),
               std::string::npos);
     const std::string dge = slurp(name + ".dge");
     EXPECT_NE(dge.find("dolfyn bin g"), std::string::npos);

@@ -14,13 +14,15 @@ TEST(BoundaryAddressing, boundaryFaceEdgesAndPointFacesMatchTheFullRelations)
     for (const PolyMesh& m : {test::cubeOfSixTets(), test::hexBlock(3)})
     {
         const label nInternal = m.nInternalFaces();
-        const labelCompactList bfe = buildBoundaryFaceEdges(m.faces, nInternal, m.edges(), m.nPoints());
+        const labelCompactList bfe =
+            buildBoundaryFaceEdges(m.faces, nInternal, m.edges(), m.nPoints());
         ASSERT_EQ(bfe.size(), m.nBoundaryFaces());
         for (label f = nInternal; f < m.nFaces(); ++f)
         {
             const auto expected = m.faceEdges()[f];
             const auto got = bfe[f - nInternal];
-            ASSERT_TRUE(std::equal(expected.begin(), expected.end(), got.begin(), got.end())) << "face " << f;
+            ASSERT_TRUE(std::equal(expected.begin(), expected.end(), got.begin(), got.end()))
+                << "face " << f;
         }
         const labelCompactList bpf = invertCompactList(m.faces, m.nPoints(), nInternal, m.nFaces());
         for (label p = 0; p < m.nPoints(); ++p)
@@ -29,7 +31,8 @@ TEST(BoundaryAddressing, boundaryFaceEdgesAndPointFacesMatchTheFullRelations)
             for (label f : m.pointFaces()[p])
                 if (f >= nInternal) expected.push_back(f);
             const auto got = bpf[p];
-            EXPECT_TRUE(std::equal(expected.begin(), expected.end(), got.begin(), got.end())) << "point " << p;
+            EXPECT_TRUE(std::equal(expected.begin(), expected.end(), got.begin(), got.end()))
+                << "point " << p;
         }
     }
 }

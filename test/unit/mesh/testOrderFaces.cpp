@@ -14,7 +14,8 @@ TEST(orderFaces, ordersAndOrientsAnyFaceSet)
             for (int i = 0; i < 3; ++i) pts.push_back({double(i), double(j), double(k)});
     auto id = [](int i, int j, int k) { return static_cast<label>(i + 3 * (j + 2 * k)); };
     FaceSet set;
-    auto add = [&](std::vector<label> loop, label back, label front, label patch) {
+    auto add = [&](std::vector<label> loop, label back, label front, label patch)
+    {
         set.faces.appendRow(loop.begin(), loop.end());
         set.backCell.push_back(back);
         set.frontCell.push_back(front);
@@ -26,10 +27,10 @@ TEST(orderFaces, ordersAndOrientsAnyFaceSet)
     add({id(0, 0, 0), id(0, 0, 1), id(0, 1, 1), id(0, 1, 0)}, 0, NO_INDEX, 0);
     for (int c = 0; c < 2; ++c)
     {
-        add({id(c, 0, 0), id(c + 1, 0, 0), id(c + 1, 0, 1), id(c, 0, 1)}, c, NO_INDEX, 2);     // y = 0
-        add({id(c, 1, 0), id(c, 1, 1), id(c + 1, 1, 1), id(c + 1, 1, 0)}, c, NO_INDEX, 2);     // y = 1
-        add({id(c, 0, 0), id(c, 1, 0), id(c + 1, 1, 0), id(c + 1, 0, 0)}, c, NO_INDEX, 2);     // z = 0
-        add({id(c, 0, 1), id(c + 1, 0, 1), id(c + 1, 1, 1), id(c, 1, 1)}, c, NO_INDEX, 2);     // z = 1
+        add({id(c, 0, 0), id(c + 1, 0, 0), id(c + 1, 0, 1), id(c, 0, 1)}, c, NO_INDEX, 2); // y = 0
+        add({id(c, 1, 0), id(c, 1, 1), id(c + 1, 1, 1), id(c + 1, 1, 0)}, c, NO_INDEX, 2); // y = 1
+        add({id(c, 0, 0), id(c, 1, 0), id(c + 1, 1, 0), id(c + 1, 0, 0)}, c, NO_INDEX, 2); // z = 0
+        add({id(c, 0, 1), id(c + 1, 0, 1), id(c + 1, 1, 1), id(c, 1, 1)}, c, NO_INDEX, 2); // z = 1
     }
     std::vector<Patch> patches(3);
     patches[0].name = "xmin";
@@ -39,7 +40,7 @@ TEST(orderFaces, ordersAndOrientsAnyFaceSet)
     EXPECT_EQ(m.nInternalFaces(), 1);
     EXPECT_EQ(m.owner[0], 0);
     EXPECT_EQ(m.neighbour[0], 1);
-    EXPECT_GT(m.faceAreas()[0].x, 0); // now points from cell 0 to cell 1
+    EXPECT_GT(m.faceAreas()[0].x, 0);      // now points from cell 0 to cell 1
     EXPECT_EQ(m.faces[0][0], id(1, 0, 0)); // the first vertex is kept when flipping
     ASSERT_EQ(m.patches.size(), 3u);
     EXPECT_EQ(m.patches[0].size, 1);

@@ -101,5 +101,6 @@ TEST(PolyMesh, patchOfFace)
     const PolyMesh m = test::hexBlock(2);
     EXPECT_EQ(m.patchOfFace(0), NO_INDEX);
     for (label pi = 0; pi < static_cast<label>(m.patches.size()); ++pi)
-        for (label f = m.patches[pi].start; f < m.patches[pi].start + m.patches[pi].size; ++f) EXPECT_EQ(m.patchOfFace(f), pi);
+        for (label f = m.patches[pi].start; f < m.patches[pi].start + m.patches[pi].size; ++f)
+            EXPECT_EQ(m.patchOfFace(f), pi);
 }
