@@ -27,6 +27,10 @@ struct DualOptions
     // dual faces on a region interface the same from either side.
     std::vector<std::uint8_t> keepPoints;
     std::vector<std::uint8_t> noSplitPoints;
+    // (nPoints or empty) points whose dual cell is built as one piece per primal cell around
+    // the point from the start (the repair's last resort, see buildDualMesh): the regions of a
+    // piecewise dual agree on it for their interface points.
+    std::vector<std::uint8_t> forceSplitPoints;
     bool recordPointOrigins = false; // fill DualReport::pointOrigins and cellStart
     // (primal nFaces or empty) internal faces the dual must not cross: internal surfaces.
     // The dual cells of the points on them are split into the two sides (multi-cell points),
@@ -81,6 +85,11 @@ struct DualReport
     std::vector<label> cellStart; // (primal nPoints + 1) first dual cell of each point, likewise
     label unsplitCutPoints = 0;   // points on cut faces whose cell could not be split
     label surfacePoints = 0;      // points on cut faces whose cell was split into sides
+    label cornerSplitCells = 0;   // points whose cell became one piece per primal cell
+    label cornerPieces = 0;       // the pieces those became
+    // Points that still failed after refinement but are noSplitPoints: the caller may force
+    // their split on every side (DualOptions::forceSplitPoints).
+    std::vector<label> unsplitBadPoints;
 };
 
 // Dual points of a primal cell and a primal boundary face by `rule` (tets and triangles; other

@@ -520,8 +520,10 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
                                 }
                                 if (keyOf(i) != key)
                                 {
+                                    // A piece between two cuts (a cell split into more than two
+                                    // pieces along the ring) already begins with mid.
                                     loop.push_back(cutPoint(i));
-                                    loop.push_back(mid);
+                                    if (loop.front() != mid) loop.push_back(mid);
                                     emit(key.first, key.second, NO_INDEX);
                                     loop.assign({mid, cutPoint(i)});
                                 }
@@ -1035,19 +1037,70 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     // Points on internal surfaces: their cells split into the surface's sides from the start.
     std::vector<std::vector<label>> surfaceSectors;
     std::vector<std::uint8_t> keepPoints = options.keepPoints;
-    if (!options.cutFaces.empty())
+    // The repair's last resort: the dual cell of p as one piece per primal cell around p, each
+    // piece {x in cell c : x nearer p than the cell's other vertices, in barycentric terms}. With
+    // centroids for c's centre and its faces' centres, each piece of a tet is the affine image of
+    // a cube's corner: convex, planar faces, valid whatever the shape of the cell it replaces.
+    std::vector<bool> cornerSplit(nPoints, false);
+    std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made when first needed
+    auto useCentroidsAt = [&](label p, bool& changed)
     {
-        std::vector<std::uint8_t> extension, onFreeEdge;
-        surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge,
-                                          report.unsplitCutPoints);
-        for (label p = 0; p < nPoints; ++p) multiCell[p] = !surfaceSectors[p].empty();
-        applySectors(
-            primal, multiCell, [&](label p) { return surfaceSectors[p]; }, split, insert);
-        // Points on a free edge are vertices of their sides' faces; inside the surface they are
-        // not.
-        keepPoints = options.keepPoints;
+        if (options.centre != CentreRule::centroid && centroidCentres.empty())
+            computeCentralPoints(primal, CentreRule::centroid, centroidCentres,
+                                 centroidBoundaryCentres);
+        if (centroidCentres.empty()) return; // already centroids
+        for (label f : primal.pointFaces()[p])
+            if (f >= nInternal)
+            {
+                Vec3& x = in.boundaryCentres[f - nInternal];
+                const Vec3& safe = centroidBoundaryCentres[f - nInternal];
+                if (!(x == safe)) x = safe, changed = true;
+            }
+        for (label c : primal.pointCells()[p])
+            if (!(in.cellCentres[c] == centroidCentres[c]))
+                in.cellCentres[c] = centroidCentres[c], changed = true;
+    };
+    auto splitIntoCorners = [&](label p, bool& changed)
+    {
+        if (primal.pointCells()[p].size() < 2) return false;
+        cornerSplit[p] = multiCell[p] = true;
         keepPoints.resize(nPoints, 0);
-        for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
+        keepPoints[p] = 1; // the kites between the pieces meet at p
+        useCentroidsAt(p, changed);
+        return true;
+    };
+    auto sectorsFor = [&](label p) -> std::vector<label>
+    {
+        if (cornerSplit[p])
+        {
+            std::vector<label> own(primal.pointCells()[p].size());
+            std::iota(own.begin(), own.end(), 0);
+            return own;
+        }
+        if (!surfaceSectors.empty() && !surfaceSectors[p].empty()) return surfaceSectors[p];
+        return sectorsOfPoint(primal, in.cls, p);
+    };
+    const bool anyForced =
+        std::find(options.forceSplitPoints.begin(), options.forceSplitPoints.end(), 1) !=
+        options.forceSplitPoints.end();
+    if (!options.cutFaces.empty() || anyForced)
+    {
+        if (!options.cutFaces.empty())
+        {
+            std::vector<std::uint8_t> extension, onFreeEdge;
+            surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge,
+                                              report.unsplitCutPoints);
+            for (label p = 0; p < nPoints; ++p) multiCell[p] = !surfaceSectors[p].empty();
+            // Points on a free edge are vertices of their sides' faces; inside the surface they
+            // are not.
+            keepPoints.resize(nPoints, 0);
+            for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
+        }
+        // The forced points: their pieces from the start, on centroids.
+        bool unused = false;
+        for (label p = 0; anyForced && p < nPoints; ++p)
+            if (options.forceSplitPoints[p]) splitIntoCorners(p, unused);
+        applySectors(primal, multiCell, sectorsFor, split, insert);
         in.cls = classifyBoundary(
             primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
     }
@@ -1074,7 +1127,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     //  - elsewhere, the barycentric refinement: the centres of the primal faces around the
     //    point become dual points, and hybrid/circumcentre points fall back to centroids.
     std::vector<bool> repaired(nPoints, false), triedSplit(nPoints, false);
-    std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made on the first repair round
+    std::vector<bool> refined(nPoints, false);
 
     // The primal's addressing is not needed to assess the dual: dropped here, it does not add
     // to the peak; a repair rebuilds what it uses.
@@ -1085,12 +1138,10 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         return assessCells(dual, options.limits);
     }();
     report.badCellsBeforeRepair = quality.nBad;
+    std::vector<bool> reportedUnsplit(nPoints, false);
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {
         const auto& pointFaces = primal.pointFaces();
-        if (round == 0 && options.centre != CentreRule::centroid)
-            computeCentralPoints(primal, CentreRule::centroid, centroidCentres,
-                                 centroidBoundaryCentres);
         // The central points as the last assembly used them (its first nCells points).
         in.cellCentres.assign(dual.points.begin(), dual.points.begin() + primal.nCells());
         bool changed = false, newSplits = false;
@@ -1099,7 +1150,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
             if (quality.bad[d]) badPoint[pointOfDualCell(split, d)] = true;
         for (label p = 0; p < nPoints; ++p)
         {
-            if (!badPoint[p]) continue;
+            if (!badPoint[p] || cornerSplit[p]) continue;
             repaired[p] = true;
             const bool maySplit = options.noSplitPoints.empty() || !options.noSplitPoints[p];
             if (pointHasConcaveEdge[p] && !triedSplit[p] && maySplit)
@@ -1108,20 +1159,23 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
                 multiCell[p] = newSplits = changed = true;
                 continue;
             }
-            for (label f : pointFaces[p])
+            if (refined[p])
             {
-                if (f < nInternal && !insert[f]) insert[f] = changed = true;
-                if (f >= nInternal && !centroidBoundaryCentres.empty())
+                // Refined and still failing: split into corner pieces, or, where this side
+                // alone may not, ask the caller to split it on every side.
+                if (maySplit && splitIntoCorners(p, changed))
+                    newSplits = changed = true;
+                else if (!maySplit && !reportedUnsplit[p])
                 {
-                    Vec3& x = in.boundaryCentres[f - nInternal];
-                    const Vec3& safe = centroidBoundaryCentres[f - nInternal];
-                    if (!(x == safe)) x = safe, changed = true;
+                    reportedUnsplit[p] = true;
+                    report.unsplitBadPoints.push_back(p);
                 }
+                continue;
             }
-            if (!centroidCentres.empty())
-                for (label c : primal.pointCells()[p])
-                    if (!(in.cellCentres[c] == centroidCentres[c]))
-                        in.cellCentres[c] = centroidCentres[c], changed = true;
+            refined[p] = true;
+            for (label f : pointFaces[p])
+                if (f < nInternal && !insert[f]) insert[f] = changed = true;
+            useCentroidsAt(p, changed);
         }
         if (!changed) break;
         if (newSplits)
@@ -1132,9 +1186,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
             for (label p = 0; p < nPoints; ++p)
                 if (multiCell[p])
                 {
-                    sectors[p] = !surfaceSectors.empty() && !surfaceSectors[p].empty()
-                                     ? surfaceSectors[p]
-                                     : sectorsOfPoint(primal, in.cls, p);
+                    sectors[p] = sectorsFor(p);
                     if (sectors[p].empty()) multiCell[p] = false;
                 }
             applySectors(
@@ -1155,6 +1207,12 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     for (label p = 0; p < nPoints; ++p)
     {
         if (!multiCell[p]) continue;
+        if (cornerSplit[p])
+        {
+            ++report.cornerSplitCells;
+            report.cornerPieces += split.cellStart[p + 1] - split.cellStart[p];
+            continue;
+        }
         const bool surface = !surfaceSectors.empty() && !surfaceSectors[p].empty();
         (surface ? report.surfacePoints : report.splitCells) += 1;
         if (!surface) report.splitPieces += split.cellStart[p + 1] - split.cellStart[p];

@@ -81,9 +81,17 @@ void addReport(DualReport& total, const DualReport& r, const std::vector<label>&
 
 } // namespace
 
-RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cellRegion,
+namespace
+{
+
+// One pass over the regions: each region's dual (the points in forceSplit split into corner
+// pieces on every side), joined. cellPoint: (merged nCells) the primal point of each cell;
+// unsplitBad: primal points a region could not repair alone.
+RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cellRegion,
                            const std::vector<std::string>& names, const DualOptions& options,
-                           DualReport& report, bool keepRegionMeshes)
+                           const std::vector<std::uint8_t>& forceSplit, DualReport& report,
+                           bool keepRegionMeshes, std::vector<label>& cellPoint,
+                           std::vector<label>& unsplitBad)
 {
     const label nRegions = static_cast<label>(names.size());
     const label nPrimalPoints = primal.nPoints();
@@ -134,15 +142,21 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
         const label nSubPoints = sub.mesh.nPoints();
         regionOptions.keepPoints.assign(nSubPoints, 0);
         regionOptions.noSplitPoints.assign(nSubPoints, 0);
+        regionOptions.forceSplitPoints.assign(nSubPoints, 0);
         for (label p = 0; p < nSubPoints; ++p)
         {
             regionOptions.keepPoints[p] = keep[sub.pointMap[p]];
             regionOptions.noSplitPoints[p] = onInterface[sub.pointMap[p]];
+            regionOptions.forceSplitPoints[p] = forceSplit[sub.pointMap[p]];
         }
         regionOptions.recordPointOrigins = true;
         DualReport regionReport;
         PolyMesh dual = buildDualMesh(sub.mesh, regionOptions, regionReport);
         addReport(report, regionReport, sub.pointMap);
+        for (label p : regionReport.unsplitBadPoints) unsplitBad.push_back(sub.pointMap[p]);
+        for (label p = 0; p < nSubPoints; ++p)
+            for (label d = regionReport.cellStart[p]; d < regionReport.cellStart[p + 1]; ++d)
+                cellPoint.push_back(sub.pointMap[p]);
 
         // Points: the shared ones once, the others as they are.
         const auto& origins = regionReport.pointOrigins;
@@ -295,6 +309,45 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
     }
     for (auto& [pair, z] : faceZones) m.faceZones.push_back(std::move(z));
     return out;
+}
+
+} // namespace
+
+RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cellRegion,
+                           const std::vector<std::string>& names, const DualOptions& options,
+                           DualReport& report, bool keepRegionMeshes)
+{
+    // A point on an interface is repaired on every side at once or not at all (its interface
+    // faces must match): the points a region could not repair alone, and those of the joined
+    // mesh's failing cells (a shared dual point placed by one side moves the other's cells), are
+    // split into corner pieces in every region, and the regions built again.
+    const DualReport before = report;
+    std::vector<std::uint8_t> forceSplit = options.forceSplitPoints;
+    forceSplit.resize(primal.nPoints(), 0);
+    for (int pass = 0;; ++pass)
+    {
+        report = before;
+        std::vector<label> cellPoint, unsplitBad;
+        RegionDual out = joinRegionDuals(primal, cellRegion, names, options, forceSplit, report,
+                                         keepRegionMeshes, cellPoint, unsplitBad);
+        if (!options.repair) return out;
+        // The joined mesh's figures are the honest ones (its shared points are placed once).
+        PD_ASSERT(static_cast<label>(cellPoint.size()) == out.merged.nCells());
+        const CellQuality quality = assessCells(out.merged, options.limits);
+        report.badCellsAfterRepair = quality.nBad;
+        report.maxNonOrthogonality = quality.maxNonOrthogonality;
+        report.maxSkewness = quality.maxSkewness;
+        if (pass == 2) return out;
+        bool more = false;
+        auto force = [&](label p)
+        {
+            if (!forceSplit[p]) forceSplit[p] = 1, more = true;
+        };
+        for (label p : unsplitBad) force(p);
+        for (label c = 0; c < out.merged.nCells(); ++c)
+            if (quality.bad[c]) force(cellPoint[c]);
+        if (!more) return out;
+    }
 }
 
 } // namespace pd

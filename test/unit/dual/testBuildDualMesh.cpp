@@ -106,3 +106,47 @@ TEST(buildDualMesh, dualOfDualCascades)
     test::expectOpenFoamOrder(second);
     test::expectClosedAndOriented(second);
 }
+
+// The repair's last resort: a point's dual cell as one piece per primal cell around it. Each
+// piece of a tet (centroid central points) is a hexahedron with planar faces, so forcing every
+// point of the cube gives 6 x 4 valid hexahedra that fill the cube exactly.
+TEST(buildDualMesh, cornerPiecesOfEveryPointAreValidHexahedra)
+{
+    const PolyMesh primal = test::cubeOfSixTets();
+    DualOptions options;
+    options.forceSplitPoints.assign(primal.nPoints(), 1);
+    DualReport report;
+    const PolyMesh dual = buildDualMesh(primal, options, report);
+    EXPECT_EQ(dual.nCells(), 24);
+    EXPECT_EQ(report.cornerSplitCells, 8);
+    EXPECT_EQ(report.cornerPieces, 24);
+    for (label c = 0; c < dual.nCells(); ++c)
+    {
+        ASSERT_EQ(dual.cellFaces().rowSize(c), 6) << "cell " << c;
+        for (label f : dual.cellFaces()[c]) EXPECT_EQ(dual.faces.rowSize(f), 4) << "cell " << c;
+    }
+    EXPECT_NEAR(dual.totalVolume(), 1.0, 1e-14);
+    test::expectOpenFoamOrder(dual);
+    test::expectClosedAndOriented(dual);
+    const CellQuality quality = assessCells(dual, options.limits);
+    EXPECT_EQ(quality.nNegativePyramids, 0);
+}
+
+// One forced point among unsplit ones: its neighbours' cells meet its pieces face to face.
+TEST(buildDualMesh, cornerPiecesOfOnePointFitTheirNeighbours)
+{
+    const PolyMesh primal = test::cubeOfSixTets();
+    for (label p = 0; p < primal.nPoints(); ++p)
+    {
+        DualOptions options;
+        options.forceSplitPoints.assign(primal.nPoints(), 0);
+        options.forceSplitPoints[p] = 1;
+        DualReport report;
+        const PolyMesh dual = buildDualMesh(primal, options, report);
+        EXPECT_EQ(dual.nCells(), 7 + static_cast<label>(primal.pointCells()[p].size()))
+            << "point " << p;
+        EXPECT_NEAR(dual.totalVolume(), 1.0, 1e-14) << "point " << p;
+        test::expectClosedAndOriented(dual);
+        EXPECT_EQ(assessCells(dual, options.limits).nNegativePyramids, 0) << "point " << p;
+    }
+}

@@ -53,6 +53,32 @@ TEST(buildRegionDual, twoHalvesOfAHexBlock)
     EXPECT_EQ(leftIface.size, rd.regions[1].patches.back().size);
 }
 
+// A point on the interface split into corner pieces on both sides: the interface faces still
+// pair up (one per primal face corner), and the pieces fill their cells' volume.
+TEST(buildRegionDual, cornerPiecesOnAnInterfacePoint)
+{
+    const PolyMesh block = test::hexBlock(2);
+    label centre = NO_INDEX;
+    for (label p = 0; p < block.nPoints(); ++p)
+        if (mag(block.points[p] - Vec3{0.5, 0.5, 0.5}) < 1e-14) centre = p;
+    ASSERT_NE(centre, NO_INDEX);
+    DualOptions options;
+    options.forceSplitPoints.assign(block.nPoints(), 0);
+    options.forceSplitPoints[centre] = 1;
+    DualReport report;
+    const RegionDual rd =
+        buildRegionDual(block, test::halvesInX(block), {"left", "right"}, options, report, false);
+    const PolyMesh& dual = rd.merged;
+    EXPECT_EQ(dual.nCells(), 36 - 2 + 8);
+    EXPECT_NEAR(dual.totalVolume(), 1.0, 1e-14);
+    test::expectOpenFoamOrder(dual);
+    test::expectClosedAndOriented(dual);
+    double area = 0;
+    for (label f : dual.faceZones.at(0).labels) area += mag(dual.faceAreas()[f]);
+    EXPECT_NEAR(area, 1.0, 1e-14);
+    EXPECT_EQ(report.badCellsAfterRepair, 0);
+}
+
 TEST(buildPartitionedDual, plateWithFreeEdgesInsideAHexBlock)
 {
     // A 2 x 2 plate of internal faces at x = 0.5 in a 4 x 4 x 4 block, its edges free inside.
