@@ -16,8 +16,8 @@
 #include <cstdio>
 #include <functional>
 #include <map>
-#include <optional>
 #include <span>
+#include <stdexcept>
 
 namespace pd
 {
@@ -308,6 +308,490 @@ RawVector<label> sortCellsByLowestPoint(ShapeMesh& shapes, label nPoints)
     return inputCell;
 }
 
+// Drops points no cell uses and, for MeshOrder::spatial, numbers points along the Z-order
+// curve and cells by their lowest point. Returns new -> input cell (empty: input order kept).
+RawVector<label> compactAndOrder(ShapeMesh& shapes, ConversionReport& report, MeshOrder order)
+{
+    RawVector<label> inputCell;
+    {
+        PD_PROFILE("compact points");
+        const label nOldPoints = static_cast<label>(shapes.points.size());
+        std::vector<label> newPoint = compactUsedPoints(shapes.points, shapes.cellVertices.values);
+        report.unusedPointsDropped = nOldPoints - static_cast<label>(shapes.points.size());
+        shapes.points.shrink_to_fit();
+        if (order == MeshOrder::spatial) sortPointsSpatially(shapes.points, newPoint);
+        remapVertices(shapes.cellVertices.values, newPoint);
+        remapVertices(shapes.boundaryFaces.values, newPoint);
+    }
+    if (order == MeshOrder::spatial)
+    {
+        PD_PROFILE("order cells");
+        inputCell = sortCellsByLowestPoint(shapes, static_cast<label>(shapes.points.size()));
+    }
+    return inputCell;
+}
+
+// Inverted elements are turned the right way out; degenerate ones are an error, since the
+// dual of a flat element is not a mesh. Run after the renumbering, which gives these reads of
+// points their locality; the error names the file's first degenerate element.
+void orientElements(ShapeMesh& shapes, std::span<const label> inputCell,
+                    const std::string& fileName, ConversionReport& report)
+{
+    PD_PROFILE("element volumes");
+    const label nCells = static_cast<label>(shapes.cellShape.size());
+    auto inputOf = [&](label c) { return inputCell.empty() ? c : inputCell[c]; };
+    label nInverted = 0, firstDegenerate = labelMax;
+#pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate)
+    for (label c = 0; c < nCells; ++c)
+    {
+        auto v = shapes.cellVertices[c];
+        const double volume = shapeVolume(shapes.cellShape[c], v, shapes.points);
+        if (std::abs(volume) <= degenerateVolume * cube(boxDiagonal(v, shapes.points)))
+            firstDegenerate = std::min(firstDegenerate, inputOf(c));
+        else if (volume < 0)
+        {
+            flipShape(shapes.cellShape[c], v);
+            ++nInverted;
+        }
+    }
+    if (firstDegenerate != labelMax)
+    {
+        label c = firstDegenerate;
+        if (!inputCell.empty())
+            c = static_cast<label>(std::find(inputCell.begin(), inputCell.end(), firstDegenerate) -
+                                   inputCell.begin());
+        throw InputError(fileName, 0,
+                         elementName(shapes, inputCell, c) +
+                             " has zero volume: " + describeElement(shapes, c) +
+                             "; remove or fix it (the dual of a degenerate element is not a mesh)");
+    }
+    report.invertedCellsFixed = nInverted;
+}
+
+// The key of one face occurrence (a cell's local face or a surface element) with its bucket,
+// the loop's lowest vertex.
+inline std::pair<label, FaceKey> faceKeyOf(const label* loop, int n, label who)
+{
+    label sorted[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+    for (int i = 0; i < n; ++i) // insertion sort of 3 or 4 labels
+    {
+        label v = loop[i];
+        int j = i;
+        for (; j > 0 && sorted[j - 1] > v; --j) sorted[j] = sorted[j - 1];
+        sorted[j] = v;
+    }
+    int lowest = 0;
+    for (int i = 1; i < n; ++i)
+        if (loop[i] < loop[lowest]) lowest = i;
+    const bool winding = loop[(lowest + 1) % n] < loop[(lowest + n - 1) % n];
+    const std::uint64_t rest01 = static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1]))
+                                     << 32 |
+                                 static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
+    return std::pair{sorted[0], FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who}};
+}
+
+// Which surface elements take part in the matching: those whose points all survived the
+// compaction (an element on a point no cell uses lies on no face). A loop that is not a
+// triangle or a quad is an error.
+std::vector<bool> matchableElements(const ShapeMesh& shapes, const std::string& fileName)
+{
+    const label nElements = shapes.boundaryFaces.size();
+    std::vector<bool> elementValid(nElements, true);
+    for (label e = 0; e < nElements; ++e)
+    {
+        const auto loop = shapes.boundaryFaces[e];
+        if (loop.size() != 3 && loop.size() != 4)
+            throw InputError(fileName, 0,
+                             "boundary element with " + std::to_string(loop.size()) + " vertices");
+        if (std::find(loop.begin(), loop.end(), NO_INDEX) != loop.end())
+            elementValid[e] = false; // uses a point no cell uses
+    }
+    return elementValid;
+}
+
+// All face occurrences (cell faces, then surface elements), bucketed by lowest vertex; each
+// bucket is sorted by a total order when it is matched.
+struct FaceKeys
+{
+    std::vector<label> bucketStart;
+    RawVector<FaceKey> keys;
+};
+
+FaceKeys bucketFaceKeys(const ShapeMesh& shapes, const std::vector<bool>& elementValid)
+{
+    const label nCells = static_cast<label>(shapes.cellShape.size());
+    const label nElements = shapes.boundaryFaces.size();
+    FaceKeys out;
+    bucketScatter<FaceKey>(
+        static_cast<label>(shapes.points.size()), nCells + nElements,
+        [&](label s, auto&& emit)
+        {
+            if (s < nCells)
+            {
+                const ShapeFaces& sf = shapeFaces(shapes.cellShape[s]);
+                const auto v = shapes.cellVertices[s];
+                for (int f = 0; f < sf.nFaces; ++f)
+                {
+                    label loop[4];
+                    for (int i = 0; i < sf.nVertices[f]; ++i) loop[i] = v[sf.vertex[f][i]];
+                    const auto [bucket, key] = faceKeyOf(loop, sf.nVertices[f], 8 * s + f);
+                    emit(bucket, key);
+                }
+                return;
+            }
+            const label e = s - nCells;
+            if (!elementValid[e]) return;
+            const auto [bucket, key] =
+                faceKeyOf(shapes.boundaryFaces[e].data(),
+                          static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
+            emit(bucket, key);
+        },
+        out.bucketStart, out.keys);
+    return out;
+}
+
+// Calls visit(group) for each group of equal keys (one face) of a sorted bucket.
+template <class Visit> void forEachFaceGroup(FaceKey* first, FaceKey* last, Visit&& visit)
+{
+    for (FaceKey* it = first; it != last;)
+    {
+        FaceKey* groupEnd = it + 1;
+        while (groupEnd != last && groupEnd->sameFace(*it)) ++groupEnd;
+        visit(readGroup(it, groupEnd));
+        it = groupEnd;
+    }
+}
+
+// What lies across each cell-local face ("slot", numbered cell by cell):
+//   partner[slot] >= 0    8 * cell + local face of the cell on the other side
+//   partner[slot] == NO_INDEX   a boundary face no surface element tags (defaultFaces)
+//   partner[slot] <= -2   a boundary face tagged by surface element -2 - partner[slot]
+struct FaceMatch
+{
+    std::vector<label> slotStart; // (nCells + 1) each cell's first slot
+    std::vector<label> partner;
+    std::vector<label> taggedInternal; // surface elements on internal faces (internal surfaces)
+    label slotOf(label who) const { return slotStart[who / 8] + who % 8; }
+};
+
+std::vector<label> cellSlotStart(const ShapeMesh& shapes)
+{
+    const label nCells = static_cast<label>(shapes.cellShape.size());
+    std::vector<label> slotStart(nCells + 1);
+    slotStart[0] = 0;
+    for (label c = 0; c < nCells; ++c)
+        slotStart[c + 1] = slotStart[c] + shapeFaces(shapes.cellShape[c]).nFaces;
+    return slotStart;
+}
+
+// The first offending face in bucket order (bucket firstBad), as a serial scan would report
+// it: a face of more than two cells, or two cells on the same side of their face.
+[[noreturn]] void throwBadFace(FaceKeys& faceKeys, label firstBad, const ShapeMesh& shapes,
+                               std::span<const label> inputCell, const std::string& fileName)
+{
+    forEachFaceGroup(
+        faceKeys.keys.data() + faceKeys.bucketStart[firstBad],
+        faceKeys.keys.data() + faceKeys.bucketStart[firstBad + 1],
+        [&](const FaceGroup& g)
+        {
+            if (g.nCellFaces > 2)
+                throw InputError(fileName, 0,
+                                 "non-conforming mesh: a face of " +
+                                     elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
+                                     describeElement(shapes, g.cellFace[0] / 8) + " is shared by " +
+                                     std::to_string(g.nCellFaces) +
+                                     " volume elements (expected at most 2: duplicated or "
+                                     "overlapping elements)");
+            if (g.overlapping())
+                throw InputError(
+                    fileName, 0,
+                    "overlapping elements: " + elementName(shapes, inputCell, g.cellFace[1] / 8) +
+                        " and " + elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
+                        describeElement(shapes, g.cellFace[0] / 8) +
+                        " lie on the same side of a shared face (a duplicated or folded element)");
+        });
+    throw std::logic_error("polyMeshFromShapes: no bad face in the bucket that had one");
+}
+
+// Groups equal keys: two cell faces make an internal face, one a boundary face (patch from a
+// matching surface element, else defaultFaces). Buckets are independent and every slot is in
+// exactly one group: sorted and matched in parallel.
+FaceMatch matchFaces(const ShapeMesh& shapes, std::span<const label> inputCell,
+                     const std::string& fileName, ConversionReport& report)
+{
+    FaceMatch match;
+    FaceKeys faceKeys;
+    std::vector<bool> elementValid;
+    {
+        PD_PROFILE("face keys");
+        match.slotStart = cellSlotStart(shapes);
+        elementValid = matchableElements(shapes, fileName);
+        faceKeys = bucketFaceKeys(shapes, elementValid);
+    }
+    PD_PROFILE("match faces");
+    const label nPoints = static_cast<label>(shapes.points.size());
+    std::vector<label>& partner = match.partner;
+    partner.assign(match.slotStart.back(), NO_INDEX);
+    label nUnmatched = 0;
+    for (bool valid : elementValid) nUnmatched += valid ? 0 : 1;
+    label firstBad = labelMax, nDefault = 0, nInternalElements = 0;
+#pragma omp parallel for schedule(dynamic, 512) reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad)
+    for (label p = 0; p < nPoints; ++p)
+    {
+        FaceKey* first = faceKeys.keys.data() + faceKeys.bucketStart[p];
+        FaceKey* last = faceKeys.keys.data() + faceKeys.bucketStart[p + 1];
+        std::sort(first, last,
+                  [](const FaceKey& a, const FaceKey& b)
+                  { return faceKeyLess(a, b); }); // a lambda inlines, a function pointer does not
+        forEachFaceGroup(first, last,
+                         [&](const FaceGroup& g)
+                         {
+                             if (g.nCellFaces > 2 || g.overlapping())
+                                 firstBad = std::min(firstBad, p);
+                             if (g.nCellFaces == 0 || g.nCellFaces > 2)
+                             {
+                                 nUnmatched += g.nCellFaces == 0 ? g.nElements : 0;
+                                 return;
+                             }
+                             if (g.nCellFaces == 2)
+                             {
+                                 partner[match.slotOf(g.cellFace[0])] = g.cellFace[1];
+                                 partner[match.slotOf(g.cellFace[1])] = g.cellFace[0];
+                                 nInternalElements += g.nElements;
+                                 if (g.element != NO_INDEX)
+                                 {
+#pragma omp critical(taggedInternalFaces)
+                                     match.taggedInternal.push_back(g.element);
+                                 }
+                             }
+                             else
+                             {
+                                 partner[match.slotOf(g.cellFace[0])] =
+                                     g.element == NO_INDEX ? NO_INDEX : -2 - g.element;
+                                 nDefault += g.element == NO_INDEX ? 1 : 0;
+                                 nUnmatched += g.nElements > 1 ? g.nElements - 1 : 0;
+                             }
+                         });
+    }
+    if (firstBad != labelMax) throwBadFace(faceKeys, firstBad, shapes, inputCell, fileName);
+    report.defaultFaces = nDefault;
+    report.internalBoundaryElements = nInternalElements;
+    report.unmatchedBoundaryElements = nUnmatched;
+    return match;
+}
+
+// The faces in OpenFOAM order, as the owner's 8 * cell + local face (faceWho), and where each
+// patch starts (the last patch is defaultFaces).
+struct FaceOrder
+{
+    std::vector<label> faceWho;
+    std::vector<label> patchStart; // (nPatches + 1)
+    label nInternal = 0;
+};
+
+// Straight in OpenFOAM order, no reordering copy: internal faces cell by cell, each cell's
+// faces towards higher cells by neighbour (upper-triangular); then boundary faces by patch,
+// in cell order.
+FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
+{
+    const label nCells = static_cast<label>(shapes.cellShape.size());
+    const std::vector<label>& slotStart = match.slotStart;
+    const std::vector<label>& partner = match.partner;
+    auto slotOf = [&](label who) { return match.slotOf(who); };
+    auto ownsFace = [&](label c, label s)
+    {
+        const label across = partner[s];
+        if (across < 0) return false;
+        const label other = across / 8;
+        return other > c || (other == c && slotOf(across) > s); // a cell facing itself: once
+    };
+    // Per cell, its owned internal faces and its boundary faces: counted in parallel, so the
+    // boundary faces are listed in cell order without a serial scan of every slot.
+    std::vector<label> ownedStart(nCells + 1, 0), boundaryStart(nCells + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        label n = 0, nb = 0;
+        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
+        {
+            n += ownsFace(c, s) ? 1 : 0;
+            nb += partner[s] < 0 ? 1 : 0;
+        }
+        ownedStart[c + 1] = n;
+        boundaryStart[c + 1] = nb;
+    }
+    for (label c = 0; c < nCells; ++c)
+    {
+        ownedStart[c + 1] += ownedStart[c];
+        boundaryStart[c + 1] += boundaryStart[c];
+    }
+    FaceOrder out;
+    out.nInternal = ownedStart.back();
+    const label defaultPatch = static_cast<label>(shapes.patchNames.size());
+    const label nPatches = defaultPatch + 1;
+    auto patchOfSlot = [&](label s)
+    { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
+    std::vector<label> boundaryWho(boundaryStart.back()); // 8 * cell + local face, in cell order
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        label at = boundaryStart[c];
+        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
+            if (partner[s] < 0) boundaryWho[at++] = 8 * c + (s - slotStart[c]);
+    }
+    std::vector<label>& patchStart = out.patchStart;
+    patchStart.assign(nPatches + 1, 0);
+    for (label who : boundaryWho) ++patchStart[patchOfSlot(slotOf(who)) + 1];
+    patchStart[0] = out.nInternal;
+    for (label q = 0; q < nPatches; ++q) patchStart[q + 1] += patchStart[q];
+    std::vector<label>& faceWho = out.faceWho;
+    faceWho.resize(patchStart.back());
+#pragma omp parallel for schedule(static)
+    for (label c = 0; c < nCells; ++c)
+    {
+        label* first = faceWho.data() + ownedStart[c];
+        label* last = first;
+        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
+            if (ownsFace(c, s))
+            {
+                // Insertion by neighbour (a handful of faces per cell).
+                const label who = 8 * c + (s - slotStart[c]);
+                const label key = partner[s] / 8;
+                label* j = last++;
+                for (; j > first && partner[slotOf(j[-1])] / 8 > key; --j) *j = j[-1];
+                *j = who;
+            }
+    }
+    std::vector<label> cursor(patchStart.begin(), patchStart.end() - 1);
+    for (label who : boundaryWho) faceWho[cursor[patchOfSlot(slotOf(who))]++] = who;
+    return out;
+}
+
+// The mesh's faces, owner and neighbour in that order, each loop as the owner's shape lists
+// it (outward, towards the neighbour).
+PolyMesh meshFaces(const ShapeMesh& shapes, const FaceMatch& match, const FaceOrder& order)
+{
+    const label nFaces = static_cast<label>(order.faceWho.size());
+    const label nInternal = order.nInternal;
+    auto faceSize = [&](label who)
+    { return shapeFaces(shapes.cellShape[who / 8]).nVertices[who % 8]; };
+    PolyMesh mesh;
+    mesh.faces.offsets.resize(nFaces + 1);
+    mesh.faces.offsets[0] = 0;
+#pragma omp parallel for schedule(static)
+    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] = faceSize(order.faceWho[i]);
+    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] += mesh.faces.offsets[i];
+    mesh.faces.values.resize(mesh.faces.offsets.back());
+    mesh.owner.resize(nFaces);
+    mesh.neighbour.resize(nInternal);
+#pragma omp parallel for schedule(static)
+    for (label i = 0; i < nFaces; ++i)
+    {
+        const label who = order.faceWho[i];
+        const label c = who / 8;
+        const int f = who % 8;
+        const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
+        const auto v = shapes.cellVertices[c];
+        label* out = mesh.faces.values.data() + mesh.faces.offsets[i];
+        for (int k = 0; k < sf.nVertices[f]; ++k) out[k] = v[sf.vertex[f][k]];
+        mesh.owner[i] = c;
+        if (i < nInternal) mesh.neighbour[i] = match.partner[match.slotOf(who)] / 8;
+    }
+    return mesh;
+}
+
+// Internal surfaces (surface elements on internal faces: embedded surfaces, interfaces): their
+// loops by sorted vertices, to find their faces: sorted loop -> (loop, patch).
+using InternalSurfaces = std::map<std::vector<label>, std::pair<std::vector<label>, label>>;
+
+InternalSurfaces internalSurfaceLoops(const ShapeMesh& shapes, std::vector<label> taggedInternal)
+{
+    std::sort(taggedInternal.begin(), taggedInternal.end());
+    InternalSurfaces internalSurface;
+    for (label e : taggedInternal)
+    {
+        const auto loop = shapes.boundaryFaces[e];
+        std::vector<label> sorted(loop.begin(), loop.end());
+        std::sort(sorted.begin(), sorted.end());
+        internalSurface.try_emplace(std::move(sorted), std::vector<label>(loop.begin(), loop.end()),
+                                    shapes.boundaryPatch[e]);
+    }
+    return internalSurface;
+}
+
+// The elements know their points: the cellPoints cache comes for free (the central points of
+// the dual read it; building it from the faces costs several random reads per cell). Takes
+// the cells' vertex lists.
+void primeCellPointsFromElements(const PolyMesh& mesh, labelCompactList&& cellVertices)
+{
+    labelCompactList cellPoints;
+    cellPoints.offsets = std::move(cellVertices.offsets);
+    cellPoints.values = std::move(cellVertices.values);
+    const label nCells = cellPoints.size();
+    bool repeated = false; // collapsed elements (a hex with a repeated vertex): build it then
+#pragma omp parallel for schedule(static) reduction(|| : repeated)
+    for (label c = 0; c < nCells; ++c)
+    {
+        auto row = cellPoints[c];
+        std::sort(row.begin(), row.end());
+        repeated = repeated || std::adjacent_find(row.begin(), row.end()) != row.end();
+    }
+    if (!repeated) mesh.primeCellPoints(std::move(cellPoints));
+}
+
+// The patches in patchStart's order: the named ones, then defaultFaces.
+void addPatches(PolyMesh& mesh, const std::vector<std::string>& patchNames,
+                const std::vector<label>& patchStart)
+{
+    for (const auto& name : patchNames) mesh.patches.push_back({name, "patch", 0, 0, {}, {}});
+    mesh.patches.push_back({"defaultFaces", "patch", 0, 0, {}, {}});
+    const label nPatches = static_cast<label>(mesh.patches.size());
+    for (label q = 0; q < nPatches; ++q)
+    {
+        mesh.patches[q].start = patchStart[q];
+        mesh.patches[q].size = patchStart[q + 1] - patchStart[q];
+    }
+}
+
+// One faceZone per internal surface (named after its physical surface), flipMap true where
+// the face's normal opposes the surface elements'. Before empty patches are dropped: the
+// surfaces name their patch by its index among all of them.
+void addInternalSurfaceZones(PolyMesh& mesh, const InternalSurfaces& internalSurface)
+{
+    if (internalSurface.empty()) return;
+    std::map<label, Zone> zones;
+    std::vector<label> sorted;
+    for (label f = 0; f < mesh.nInternalFaces(); ++f)
+    {
+        const auto loop = mesh.faces[f];
+        sorted.assign(loop.begin(), loop.end());
+        std::sort(sorted.begin(), sorted.end());
+        const auto it = internalSurface.find(sorted);
+        if (it == internalSurface.end()) continue;
+        const std::vector<label>& element = it->second.first;
+        const std::size_t at = static_cast<std::size_t>(
+            std::find(element.begin(), element.end(), loop[0]) - element.begin());
+        const bool same = element[(at + 1) % element.size()] == loop[1];
+        Zone& z = zones[it->second.second];
+        z.name = mesh.patches[it->second.second].name;
+        z.labels.push_back(f);
+        z.flipMap.push_back(!same);
+    }
+    for (auto& [patch, z] : zones) mesh.faceZones.push_back(std::move(z));
+}
+
+// One cellZone per region that has cells.
+void addRegionZones(PolyMesh& mesh, const ShapeMesh& shapes, label nCells)
+{
+    if (shapes.regionNames.empty()) return;
+    std::vector<std::vector<label>> zoneCells(shapes.regionNames.size());
+    for (label c = 0; c < nCells; ++c)
+        if (shapes.cellRegion[c] != NO_INDEX) zoneCells[shapes.cellRegion[c]].push_back(c);
+    for (std::size_t z = 0; z < zoneCells.size(); ++z)
+        if (!zoneCells[z].empty())
+            mesh.cellZones.push_back({shapes.regionNames[z], std::move(zoneCells[z]), {}});
+}
+
 } // namespace
 
 const ShapeFaces& shapeFaces(CellShape shape)
@@ -352,395 +836,34 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
             "the mesh has no volume elements (tetrahedra, hexahedra, prisms or pyramids)");
     if (nCells > labelMax / 8) throw InputError(fileName, 0, "too many cells for 32-bit labels");
 
-    std::optional<ProfileScope> scope(std::in_place, "compact points");
-    // Drop points no cell uses, renumbering cells and boundary elements.
-    const label nOldPoints = static_cast<label>(shapes.points.size());
-    std::vector<label> newPoint = compactUsedPoints(shapes.points, shapes.cellVertices.values);
-    const label nPoints = static_cast<label>(shapes.points.size());
-    report.unusedPointsDropped = nOldPoints - nPoints;
-    shapes.points.shrink_to_fit();
-    if (order == MeshOrder::spatial) sortPointsSpatially(shapes.points, newPoint);
-    remapVertices(shapes.cellVertices.values, newPoint);
-    remapVertices(shapes.boundaryFaces.values, newPoint);
-    std::vector<label>().swap(newPoint);
+    const RawVector<label> inputCell = compactAndOrder(shapes, report, order);
+    orientElements(shapes, inputCell, fileName, report);
+    FaceMatch match = matchFaces(shapes, inputCell, fileName, report);
 
-    RawVector<label> inputCell; // the cells' input positions, when renumbered
-    if (order == MeshOrder::spatial)
-    {
-        scope.emplace("order cells");
-        inputCell = sortCellsByLowestPoint(shapes, nPoints);
-    }
-
-    scope.emplace("element volumes");
-    const label nElements = shapes.boundaryFaces.size();
-    // Inverted elements are turned the right way out; degenerate ones are an error, since the
-    // dual of a flat element is not a mesh. After the renumbering, which gives these reads of
-    // points their locality; the error names the file's first degenerate element.
-    auto inputOf = [&](label c) { return inputCell.empty() ? c : inputCell[c]; };
-    label nInverted = 0, firstDegenerate = labelMax;
-#pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate)
-    for (label c = 0; c < nCells; ++c)
-    {
-        auto v = shapes.cellVertices[c];
-        const double volume = shapeVolume(shapes.cellShape[c], v, shapes.points);
-        if (std::abs(volume) <= degenerateVolume * cube(boxDiagonal(v, shapes.points)))
-            firstDegenerate = std::min(firstDegenerate, inputOf(c));
-        else if (volume < 0)
-        {
-            flipShape(shapes.cellShape[c], v);
-            ++nInverted;
-        }
-    }
-    if (firstDegenerate != labelMax)
-    {
-        label c = firstDegenerate;
-        if (!inputCell.empty())
-            c = static_cast<label>(std::find(inputCell.begin(), inputCell.end(), firstDegenerate) -
-                                   inputCell.begin());
-        throw InputError(fileName, 0,
-                         elementName(shapes, inputCell, c) +
-                             " has zero volume: " + describeElement(shapes, c) +
-                             "; remove or fix it (the dual of a degenerate element is not a mesh)");
-    }
-    report.invertedCellsFixed = nInverted;
-
-    scope.emplace("face keys");
-    // Every cell's local faces are slots, numbered cell by cell.
-    std::vector<label> slotStart(nCells + 1);
-    slotStart[0] = 0;
-    for (label c = 0; c < nCells; ++c)
-        slotStart[c + 1] = slotStart[c] + shapeFaces(shapes.cellShape[c]).nFaces;
-
-    std::vector<bool> elementValid(nElements, true);
-    for (label e = 0; e < nElements; ++e)
-    {
-        const auto loop = shapes.boundaryFaces[e];
-        if (loop.size() != 3 && loop.size() != 4)
-            throw InputError(fileName, 0,
-                             "boundary element with " + std::to_string(loop.size()) + " vertices");
-        if (std::find(loop.begin(), loop.end(), NO_INDEX) != loop.end())
-            elementValid[e] = false; // uses a point no cell uses
-    }
-
-    // Bucket all face occurrences (cell faces, then surface elements) by lowest vertex; each
-    // bucket is sorted by a total order afterwards.
-    auto keyOf = [](const label* loop, int n, label who)
-    {
-        label sorted[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
-        for (int i = 0; i < n; ++i) // insertion sort of 3 or 4 labels
-        {
-            label v = loop[i];
-            int j = i;
-            for (; j > 0 && sorted[j - 1] > v; --j) sorted[j] = sorted[j - 1];
-            sorted[j] = v;
-        }
-        int lowest = 0;
-        for (int i = 1; i < n; ++i)
-            if (loop[i] < loop[lowest]) lowest = i;
-        const bool winding = loop[(lowest + 1) % n] < loop[(lowest + n - 1) % n];
-        const std::uint64_t rest01 =
-            static_cast<std::uint64_t>(static_cast<std::uint32_t>(sorted[1])) << 32 |
-            static_cast<std::uint32_t>(sorted[2]) | (winding ? windingBit : 0);
-        return std::pair{sorted[0], FaceKey{rest01, n == 4 ? sorted[3] : NO_INDEX, who}};
-    };
-    std::vector<label> bucketStart;
-    RawVector<FaceKey> keys;
-    bucketScatter<FaceKey>(
-        nPoints, nCells + nElements,
-        [&](label s, auto&& emit)
-        {
-            if (s < nCells)
-            {
-                const ShapeFaces& sf = shapeFaces(shapes.cellShape[s]);
-                const auto v = shapes.cellVertices[s];
-                for (int f = 0; f < sf.nFaces; ++f)
-                {
-                    label loop[4];
-                    for (int i = 0; i < sf.nVertices[f]; ++i) loop[i] = v[sf.vertex[f][i]];
-                    const auto [bucket, key] = keyOf(loop, sf.nVertices[f], 8 * s + f);
-                    emit(bucket, key);
-                }
-                return;
-            }
-            const label e = s - nCells;
-            if (!elementValid[e]) return;
-            const auto [bucket, key] =
-                keyOf(shapes.boundaryFaces[e].data(),
-                      static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
-            emit(bucket, key);
-        },
-        bucketStart, keys);
-
-    scope.emplace("match faces");
-    // Group equal keys: two cell faces make an internal face, one a boundary face (patch from
-    // a matching surface element, else defaultFaces). Each slot learns what lies across it:
-    //   partner[slot] >= 0    8 * cell + local face of the cell on the other side
-    //   partner[slot] == NO_INDEX   a boundary face no surface element tags (defaultFaces)
-    //   partner[slot] <= -2   a boundary face tagged by surface element -2 - partner[slot]
-    // Buckets are independent and every slot is in exactly one group: sorted and matched in
-    // parallel.
-    const label defaultPatch = static_cast<label>(shapes.patchNames.size());
-    auto slotOf = [&](label who) { return slotStart[who / 8] + who % 8; };
-    std::vector<label> partner(slotStart.back(), NO_INDEX);
-    label nUnmatched = 0;
-    for (label e = 0; e < nElements; ++e) nUnmatched += elementValid[e] ? 0 : 1;
-    label firstBad = labelMax, nDefault = 0, nInternalElements = 0;
-    std::vector<label> taggedInternal; // surface elements on internal faces (internal surfaces)
-#pragma omp parallel for schedule(dynamic, 512) reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad)
-    for (label p = 0; p < nPoints; ++p)
-    {
-        auto first = keys.begin() + bucketStart[p];
-        auto last = keys.begin() + bucketStart[p + 1];
-        std::sort(first, last,
-                  [](const FaceKey& a, const FaceKey& b)
-                  { return faceKeyLess(a, b); }); // a lambda inlines, a function pointer does not
-        for (auto it = first; it != last;)
-        {
-            auto groupEnd = it + 1;
-            while (groupEnd != last && groupEnd->sameFace(*it)) ++groupEnd;
-            const FaceGroup g = readGroup(it, groupEnd);
-            it = groupEnd;
-            if (g.nCellFaces > 2 || g.overlapping()) firstBad = std::min(firstBad, p);
-            if (g.nCellFaces == 0 || g.nCellFaces > 2)
-            {
-                nUnmatched += g.nCellFaces == 0 ? g.nElements : 0;
-                continue;
-            }
-            if (g.nCellFaces == 2)
-            {
-                partner[slotOf(g.cellFace[0])] = g.cellFace[1];
-                partner[slotOf(g.cellFace[1])] = g.cellFace[0];
-                nInternalElements += g.nElements;
-                if (g.element != NO_INDEX)
-                {
-#pragma omp critical(taggedInternalFaces)
-                    taggedInternal.push_back(g.element);
-                }
-            }
-            else
-            {
-                partner[slotOf(g.cellFace[0])] = g.element == NO_INDEX ? NO_INDEX : -2 - g.element;
-                nDefault += g.element == NO_INDEX ? 1 : 0;
-                nUnmatched += g.nElements > 1 ? g.nElements - 1 : 0;
-            }
-        }
-    }
-    if (firstBad != labelMax)
-    {
-        // The first offending face in bucket order, as a serial scan would report it.
-        auto first = keys.begin() + bucketStart[firstBad];
-        auto last = keys.begin() + bucketStart[firstBad + 1];
-        for (auto it = first; it != last;)
-        {
-            auto groupEnd = it + 1;
-            while (groupEnd != last && groupEnd->sameFace(*it)) ++groupEnd;
-            const FaceGroup g = readGroup(it, groupEnd);
-            it = groupEnd;
-            if (g.nCellFaces > 2)
-                throw InputError(fileName, 0,
-                                 "non-conforming mesh: a face of " +
-                                     elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
-                                     describeElement(shapes, g.cellFace[0] / 8) + " is shared by " +
-                                     std::to_string(g.nCellFaces) +
-                                     " volume elements (expected at most 2: duplicated or "
-                                     "overlapping elements)");
-            if (g.overlapping())
-                throw InputError(
-                    fileName, 0,
-                    "overlapping elements: " + elementName(shapes, inputCell, g.cellFace[1] / 8) +
-                        " and " + elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
-                        describeElement(shapes, g.cellFace[0] / 8) +
-                        " lie on the same side of a shared face (a duplicated or folded element)");
-        }
-    }
-    report.defaultFaces = nDefault;
-    report.internalBoundaryElements = nInternalElements;
-    report.unmatchedBoundaryElements = nUnmatched;
-    RawVector<FaceKey>().swap(keys);
-    std::vector<label>().swap(bucketStart);
-
-    scope.emplace("order faces");
-    // The faces straight in OpenFOAM order, no reordering copy: internal faces cell by cell,
-    // each cell's faces towards higher cells by neighbour (upper-triangular), the loop as the
-    // owner sees it (outward, towards the neighbour); then boundary faces by patch, in cell
-    // order. faceWho[i] is the owner's 8 * cell + local face of face i.
-    auto ownsFace = [&](label c, label s)
-    {
-        const label across = partner[s];
-        if (across < 0) return false;
-        const label other = across / 8;
-        return other > c || (other == c && slotOf(across) > s); // a cell facing itself: once
-    };
-    // Per cell, its owned internal faces and its boundary faces: counted in parallel, so the
-    // boundary faces are listed in cell order without a serial scan of every slot.
-    std::vector<label> ownedStart(nCells + 1, 0), boundaryStart(nCells + 1, 0);
-#pragma omp parallel for schedule(static)
-    for (label c = 0; c < nCells; ++c)
-    {
-        label n = 0, nb = 0;
-        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
-        {
-            n += ownsFace(c, s) ? 1 : 0;
-            nb += partner[s] < 0 ? 1 : 0;
-        }
-        ownedStart[c + 1] = n;
-        boundaryStart[c + 1] = nb;
-    }
-    for (label c = 0; c < nCells; ++c)
-    {
-        ownedStart[c + 1] += ownedStart[c];
-        boundaryStart[c + 1] += boundaryStart[c];
-    }
-    const label nInternal = ownedStart.back();
-    const label nPatches = defaultPatch + 1;
-    auto patchOfSlot = [&](label s)
-    { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
-    std::vector<label> boundaryWho(boundaryStart.back()); // 8 * cell + local face, in cell order
-#pragma omp parallel for schedule(static)
-    for (label c = 0; c < nCells; ++c)
-    {
-        label at = boundaryStart[c];
-        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
-            if (partner[s] < 0) boundaryWho[at++] = 8 * c + (s - slotStart[c]);
-    }
-    std::vector<label> patchStart(nPatches + 1, 0);
-    for (label who : boundaryWho) ++patchStart[patchOfSlot(slotOf(who)) + 1];
-    patchStart[0] = nInternal;
-    for (label q = 0; q < nPatches; ++q) patchStart[q + 1] += patchStart[q];
-    const label nFaces = patchStart.back();
-    std::vector<label> faceWho(nFaces);
-#pragma omp parallel for schedule(static)
-    for (label c = 0; c < nCells; ++c)
-    {
-        label* first = faceWho.data() + ownedStart[c];
-        label* last = first;
-        for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
-            if (ownsFace(c, s))
-            {
-                // Insertion by neighbour (a handful of faces per cell).
-                const label who = 8 * c + (s - slotStart[c]);
-                const label key = partner[s] / 8;
-                label* j = last++;
-                for (; j > first && partner[slotOf(j[-1])] / 8 > key; --j) *j = j[-1];
-                *j = who;
-            }
-    }
-    {
-        std::vector<label> cursor(patchStart.begin(), patchStart.end() - 1);
-        for (label who : boundaryWho) faceWho[cursor[patchOfSlot(slotOf(who))]++] = who;
-    }
-    std::vector<label>().swap(boundaryWho);
-    auto faceSize = [&](label who)
-    { return shapeFaces(shapes.cellShape[who / 8]).nVertices[who % 8]; };
     PolyMesh mesh;
-    mesh.faces.offsets.resize(nFaces + 1);
-    mesh.faces.offsets[0] = 0;
-#pragma omp parallel for schedule(static)
-    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] = faceSize(faceWho[i]);
-    for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] += mesh.faces.offsets[i];
-    mesh.faces.values.resize(mesh.faces.offsets.back());
-    mesh.owner.resize(nFaces);
-    mesh.neighbour.resize(nInternal);
-#pragma omp parallel for schedule(static)
-    for (label i = 0; i < nFaces; ++i)
+    InternalSurfaces internalSurface;
+    std::vector<label> patchStart;
     {
-        const label who = faceWho[i];
-        const label c = who / 8;
-        const int f = who % 8;
-        const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
-        const auto v = shapes.cellVertices[c];
-        label* out = mesh.faces.values.data() + mesh.faces.offsets[i];
-        for (int k = 0; k < sf.nVertices[f]; ++k) out[k] = v[sf.vertex[f][k]];
-        mesh.owner[i] = c;
-        if (i < nInternal) mesh.neighbour[i] = partner[slotOf(who)] / 8;
-    }
-    std::vector<label>().swap(faceWho);
-    std::vector<label>().swap(partner);
-    std::vector<label>().swap(slotStart);
-    std::vector<label>().swap(ownedStart);
-
-    // Internal surfaces (surface elements on internal faces: embedded surfaces, interfaces):
-    // their loops, to find their faces.
-    std::sort(taggedInternal.begin(), taggedInternal.end());
-    std::map<std::vector<label>, std::pair<std::vector<label>, label>>
-        internalSurface; // sorted loop -> (loop, patch)
-    for (label e : taggedInternal)
-    {
-        const auto loop = shapes.boundaryFaces[e];
-        std::vector<label> sorted(loop.begin(), loop.end());
-        std::sort(sorted.begin(), sorted.end());
-        internalSurface.try_emplace(std::move(sorted), std::vector<label>(loop.begin(), loop.end()),
-                                    shapes.boundaryPatch[e]);
-    }
-    // The elements know their points: the cellPoints cache comes for free (the central points
-    // of the dual read it; building it from the faces costs several random reads per cell).
-    {
-        labelCompactList cellPoints;
-        cellPoints.offsets = std::move(shapes.cellVertices.offsets);
-        cellPoints.values = std::move(shapes.cellVertices.values);
-        bool repeated = false; // collapsed elements (a hex with a repeated vertex): build it then
-#pragma omp parallel for schedule(static) reduction(|| : repeated)
-        for (label c = 0; c < nCells; ++c)
+        PD_PROFILE("order faces");
         {
-            auto row = cellPoints[c];
-            std::sort(row.begin(), row.end());
-            repeated = repeated || std::adjacent_find(row.begin(), row.end()) != row.end();
+            FaceOrder faceOrder = orderMatchedFaces(shapes, match);
+            mesh = meshFaces(shapes, match, faceOrder);
+            patchStart = std::move(faceOrder.patchStart);
         }
-        if (!repeated) mesh.primeCellPoints(std::move(cellPoints));
+        internalSurface = internalSurfaceLoops(shapes, std::move(match.taggedInternal));
+        match = FaceMatch{};
+        primeCellPointsFromElements(mesh, std::move(shapes.cellVertices));
+        shapes.cellVertices = labelCompactList{};
+        shapes.boundaryFaces = labelCompactList{};
+        std::vector<CellShape>().swap(shapes.cellShape);
+        std::vector<label>().swap(shapes.boundaryPatch);
+        mesh.points = std::move(shapes.points);
+        addPatches(mesh, shapes.patchNames, patchStart);
     }
-    shapes.cellVertices = labelCompactList{};
-    shapes.boundaryFaces = labelCompactList{};
-    std::vector<CellShape>().swap(shapes.cellShape);
-    std::vector<label>().swap(shapes.boundaryPatch);
-
-    mesh.points = std::move(shapes.points);
-    for (const auto& name : shapes.patchNames)
-        mesh.patches.push_back({name, "patch", 0, 0, {}, {}});
-    mesh.patches.push_back({"defaultFaces", "patch", 0, 0, {}, {}});
-    for (label q = 0; q < nPatches; ++q)
-    {
-        mesh.patches[q].start = patchStart[q];
-        mesh.patches[q].size = patchStart[q + 1] - patchStart[q];
-    }
-    scope.reset();
-    // One faceZone per internal surface (named after its physical surface), flipMap true where
-    // the face's normal opposes the surface elements'.
-    if (!internalSurface.empty())
-    {
-        std::map<label, Zone> zones;
-        std::vector<label> sorted;
-        for (label f = 0; f < mesh.nInternalFaces(); ++f)
-        {
-            const auto loop = mesh.faces[f];
-            sorted.assign(loop.begin(), loop.end());
-            std::sort(sorted.begin(), sorted.end());
-            const auto it = internalSurface.find(sorted);
-            if (it == internalSurface.end()) continue;
-            const std::vector<label>& element = it->second.first;
-            const std::size_t at = static_cast<std::size_t>(
-                std::find(element.begin(), element.end(), loop[0]) - element.begin());
-            const bool same = element[(at + 1) % element.size()] == loop[1];
-            Zone& z = zones[it->second.second];
-            z.name = mesh.patches[it->second.second].name;
-            z.labels.push_back(f);
-            z.flipMap.push_back(!same);
-        }
-        for (auto& [patch, z] : zones) mesh.faceZones.push_back(std::move(z));
-    }
-
+    addInternalSurfaceZones(mesh, internalSurface);
     // Drop patches that received no faces (names that only tag curves, or no defaultFaces).
     std::erase_if(mesh.patches, [](const Patch& p) { return p.size == 0; });
-
-    // One cellZone per region.
-    if (!shapes.regionNames.empty())
-    {
-        std::vector<std::vector<label>> zoneCells(shapes.regionNames.size());
-        for (label c = 0; c < nCells; ++c)
-            if (shapes.cellRegion[c] != NO_INDEX) zoneCells[shapes.cellRegion[c]].push_back(c);
-        for (std::size_t z = 0; z < zoneCells.size(); ++z)
-            if (!zoneCells[z].empty())
-                mesh.cellZones.push_back({shapes.regionNames[z], std::move(zoneCells[z]), {}});
-    }
+    addRegionZones(mesh, shapes, nCells);
     return mesh;
 }
 
