@@ -147,142 +147,155 @@ void meshStats(const PolyMesh& mesh, bool allTopology, MeshCheckResult& result, 
     out.line("");
 }
 
-void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out)
+void reportBoundaryDefinition(const PolyMesh& mesh, Report& out)
 {
-    out.line("Checking topology...");
-    {
-        const auto r = checkBoundaryDefinition(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Problem with boundary definition: {}.", r.message));
-        else
-            out.line("    Boundary definition OK.");
-        // checkMesh prints but does not count this (its reader has usually failed before);
-        // we count it: solvers cannot run on such a mesh.
-        out.add("boundaryDefinition", r.failed, true, "patches", r.patches, {});
-    }
-    {
-        const auto r = checkIllegalCells(mesh);
-        if (r.failed)
-            out.line(fmt::format("    Illegal cells (less than 4 faces or out of range faces) "
-                                 "found,  number of cells: {}",
-                                 r.cells.size()));
-        else
-            out.line("    Cell to face addressing OK.");
-        out.add("illegalCells", r.failed, true, "cells", r.cells,
-                {{"nCells", double(r.cells.size())}}, "illegal cells");
-    }
-    {
-        const auto r = checkUnusedPoints(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Unused points found in the mesh, number unused by faces: {} "
-                                 "number unused by cells: {}",
-                                 r.nUnusedByFaces, r.nUnusedByCells));
-        else
-            out.line("    Point usage OK.");
-        out.add("unusedPoints", r.failed, true, "points", r.points,
-                {{"nUnusedByFaces", r.nUnusedByFaces}, {"nUnusedByCells", r.nUnusedByCells}},
-                "unused points");
-    }
-    {
-        const auto r = checkUpperTriangular(mesh);
-        if (r.nCellsWithMultipleFaces > 0)
-            out.line(fmt::format("  <<Found {} neighbouring cells with multiple inbetween faces.",
-                                 r.nCellsWithMultipleFaces));
-        if (r.failed)
-            out.line(" ***Faces not in upper triangular order.");
-        else
-            out.line("    Upper triangular ordering OK.");
-        out.add("upperTriangular", r.failed, true, "faces", r.faces,
-                {{"nCellsWithMultipleFaces", r.nCellsWithMultipleFaces}}, "unordered faces");
-    }
-    {
-        const auto r = checkFaceVertices(mesh);
-        if (r.failed)
-            out.line(fmt::format("    Faces with invalid vertex labels found,  number of faces: {}",
-                                 r.nErrors));
-        else
-            out.line("    Face vertices OK.");
-        out.add("faceVertices", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
-                "faces with out-of-range or duplicate vertices");
-    }
-    if (options.allTopology)
-    {
-        const auto r = checkCellsZipUp(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Open cells found, number of cells: {}. This problem may be "
-                                 "fixable using the zipUpMesh utility.",
-                                 r.nOpenCells));
-        else
-            out.line("    Topological cell zip-up check OK.");
-        out.add("cellsZipUp", r.failed, true, "cells", r.cells, {{"nOpenCells", r.nOpenCells}},
-                "cells with over used edges");
+    const auto r = checkBoundaryDefinition(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Problem with boundary definition: {}.", r.message));
+    else
+        out.line("    Boundary definition OK.");
+    // checkMesh prints but does not count this (its reader has usually failed before);
+    // we count it: solvers cannot run on such a mesh.
+    out.add("boundaryDefinition", r.failed, true, "patches", r.patches, {});
+}
 
-        const auto ff = checkFaceFaces(mesh);
-        if (ff.nBaffleFaces)
-            out.line(fmt::format("    Number of identical duplicate faces (baffle faces): {}",
-                                 ff.nBaffleFaces));
-        if (ff.nDuplicate)
-            out.line(fmt::format("  <<Number of duplicate (not baffle) faces found: {}. This might "
-                                 "indicate a problem.",
-                                 ff.nDuplicate));
-        if (ff.nNonConsecutive)
-            out.line(fmt::format("  <<Number of faces with non-consecutive shared points: {}. This "
-                                 "might indicate a problem.",
-                                 ff.nNonConsecutive));
-        if (!ff.nDuplicate && !ff.nNonConsecutive) out.line("    Face-face connectivity OK.");
-        out.add("faceFaces", ff.nDuplicate || ff.nNonConsecutive, false, "faces", ff.faces,
-                {{"nBaffleFaces", ff.nBaffleFaces},
-                 {"nDuplicate", ff.nDuplicate},
-                 {"nNonConsecutive", ff.nNonConsecutive}},
-                "faces with non-standard edge connectivity");
+void reportIllegalCells(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkIllegalCells(mesh);
+    if (r.failed)
+        out.line(fmt::format("    Illegal cells (less than 4 faces or out of range faces) "
+                             "found,  number of cells: {}",
+                             r.cells.size()));
+    else
+        out.line("    Cell to face addressing OK.");
+    out.add("illegalCells", r.failed, true, "cells", r.cells, {{"nCells", double(r.cells.size())}},
+            "illegal cells");
+}
 
-        // Cells with few internal faces: checkMesh writes them as sets, without a verdict.
-        std::vector<label> nInternal(mesh.nCells(), 0), one, two;
-        for (label f = 0; f < mesh.nInternalFaces(); ++f)
-        {
-            ++nInternal[mesh.owner[f]];
-            ++nInternal[mesh.neighbour[f]];
-        }
-        for (label c = 0; c < mesh.nCells(); ++c)
-        {
-            if (nInternal[c] <= 1)
-                one.push_back(c);
-            else if (nInternal[c] == 2)
-                two.push_back(c);
-        }
-        if (!one.empty())
-            out.line(fmt::format(
-                "  <<{} cells with zero or one non-boundary face (set oneInternalFaceCells)",
-                one.size()));
-        if (!two.empty())
-            out.line(
-                fmt::format("  <<{} cells with two non-boundary faces (set twoInternalFacesCells)",
-                            two.size()));
-        out.add("oneInternalFaceCells", false, false, "cells", one,
-                {{"nCells", double(one.size())}});
-        out.add("twoInternalFacesCells", false, false, "cells", two,
-                {{"nCells", double(two.size())}});
-    }
+void reportUnusedPoints(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkUnusedPoints(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Unused points found in the mesh, number unused by faces: {} "
+                             "number unused by cells: {}",
+                             r.nUnusedByFaces, r.nUnusedByCells));
+    else
+        out.line("    Point usage OK.");
+    out.add("unusedPoints", r.failed, true, "points", r.points,
+            {{"nUnusedByFaces", r.nUnusedByFaces}, {"nUnusedByCells", r.nUnusedByCells}},
+            "unused points");
+}
+
+void reportUpperTriangular(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkUpperTriangular(mesh);
+    if (r.nCellsWithMultipleFaces > 0)
+        out.line(fmt::format("  <<Found {} neighbouring cells with multiple inbetween faces.",
+                             r.nCellsWithMultipleFaces));
+    if (r.failed)
+        out.line(" ***Faces not in upper triangular order.");
+    else
+        out.line("    Upper triangular ordering OK.");
+    out.add("upperTriangular", r.failed, true, "faces", r.faces,
+            {{"nCellsWithMultipleFaces", r.nCellsWithMultipleFaces}}, "unordered faces");
+}
+
+void reportFaceVertices(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkFaceVertices(mesh);
+    if (r.failed)
+        out.line(fmt::format("    Faces with invalid vertex labels found,  number of faces: {}",
+                             r.nErrors));
+    else
+        out.line("    Face vertices OK.");
+    out.add("faceVertices", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
+            "faces with out-of-range or duplicate vertices");
+}
+
+void reportRegions(const PolyMesh& mesh, Report& out)
+{
+    const auto r = countRegions(mesh);
+    if (r.nRegions <= 1)
+        out.line(fmt::format("    Number of regions: {} (OK).", r.nRegions));
+    else
     {
-        const auto r = countRegions(mesh);
-        if (r.nRegions <= 1)
-            out.line(fmt::format("    Number of regions: {} (OK).", r.nRegions));
-        else
-        {
-            out.line(fmt::format("   *Number of regions: {}", r.nRegions));
-            out.line("    The mesh has multiple regions which are not connected by any face.");
-        }
-        out.add("regions", r.nRegions > 1, false, "cells", {}, {{"nRegions", r.nRegions}});
+        out.line(fmt::format("   *Number of regions: {}", r.nRegions));
+        out.line("    The mesh has multiple regions which are not connected by any face.");
     }
+    out.add("regions", r.nRegions > 1, false, "cells", {}, {{"nRegions", r.nRegions}});
+}
 
-    out.line("");
+void reportCellsZipUp(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkCellsZipUp(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Open cells found, number of cells: {}. This problem may be "
+                             "fixable using the zipUpMesh utility.",
+                             r.nOpenCells));
+    else
+        out.line("    Topological cell zip-up check OK.");
+    out.add("cellsZipUp", r.failed, true, "cells", r.cells, {{"nOpenCells", r.nOpenCells}},
+            "cells with over used edges");
+}
+
+void reportFaceFaces(const PolyMesh& mesh, Report& out)
+{
+    const auto ff = checkFaceFaces(mesh);
+    if (ff.nBaffleFaces)
+        out.line(fmt::format("    Number of identical duplicate faces (baffle faces): {}",
+                             ff.nBaffleFaces));
+    if (ff.nDuplicate)
+        out.line(fmt::format("  <<Number of duplicate (not baffle) faces found: {}. This might "
+                             "indicate a problem.",
+                             ff.nDuplicate));
+    if (ff.nNonConsecutive)
+        out.line(fmt::format("  <<Number of faces with non-consecutive shared points: {}. This "
+                             "might indicate a problem.",
+                             ff.nNonConsecutive));
+    if (!ff.nDuplicate && !ff.nNonConsecutive) out.line("    Face-face connectivity OK.");
+    out.add("faceFaces", ff.nDuplicate || ff.nNonConsecutive, false, "faces", ff.faces,
+            {{"nBaffleFaces", ff.nBaffleFaces},
+             {"nDuplicate", ff.nDuplicate},
+             {"nNonConsecutive", ff.nNonConsecutive}},
+            "faces with non-standard edge connectivity");
+}
+
+// Cells with few internal faces: checkMesh writes them as sets, without a verdict.
+void reportFewInternalFaceCells(const PolyMesh& mesh, Report& out)
+{
+    std::vector<label> nInternal(mesh.nCells(), 0), one, two;
+    for (label f = 0; f < mesh.nInternalFaces(); ++f)
+    {
+        ++nInternal[mesh.owner[f]];
+        ++nInternal[mesh.neighbour[f]];
+    }
+    for (label c = 0; c < mesh.nCells(); ++c)
+    {
+        if (nInternal[c] <= 1)
+            one.push_back(c);
+        else if (nInternal[c] == 2)
+            two.push_back(c);
+    }
+    if (!one.empty())
+        out.line(fmt::format(
+            "  <<{} cells with zero or one non-boundary face (set oneInternalFaceCells)",
+            one.size()));
+    if (!two.empty())
+        out.line(fmt::format("  <<{} cells with two non-boundary faces (set twoInternalFacesCells)",
+                             two.size()));
+    out.add("oneInternalFaceCells", false, false, "cells", one, {{"nCells", double(one.size())}});
+    out.add("twoInternalFacesCells", false, false, "cells", two, {{"nCells", double(two.size())}});
+}
+
+void reportPatchTopology(const PolyMesh& mesh, bool allGeometry, Report& out)
+{
     out.line("Checking patch topology for multiply connected surfaces...");
     out.line(fmt::format("    {:<20}{:<9}{:<9}{:<34}{}", "Patch", "Faces", "Points",
-                         "Surface topology", options.allGeometry ? " Bounding box" : ""));
+                         "Surface topology", allGeometry ? " Bounding box" : ""));
     bool patchesOk = true;
     for (const PatchTopology& t : checkPatchTopology(mesh))
     {
-        const std::string bb = options.allGeometry && t.nPoints
+        const std::string bb = allGeometry && t.nPoints
                                    ? fmt::format(" {} {}", vec(t.boundMin), vec(t.boundMax))
                                    : std::string();
         out.line(fmt::format("    {:<20}{:<9}{:<9}{:<34}{}", t.name, t.nFaces, t.nPoints,
@@ -290,14 +303,20 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
         patchesOk = patchesOk && t.topology.starts_with("ok");
     }
     out.add("patchTopology", !patchesOk, false, "patches", {}, {});
-    out.line("");
+}
+
+void reportFaceZones(const PolyMesh& mesh, Report& out)
+{
     out.line("Checking faceZone topology for multiply connected surfaces...");
     if (mesh.faceZones.empty())
         out.line("    No faceZones found.");
     else
         for (const Zone& z : mesh.faceZones)
             out.line(fmt::format("    {:<20}{:<9}", z.name, z.labels.size()));
-    out.line("");
+}
+
+void reportCellZones(const PolyMesh& mesh, Report& out)
+{
     out.line("Checking basic cellZone addressing...");
     if (mesh.cellZones.empty())
         out.line("    No cellZones found.");
@@ -331,10 +350,271 @@ void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     }
 }
 
-void geometry(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out)
+void topology(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out)
 {
+    out.line("Checking topology...");
+    reportBoundaryDefinition(mesh, out);
+    reportIllegalCells(mesh, out);
+    reportUnusedPoints(mesh, out);
+    reportUpperTriangular(mesh, out);
+    reportFaceVertices(mesh, out);
+    if (options.allTopology)
+    {
+        reportCellsZipUp(mesh, out);
+        reportFaceFaces(mesh, out);
+        reportFewInternalFaceCells(mesh, out);
+    }
+    reportRegions(mesh, out);
+
     out.line("");
-    out.line("Checking geometry...");
+    reportPatchTopology(mesh, options.allGeometry, out);
+    out.line("");
+    reportFaceZones(mesh, out);
+    out.line("");
+    reportCellZones(mesh, out);
+}
+
+void reportBoundaryOpenness(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkBoundaryOpenness(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Boundary openness {} possible hole in boundary description.",
+                             vec(r.openness)));
+    else
+        out.line(fmt::format("    Boundary openness {} OK.", vec(r.openness)));
+    out.add(
+        "boundaryOpenness", r.failed, true, "faces", {},
+        {{"opennessX", r.openness.x}, {"opennessY", r.openness.y}, {"opennessZ", r.openness.z}});
+}
+
+void reportCellOpenness(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkCellOpenness(mesh);
+    if (!r.openCells.empty())
+        out.line(fmt::format(" ***Open cells found, max cell openness: {}, number of open cells {}",
+                             g(r.maxOpenness), r.openCells.size()));
+    else if (!r.highAspectRatioCells.empty())
+        out.line(fmt::format(
+            " ***High aspect ratio cells found, Max aspect ratio: {}, number of cells {}",
+            g(r.maxAspectRatio), r.highAspectRatioCells.size()));
+    else
+    {
+        out.line(fmt::format("    Max cell openness = {} OK.", g(r.maxOpenness)));
+        out.line(fmt::format("    Max aspect ratio = {} OK.", g(r.maxAspectRatio)));
+    }
+    out.add("cellOpenness", r.failed, true, "cells", unionOf(r.openCells, r.highAspectRatioCells),
+            {{"maxOpenness", r.maxOpenness},
+             {"maxAspectRatio", r.maxAspectRatio},
+             {"nOpenCells", double(r.openCells.size())},
+             {"nHighAspectRatioCells", double(r.highAspectRatioCells.size())}},
+            "non closed or high aspect ratio cells");
+}
+
+void reportFaceAreas(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkFaceAreas(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Zero or negative face area detected.  Minimum area: {}",
+                             g(r.minArea)));
+    else
+        out.line(fmt::format(
+            "    Minimum face area = {}. Maximum face area = {}.  Face area magnitudes OK.",
+            g(r.minArea), g(r.maxArea)));
+    out.add("faceAreas", r.failed, true, "faces", r.faces,
+            {{"minArea", r.minArea}, {"maxArea", r.maxArea}}, "zero area faces");
+}
+
+void reportCellVolumes(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkCellVolumes(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Zero or negative cell volume detected.  Minimum negative "
+                             "volume: {}, Number of negative volume cells: {}",
+                             g(r.minVolume), r.cells.size()));
+    else
+        out.line(fmt::format(
+            "    Min volume = {}. Max volume = {}.  Total volume = {}.  Cell volumes OK.",
+            g(r.minVolume), g(r.maxVolume), g(r.totalVolume)));
+    out.add(
+        "cellVolumes", r.failed, true, "cells", r.cells,
+        {{"minVolume", r.minVolume}, {"maxVolume", r.maxVolume}, {"totalVolume", r.totalVolume}},
+        "zero volume cells");
+}
+
+void reportNonOrthogonality(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkNonOrthogonality(mesh);
+    if (r.nInternalFaces > 0)
+        out.line(fmt::format("    Mesh non-orthogonality Max: {} average: {}", g(r.maxDegrees),
+                             g(r.averageDegrees)));
+    if (!r.severeFaces.empty())
+        out.line(fmt::format("   *Number of severely non-orthogonal (> 70 degrees) faces: {}.",
+                             r.severeFaces.size()));
+    if (r.failed)
+        out.line(fmt::format(" ***Number of non-orthogonality errors: {}.", r.errorFaces.size()));
+    else
+        out.line("    Non-orthogonality check OK.");
+    out.add("nonOrthogonality", r.failed, true, "faces", unionOf(r.severeFaces, r.errorFaces),
+            {{"maxDegrees", r.maxDegrees},
+             {"averageDegrees", r.averageDegrees},
+             {"nSevere", double(r.severeFaces.size())},
+             {"nErrors", double(r.errorFaces.size())}},
+            "non-orthogonal faces");
+}
+
+void reportFacePyramids(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkFacePyramids(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Error in face pyramids: {} faces are incorrectly oriented.",
+                             r.nErrors));
+    else
+        out.line("    Face pyramids OK.");
+    out.add("facePyramids", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
+            "faces with incorrect orientation");
+}
+
+void reportSkewness(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkSkewness(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Max skewness = {}, {} highly skew faces detected which may "
+                             "impair the quality of the results",
+                             g(r.maxSkewness), r.faces.size()));
+    else
+        out.line(fmt::format("    Max skewness = {} OK.", g(r.maxSkewness)));
+    out.add("skewness", r.failed, true, "faces", r.faces, {{"maxSkewness", r.maxSkewness}},
+            "skew faces");
+}
+
+void reportFaceTets(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkFaceTets(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Error in face tets: {} faces with low quality or negative "
+                             "volume decomposition tets.",
+                             r.nErrors));
+    else
+        out.line("    Face tets OK.");
+    out.add("faceTets", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
+            "faces with low quality or negative volume decomposition tets");
+}
+
+void reportEdgeLengths(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkEdgeLengths(mesh);
+    if (r.failed)
+        out.line(
+            fmt::format("   *Edges too small, min/max edge length = {} {}, number too small: {}",
+                        g(r.minLength), g(r.maxLength), r.points.size()));
+    else
+        out.line(
+            fmt::format("    Min/max edge length = {} {} OK.", g(r.minLength), g(r.maxLength)));
+    out.add("edgeLengths", r.failed, false, "points", r.points,
+            {{"minLength", r.minLength}, {"maxLength", r.maxLength}}, "points on short edges");
+}
+
+void reportFaceAngles(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkFaceAngles(mesh);
+    if (r.failed)
+        out.line(fmt::format("   *There are {} faces with concave angles between consecutive "
+                             "edges. Max concave angle = {} degrees.",
+                             r.faces.size(), g(r.maxConcaveDegrees)));
+    else
+        out.line("    All angles in faces OK.");
+    out.add("faceAngles", r.failed, false, "faces", r.faces,
+            {{"maxConcaveDegrees", r.maxConcaveDegrees}}, "faces with concave angles");
+}
+
+void reportFaceFlatness(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkFaceFlatness(mesh);
+    if (r.nSummed > 0)
+        out.line(fmt::format("    Face flatness (1 = flat, 0 = butterfly) : min = {}  average = {}",
+                             g(r.minFlatness), g(r.averageFlatness)));
+    if (r.failed)
+    {
+        out.line(
+            fmt::format("   *There are {} faces with ratio between projected and actual area < 0.8",
+                        r.faces.size()));
+        out.line(fmt::format("    Minimum ratio (minimum flatness, maximum warpage) = {}",
+                             g(r.minFlatness)));
+    }
+    else
+        out.line("    All face flatness OK.");
+    out.add("faceFlatness", r.failed, false, "faces", r.faces,
+            {{"minFlatness", r.minFlatness}, {"averageFlatness", r.averageFlatness}},
+            "warped faces");
+}
+
+void reportCellDeterminant(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkCellDeterminant(mesh);
+    if (mesh.nCells() > 0)
+        out.line(fmt::format("    Cell determinant (wellposedness) : minimum: {} average: {}",
+                             g(r.minDeterminant), g(r.averageDeterminant)));
+    if (r.failed)
+        out.line(
+            fmt::format(" ***Cells with small determinant (< 0.001) found, number of cells: {}",
+                        r.cells.size()));
+    else
+        out.line("    Cell determinant check OK.");
+    out.add("cellDeterminant", r.failed, true, "cells", r.cells,
+            {{"minDeterminant", r.minDeterminant}, {"averageDeterminant", r.averageDeterminant}},
+            "under-determined cells");
+}
+
+void reportConcaveCells(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkConcaveCells(mesh);
+    if (r.failed)
+        out.line(fmt::format(" ***Concave cells (using face planes) found, number of cells: {}",
+                             r.cells.size()));
+    else
+        out.line("    Concave cell check OK.");
+    out.add("concaveCells", r.failed, true, "cells", r.cells, {{"nCells", double(r.cells.size())}},
+            "concave cells");
+}
+
+void reportFaceWeights(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkFaceWeights(mesh);
+    if (mesh.nInternalFaces() > 0)
+        out.line(fmt::format("    Face interpolation weight : minimum: {} average: {}",
+                             g(r.minWeight), g(r.averageWeight)));
+    if (r.failed)
+        out.line(fmt::format(
+            " ***Faces with small interpolation weight (< 0.05) found, number of faces: {}",
+            r.faces.size()));
+    else
+        out.line("    Face interpolation weight check OK.");
+    out.add("faceWeights", r.failed, true, "faces", r.faces,
+            {{"minWeight", r.minWeight}, {"averageWeight", r.averageWeight}},
+            "faces with low interpolation weights");
+}
+
+void reportVolumeRatio(const PolyMesh& mesh, Report& out)
+{
+    const auto r = checkVolumeRatio(mesh);
+    if (mesh.nInternalFaces() > 0)
+        out.line(fmt::format("    Face volume ratio : minimum: {} average: {}", g(r.minRatio),
+                             g(r.averageRatio)));
+    if (r.failed)
+        out.line(
+            fmt::format(" ***Faces with small volume ratio (< 0.01) found, number of faces: {}",
+                        r.faces.size()));
+    else
+        out.line("    Face volume ratio check OK.");
+    out.add("volumeRatio", r.failed, true, "faces", r.faces,
+            {{"minRatio", r.minRatio}, {"averageRatio", r.averageRatio}},
+            "faces with low volume ratio cells");
+}
+
+// The bounding box, and whether the mesh is 3D (empty or wedge patches make it 2D or
+// axisymmetric for checkMesh).
+void reportDomain(const PolyMesh& mesh, Report& out)
+{
     Vec3 lo{1e150, 1e150, 1e150}, hi{-1e150, -1e150, -1e150};
     for (const Vec3& x : mesh.points)
         for (int k = 0; k < 3; ++k)
@@ -354,223 +634,31 @@ void geometry(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
         out.line("    Mesh has 3 geometric (non-empty/wedge) directions (1 1 1)");
         out.line("    Mesh has 3 solution (non-empty) directions (1 1 1)");
     }
-    {
-        const auto r = checkBoundaryOpenness(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Boundary openness {} possible hole in boundary description.",
-                                 vec(r.openness)));
-        else
-            out.line(fmt::format("    Boundary openness {} OK.", vec(r.openness)));
-        out.add("boundaryOpenness", r.failed, true, "faces", {},
-                {{"opennessX", r.openness.x},
-                 {"opennessY", r.openness.y},
-                 {"opennessZ", r.openness.z}});
-    }
-    {
-        const auto r = checkCellOpenness(mesh);
-        if (!r.openCells.empty())
-            out.line(
-                fmt::format(" ***Open cells found, max cell openness: {}, number of open cells {}",
-                            g(r.maxOpenness), r.openCells.size()));
-        else if (!r.highAspectRatioCells.empty())
-            out.line(fmt::format(
-                " ***High aspect ratio cells found, Max aspect ratio: {}, number of cells {}",
-                g(r.maxAspectRatio), r.highAspectRatioCells.size()));
-        else
-        {
-            out.line(fmt::format("    Max cell openness = {} OK.", g(r.maxOpenness)));
-            out.line(fmt::format("    Max aspect ratio = {} OK.", g(r.maxAspectRatio)));
-        }
-        out.add("cellOpenness", r.failed, true, "cells",
-                unionOf(r.openCells, r.highAspectRatioCells),
-                {{"maxOpenness", r.maxOpenness},
-                 {"maxAspectRatio", r.maxAspectRatio},
-                 {"nOpenCells", double(r.openCells.size())},
-                 {"nHighAspectRatioCells", double(r.highAspectRatioCells.size())}},
-                "non closed or high aspect ratio cells");
-    }
-    {
-        const auto r = checkFaceAreas(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Zero or negative face area detected.  Minimum area: {}",
-                                 g(r.minArea)));
-        else
-            out.line(fmt::format(
-                "    Minimum face area = {}. Maximum face area = {}.  Face area magnitudes OK.",
-                g(r.minArea), g(r.maxArea)));
-        out.add("faceAreas", r.failed, true, "faces", r.faces,
-                {{"minArea", r.minArea}, {"maxArea", r.maxArea}}, "zero area faces");
-    }
-    {
-        const auto r = checkCellVolumes(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Zero or negative cell volume detected.  Minimum negative "
-                                 "volume: {}, Number of negative volume cells: {}",
-                                 g(r.minVolume), r.cells.size()));
-        else
-            out.line(fmt::format(
-                "    Min volume = {}. Max volume = {}.  Total volume = {}.  Cell volumes OK.",
-                g(r.minVolume), g(r.maxVolume), g(r.totalVolume)));
-        out.add("cellVolumes", r.failed, true, "cells", r.cells,
-                {{"minVolume", r.minVolume},
-                 {"maxVolume", r.maxVolume},
-                 {"totalVolume", r.totalVolume}},
-                "zero volume cells");
-    }
-    {
-        const auto r = checkNonOrthogonality(mesh);
-        if (r.nInternalFaces > 0)
-            out.line(fmt::format("    Mesh non-orthogonality Max: {} average: {}", g(r.maxDegrees),
-                                 g(r.averageDegrees)));
-        if (!r.severeFaces.empty())
-            out.line(fmt::format("   *Number of severely non-orthogonal (> 70 degrees) faces: {}.",
-                                 r.severeFaces.size()));
-        if (r.failed)
-            out.line(
-                fmt::format(" ***Number of non-orthogonality errors: {}.", r.errorFaces.size()));
-        else
-            out.line("    Non-orthogonality check OK.");
-        out.add("nonOrthogonality", r.failed, true, "faces", unionOf(r.severeFaces, r.errorFaces),
-                {{"maxDegrees", r.maxDegrees},
-                 {"averageDegrees", r.averageDegrees},
-                 {"nSevere", double(r.severeFaces.size())},
-                 {"nErrors", double(r.errorFaces.size())}},
-                "non-orthogonal faces");
-    }
-    {
-        const auto r = checkFacePyramids(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Error in face pyramids: {} faces are incorrectly oriented.",
-                                 r.nErrors));
-        else
-            out.line("    Face pyramids OK.");
-        out.add("facePyramids", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
-                "faces with incorrect orientation");
-    }
-    {
-        const auto r = checkSkewness(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Max skewness = {}, {} highly skew faces detected which may "
-                                 "impair the quality of the results",
-                                 g(r.maxSkewness), r.faces.size()));
-        else
-            out.line(fmt::format("    Max skewness = {} OK.", g(r.maxSkewness)));
-        out.add("skewness", r.failed, true, "faces", r.faces, {{"maxSkewness", r.maxSkewness}},
-                "skew faces");
-    }
+}
+
+void geometry(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out)
+{
+    out.line("");
+    out.line("Checking geometry...");
+    reportDomain(mesh, out);
+    reportBoundaryOpenness(mesh, out);
+    reportCellOpenness(mesh, out);
+    reportFaceAreas(mesh, out);
+    reportCellVolumes(mesh, out);
+    reportNonOrthogonality(mesh, out);
+    reportFacePyramids(mesh, out);
+    reportSkewness(mesh, out);
     out.line("    Coupled point location match (average 0) OK.");
 
     if (!options.allGeometry) return;
-    {
-        const auto r = checkFaceTets(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Error in face tets: {} faces with low quality or negative "
-                                 "volume decomposition tets.",
-                                 r.nErrors));
-        else
-            out.line("    Face tets OK.");
-        out.add("faceTets", r.failed, true, "faces", r.faces, {{"nErrors", r.nErrors}},
-                "faces with low quality or negative volume decomposition tets");
-    }
-    {
-        const auto r = checkEdgeLengths(mesh);
-        if (r.failed)
-            out.line(fmt::format(
-                "   *Edges too small, min/max edge length = {} {}, number too small: {}",
-                g(r.minLength), g(r.maxLength), r.points.size()));
-        else
-            out.line(
-                fmt::format("    Min/max edge length = {} {} OK.", g(r.minLength), g(r.maxLength)));
-        out.add("edgeLengths", r.failed, false, "points", r.points,
-                {{"minLength", r.minLength}, {"maxLength", r.maxLength}}, "points on short edges");
-    }
-    {
-        const auto r = checkFaceAngles(mesh);
-        if (r.failed)
-            out.line(fmt::format("   *There are {} faces with concave angles between consecutive "
-                                 "edges. Max concave angle = {} degrees.",
-                                 r.faces.size(), g(r.maxConcaveDegrees)));
-        else
-            out.line("    All angles in faces OK.");
-        out.add("faceAngles", r.failed, false, "faces", r.faces,
-                {{"maxConcaveDegrees", r.maxConcaveDegrees}}, "faces with concave angles");
-    }
-    {
-        const auto r = checkFaceFlatness(mesh);
-        if (r.nSummed > 0)
-            out.line(
-                fmt::format("    Face flatness (1 = flat, 0 = butterfly) : min = {}  average = {}",
-                            g(r.minFlatness), g(r.averageFlatness)));
-        if (r.failed)
-        {
-            out.line(fmt::format(
-                "   *There are {} faces with ratio between projected and actual area < 0.8",
-                r.faces.size()));
-            out.line(fmt::format("    Minimum ratio (minimum flatness, maximum warpage) = {}",
-                                 g(r.minFlatness)));
-        }
-        else
-            out.line("    All face flatness OK.");
-        out.add("faceFlatness", r.failed, false, "faces", r.faces,
-                {{"minFlatness", r.minFlatness}, {"averageFlatness", r.averageFlatness}},
-                "warped faces");
-    }
-    {
-        const auto r = checkCellDeterminant(mesh);
-        if (mesh.nCells() > 0)
-            out.line(fmt::format("    Cell determinant (wellposedness) : minimum: {} average: {}",
-                                 g(r.minDeterminant), g(r.averageDeterminant)));
-        if (r.failed)
-            out.line(
-                fmt::format(" ***Cells with small determinant (< 0.001) found, number of cells: {}",
-                            r.cells.size()));
-        else
-            out.line("    Cell determinant check OK.");
-        out.add(
-            "cellDeterminant", r.failed, true, "cells", r.cells,
-            {{"minDeterminant", r.minDeterminant}, {"averageDeterminant", r.averageDeterminant}},
-            "under-determined cells");
-    }
-    {
-        const auto r = checkConcaveCells(mesh);
-        if (r.failed)
-            out.line(fmt::format(" ***Concave cells (using face planes) found, number of cells: {}",
-                                 r.cells.size()));
-        else
-            out.line("    Concave cell check OK.");
-        out.add("concaveCells", r.failed, true, "cells", r.cells,
-                {{"nCells", double(r.cells.size())}}, "concave cells");
-    }
-    {
-        const auto r = checkFaceWeights(mesh);
-        if (mesh.nInternalFaces() > 0)
-            out.line(fmt::format("    Face interpolation weight : minimum: {} average: {}",
-                                 g(r.minWeight), g(r.averageWeight)));
-        if (r.failed)
-            out.line(fmt::format(
-                " ***Faces with small interpolation weight (< 0.05) found, number of faces: {}",
-                r.faces.size()));
-        else
-            out.line("    Face interpolation weight check OK.");
-        out.add("faceWeights", r.failed, true, "faces", r.faces,
-                {{"minWeight", r.minWeight}, {"averageWeight", r.averageWeight}},
-                "faces with low interpolation weights");
-    }
-    {
-        const auto r = checkVolumeRatio(mesh);
-        if (mesh.nInternalFaces() > 0)
-            out.line(fmt::format("    Face volume ratio : minimum: {} average: {}", g(r.minRatio),
-                                 g(r.averageRatio)));
-        if (r.failed)
-            out.line(
-                fmt::format(" ***Faces with small volume ratio (< 0.01) found, number of faces: {}",
-                            r.faces.size()));
-        else
-            out.line("    Face volume ratio check OK.");
-        out.add("volumeRatio", r.failed, true, "faces", r.faces,
-                {{"minRatio", r.minRatio}, {"averageRatio", r.averageRatio}},
-                "faces with low volume ratio cells");
-    }
+    reportFaceTets(mesh, out);
+    reportEdgeLengths(mesh, out);
+    reportFaceAngles(mesh, out);
+    reportFaceFlatness(mesh, out);
+    reportCellDeterminant(mesh, out);
+    reportConcaveCells(mesh, out);
+    reportFaceWeights(mesh, out);
+    reportVolumeRatio(mesh, out);
 }
 
 void polyhedral(const PolyMesh& mesh, Report& out)
