@@ -73,7 +73,7 @@ foreach(app polyDual checkPolyMesh)
   file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/applications/${app}/*.cpp)
   add_executable(${app} ${app_sources})
 endforeach()
-target_link_libraries(polyDual PRIVATE pd_dual pd_io Boost::program_options)
+target_link_libraries(polyDual PRIVATE pd_dual pd_check pd_io Boost::program_options)
 target_link_libraries(checkPolyMesh PRIVATE pd_check pd_io Boost::program_options)
 
 install(TARGETS polyDual checkPolyMesh RUNTIME DESTINATION bin)

@@ -1,5 +1,6 @@
 // polyDual: converts a tetrahedral (or mixed, or polyhedral) mesh into its polyhedral dual,
 // one polyhedron around every primal vertex, and writes it as an OpenFOAM polyMesh.
+#include "check/meshCheckReport.hpp"
 #include "core/Error.hpp"
 #include "core/Memory.hpp"
 #include "core/Profile.hpp"
@@ -186,7 +187,9 @@ std::optional<int> parseArguments(int argc, char** argv, Settings& s)
         {
             std::cout << options
                       << "\nExit status: 0 success, 1 bad input (message names file and line), 2 "
-                         "bad usage.\n";
+                         "bad usage, 3 the mesh is written but some cells still fail the quality\n"
+                         "limits after repair (named on stderr and written to\n"
+                         "CASE/postProcessing/polyDual/failingCells.vtu).\n";
             return 0;
         }
         const std::string caseForDict = vm.count("case") ? vm["case"].as<std::string>() : ".";
@@ -375,6 +378,10 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
                    dualReport.badCellsAfterRepair);
     else
         fmt::print("  repaired 0 cells (all cells within the quality limits)\n");
+    if (dualReport.cornerSplitCells > 0)
+        fmt::print("  last resort: the cells of {} points split into {} corner pieces (one per "
+                   "primal cell around the point)\n",
+                   dualReport.cornerSplitCells, dualReport.cornerPieces);
     const std::size_t shown = std::min<std::size_t>(dualReport.repairSites.size(), 8);
     for (std::size_t i = 0; i < shown; ++i)
     {
@@ -417,8 +424,47 @@ void printSummary(const RunResult& result, const Settings& s, const Counts& prim
                peakResidentBytes() / 1048576.0);
 }
 
-// Read, dual, write, summary. Throws InputError for bad input.
-void run(const Settings& s)
+// Cells that still fail the quality limits after repair: the mesh is written, but it is not a
+// success. A loud line naming how many and where, the cells in a VTU next to the case (as
+// checkPolyMesh -writeSets writes them), and exit status 3.
+int reportFailingCells(const RunResult& result, const Settings& s)
+{
+    if (s.noDual || s.noRepair || result.dualReport.badCellsAfterRepair == 0) return 0;
+    const PolyMesh& mesh = result.mesh;
+    const CellQuality quality = assessCells(mesh, DualOptions{}.limits);
+    check::CheckOutcome outcome;
+    outcome.name = "qualityLimits";
+    outcome.failed = outcome.counted = true;
+    outcome.entity = "cells";
+    for (label c = 0; c < mesh.nCells(); ++c)
+        if (quality.bad[c]) outcome.ids.push_back(c);
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(s.caseDir) / "postProcessing" / "polyDual";
+    fs::create_directories(dir);
+    const std::string file = (dir / "failingCells.vtu").string();
+    check::MeshCheckResult failing;
+    failing.checks.push_back(outcome);
+    check::writeOffendingCellsVtu(mesh, failing, file);
+    fmt::print(stderr,
+               "polyDual: warning: {} cells still fail the quality limits after repair "
+               "(non-orthogonality {} deg, skewness {}, or a face pyramid not positive; worst "
+               "non-orthogonality {:.1f}, skewness {:.2f}); the mesh is written but not fit to "
+               "solve on; failing cells in {}\n",
+               outcome.ids.size(), DualOptions{}.limits.maxNonOrthogonality,
+               DualOptions{}.limits.maxSkewness, quality.maxNonOrthogonality, quality.maxSkewness,
+               file);
+    const std::size_t shown = std::min<std::size_t>(outcome.ids.size(), 3);
+    for (std::size_t i = 0; i < shown; ++i)
+    {
+        const Vec3& x = mesh.cellCentres()[outcome.ids[i]];
+        fmt::print(stderr, "  failing cell {} at ({:.6g} {:.6g} {:.6g})\n", outcome.ids[i], x.x,
+                   x.y, x.z);
+    }
+    return 3;
+}
+
+// Read, dual, write, summary. Throws InputError for bad input. Returns the exit status.
+int run(const Settings& s)
 {
     StageTimer timer(!s.quiet);
     if (!s.quiet) fmt::print("polyDual: {} -> {}/constant/polyMesh\n", s.input, s.caseDir);
@@ -469,6 +515,7 @@ void run(const Settings& s)
     timer.stop();
 
     printSummary(result, s, primalCounts, primalVolume, timer);
+    return reportFailingCells(result, s);
 }
 
 } // namespace
@@ -480,8 +527,7 @@ int main(int argc, char** argv)
     if (const std::optional<int> status = parseArguments(argc, argv, settings)) return *status;
     try
     {
-        run(settings);
-        return 0;
+        return run(settings);
     }
     catch (const InputError& e)
     {

@@ -21,7 +21,7 @@ struct DualOptions
     bool preserveBoundary = true;
     bool repair = true; // repair cells that fail `limits` (barycentric refinement)
     QualityLimits limits;
-    int maxRepairRounds = 4;
+    int maxRepairRounds = 10; // most meshes need 1-2; the last resort ends the others
     // For duals built piecewise (regions, see buildRegionDual): primal points always kept as
     // dual points, and points whose dual cell is never split (empty = none). Both keep the
     // dual faces on a region interface the same from either side.
@@ -31,6 +31,10 @@ struct DualOptions
     // the point from the start (the repair's last resort, see buildDualMesh): the regions of a
     // piecewise dual agree on it for their interface points.
     std::vector<std::uint8_t> forceSplitPoints;
+    // (nBoundaryFaces or empty) boundary faces whose central point is the face's centroid
+    // whatever the rule: a region interface's faces, so that both sides, and the repair on
+    // either side, place their dual points alike.
+    std::vector<std::uint8_t> centroidBoundaryFaces;
     bool recordPointOrigins = false; // fill DualReport::pointOrigins and cellStart
     // (primal nFaces or empty) internal faces the dual must not cross: internal surfaces.
     // The dual cells of the points on them are split into the two sides (multi-cell points),

@@ -1027,6 +1027,19 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
                                                         in.cls.nSplitEdges + nKept));
         report.liftedCapTets =
             computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
+        const label nInternalFaces = primal.nInternalFaces();
+        for (label b = 0; b < static_cast<label>(options.centroidBoundaryFaces.size()); ++b)
+            if (options.centroidBoundaryFaces[b])
+            {
+                Vec3 area;
+                const auto face = primal.faces[nInternalFaces + b];
+                if (face.size() == 3)
+                    in.boundaryCentres[b] =
+                        triangleCentre(primal.points[face[0]], primal.points[face[1]],
+                                       primal.points[face[2]], CentreRule::centroid);
+                else
+                    faceCentreAndArea(face, primal.points, in.boundaryCentres[b], area);
+            }
     }
 
     in.cutFaces = &options.cutFaces;
@@ -1042,6 +1055,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     // centroids for c's centre and its faces' centres, each piece of a tet is the affine image of
     // a cube's corner: convex, planar faces, valid whatever the shape of the cell it replaces.
     std::vector<bool> cornerSplit(nPoints, false);
+    std::vector<bool> trueCentroid(primal.nCells(), false);     // cells around corner-split points
     std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made when first needed
     auto useCentroidsAt = [&](label p, bool& changed)
     {
@@ -1057,7 +1071,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
                 if (!(x == safe)) x = safe, changed = true;
             }
         for (label c : primal.pointCells()[p])
-            if (!(in.cellCentres[c] == centroidCentres[c]))
+            if (!trueCentroid[c] && !(in.cellCentres[c] == centroidCentres[c]))
                 in.cellCentres[c] = centroidCentres[c], changed = true;
     };
     auto splitIntoCorners = [&](label p, bool& changed)
@@ -1067,6 +1081,18 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         keepPoints.resize(nPoints, 0);
         keepPoints[p] = 1; // the kites between the pieces meet at p
         useCentroidsAt(p, changed);
+        // The cells' true centroids: a cap tet's lifted centre (computeCentralPoints) would
+        // leave the pieces' affine frame.
+        for (label c : primal.pointCells()[p])
+        {
+            const auto v = primal.cellPoints()[c];
+            const Vec3 centroid = v.size() == 4
+                                      ? 0.25 * (primal.points[v[0]] + primal.points[v[1]] +
+                                                primal.points[v[2]] + primal.points[v[3]])
+                                      : primal.cellCentres()[c];
+            trueCentroid[c] = true;
+            if (!(in.cellCentres[c] == centroid)) in.cellCentres[c] = centroid, changed = true;
+        }
         return true;
     };
     auto sectorsFor = [&](label p) -> std::vector<label>
@@ -1159,7 +1185,10 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
                 multiCell[p] = newSplits = changed = true;
                 continue;
             }
-            if (refined[p])
+            // From the third round on, a failing cell goes straight to the last resort: the
+            // cells that fail so late are the neighbours of earlier repairs, and each split is
+            // final (its pieces stay valid whatever is split next to them), so the rounds end.
+            if (refined[p] || round >= 2)
             {
                 // Refined and still failing: split into corner pieces, or, where this side
                 // alone may not, ask the caller to split it on every side.

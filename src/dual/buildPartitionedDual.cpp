@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <omp.h>
 
 namespace pd
 {
@@ -103,9 +104,36 @@ PolyMesh finishZones(PolyMesh dual, KindOf&& kindOf, std::vector<Zone> cellZones
 
 } // namespace
 
+namespace
+{
+
+// Threads for the dual of a mesh of nCells, for as long as it lives: a parallel loop's start
+// and its barriers cost more than a few thousand cells of work gain, and far more on a busy
+// machine, where a waiting thread spins against the one doing the work (measured on a 10k-tet
+// part with four regions: 0.2 s on one thread, 0.8 s on two, 6 s on two beside another job).
+// The output does not depend on the thread count.
+class ThreadsForCells
+{
+  public:
+    explicit ThreadsForCells(label nCells) : saved_(omp_get_max_threads())
+    {
+        constexpr label cellsPerThread = 50000;
+        omp_set_num_threads(std::clamp<int>(static_cast<int>(nCells / cellsPerThread), 1, saved_));
+    }
+    ~ThreadsForCells() { omp_set_num_threads(saved_); }
+    ThreadsForCells(const ThreadsForCells&) = delete;
+    ThreadsForCells& operator=(const ThreadsForCells&) = delete;
+
+  private:
+    int saved_;
+};
+
+} // namespace
+
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition)
 {
+    const ThreadsForCells threads(primal.nCells());
     PartitionedDual out;
     // The usual case, one region and no internal surfaces: no per-cell or per-face work (and
     // memory) beyond the dual's own.

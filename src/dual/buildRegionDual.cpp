@@ -142,6 +142,11 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
         const label nSubPoints = sub.mesh.nPoints();
         regionOptions.keepPoints.assign(nSubPoints, 0);
         regionOptions.noSplitPoints.assign(nSubPoints, 0);
+        regionOptions.centroidBoundaryFaces.assign(sub.mesh.nBoundaryFaces(), 0);
+        for (label b = 0; b < sub.mesh.nBoundaryFaces(); ++b)
+            regionOptions.centroidBoundaryFaces[b] =
+                sub.interfaceRegion[sub.mesh.patchOfFace(sub.mesh.nInternalFaces() + b)] !=
+                NO_INDEX;
         regionOptions.forceSplitPoints.assign(nSubPoints, 0);
         for (label p = 0; p < nSubPoints; ++p)
         {
@@ -337,7 +342,7 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
         report.badCellsAfterRepair = quality.nBad;
         report.maxNonOrthogonality = quality.maxNonOrthogonality;
         report.maxSkewness = quality.maxSkewness;
-        if (pass == 2) return out;
+        if (pass == 1) return out;
         bool more = false;
         auto force = [&](label p)
         {
