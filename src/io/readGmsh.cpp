@@ -775,6 +775,185 @@ class GmshReader
         return true;
     }
 
+    // What the count pass finds in one chunk of element lines (ok false: not for the fast path).
+    struct ElementChunkCount
+    {
+        bool ok = true;
+        long elements = 0;
+        label higherOrder = 0;
+        std::size_t cells = 0, cellValues = 0, faces = 0, faceValues = 0;
+        std::uint64_t firstCellTag = 0;
+        bool consecutiveCellTags = true;
+    };
+    static constexpr std::uint64_t intMax = 2147483647;
+
+    // The count pass over one chunk: only the element number and type of every line.
+    static ElementChunkCount countElementLines(const char* begin, const char* end)
+    {
+        ElementChunkCount c;
+        LineScanner line(begin, end);
+        while (!line.atEnd())
+        {
+            std::uint64_t tag, type;
+            c.ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax;
+            const ElementType et = c.ok ? elementType(static_cast<int>(type)) : ElementType{};
+            c.ok = c.ok && et.dim >= 0;
+            if (!c.ok) break;
+            line.skipLine();
+            ++c.elements;
+            if (et.dim < 2) continue;
+            if (et.higherOrder) ++c.higherOrder;
+            if (et.dim == 3)
+            {
+                if (c.cells == 0)
+                    c.firstCellTag = tag;
+                else if (tag != c.firstCellTag + c.cells)
+                    c.consecutiveCellTags = false;
+                ++c.cells;
+                c.cellValues += static_cast<std::size_t>(et.corners);
+            }
+            else
+            {
+                ++c.faces;
+                c.faceValues += static_cast<std::size_t>(et.corners);
+            }
+        }
+        return c;
+    }
+
+    // Where each chunk's cells, faces and their vertex lists start, relative to the arrays'
+    // sizes before the section (prefix sums of the counts; the last entry is the total).
+    struct ElementPlaces
+    {
+        std::vector<std::size_t> cellAt, cellValueAt, faceAt, faceValueAt;
+    };
+
+    static ElementPlaces elementPlaces(const std::vector<ElementChunkCount>& counts)
+    {
+        const std::size_t nChunks = counts.size();
+        ElementPlaces at{
+            std::vector<std::size_t>(nChunks + 1, 0), std::vector<std::size_t>(nChunks + 1, 0),
+            std::vector<std::size_t>(nChunks + 1, 0), std::vector<std::size_t>(nChunks + 1, 0)};
+        for (std::size_t k = 0; k < nChunks; ++k)
+        {
+            at.cellAt[k + 1] = at.cellAt[k] + counts[k].cells;
+            at.cellValueAt[k + 1] = at.cellValueAt[k] + counts[k].cellValues;
+            at.faceAt[k + 1] = at.faceAt[k] + counts[k].faces;
+            at.faceValueAt[k + 1] = at.faceValueAt[k] + counts[k].faceValues;
+        }
+        return at;
+    }
+
+    // Element numbers that continue the run so far are only counted (addCellTag); whether
+    // this section's do, and the run's first tag afterwards.
+    struct CellTagRun
+    {
+        bool counted;
+        std::uint64_t firstTag;
+        bool anyTag;
+    };
+
+    CellTagRun cellTagRun(const std::vector<ElementChunkCount>& counts) const
+    {
+        CellTagRun run{consecutiveCellTags_, firstCellTag_, nCellTags_ > 0};
+        std::uint64_t nextTag = firstCellTag_ + nCellTags_;
+        for (const ElementChunkCount& c : counts)
+        {
+            if (c.cells == 0) continue;
+            if (!c.consecutiveCellTags || (run.anyTag && c.firstCellTag != nextTag))
+                run.counted = false;
+            if (!run.anyTag) run.firstTag = c.firstCellTag;
+            run.anyTag = true;
+            nextTag = c.firstCellTag + c.cells;
+        }
+        return run;
+    }
+
+    // Sizes of every per-cell and per-face array (to make room, or to undo).
+    void resizeElementArrays(std::size_t nc, std::size_t ncv, std::size_t nf, std::size_t nfv,
+                             std::size_t nt)
+    {
+        cellShape_.resize(nc);
+        cellPhysical_.resize(nc);
+        cellEntity_.resize(nc);
+        cellVertices_.values.resize(ncv);
+        cellVertices_.offsets.resize(nc + 1);
+        boundaryPhysical_.resize(nf);
+        boundaryEntity_.resize(nf);
+        boundaryFaces_.values.resize(nfv);
+        boundaryFaces_.offsets.resize(nf + 1);
+        cellTag_.resize(nt);
+    }
+
+    // The array sizes before the section: where its elements go.
+    struct ElementBase
+    {
+        std::size_t cell, cellValue, face, faceValue, tag;
+    };
+
+    // The fill pass over chunk k: parses its lines straight into their place; false when a
+    // line is not for the fast path (the serial parser then reports it).
+    bool fillElementLines(const char* begin, const char* end, const ElementBase& base,
+                          const ElementPlaces& at, int k, bool countTags,
+                          const std::vector<label>& tagToNode)
+    {
+        std::size_t cell = base.cell + at.cellAt[k], cellValue = base.cellValue + at.cellValueAt[k];
+        std::size_t face = base.face + at.faceAt[k], faceValue = base.faceValue + at.faceValueAt[k];
+        const std::size_t cellEnd = base.cell + at.cellAt[k + 1];
+        const std::size_t faceEnd = base.face + at.faceAt[k + 1];
+        LineScanner line(begin, end);
+        label nodes[64];
+        bool ok = true;
+        while (ok && !line.atEnd())
+        {
+            std::uint64_t tag, type, nTags, t;
+            ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax &&
+                 line.unsignedInt(nTags) && nTags <= 64;
+            const ElementType et = ok ? elementType(static_cast<int>(type)) : ElementType{};
+            ok = ok && et.dim >= 0;
+            int physical = 0, entity = 0;
+            for (std::uint64_t i = 0; ok && i < nTags; ++i)
+            {
+                ok = line.unsignedInt(t) && t <= intMax;
+                if (i == 0) physical = static_cast<int>(t);
+                if (i == 1) entity = static_cast<int>(t);
+            }
+            for (int i = 0; ok && i < et.nodes; ++i)
+            {
+                ok = line.unsignedInt(t) && t < tagToNode.size() && tagToNode[t] != NO_INDEX;
+                if (ok) nodes[i] = tagToNode[t];
+            }
+            ok = ok && line.endLine();
+            if (!ok || et.dim < 2) continue;
+            if (et.dim == 3)
+            {
+                // The count pass read the same types; the guards only keep writes in place.
+                ok = cell < cellEnd;
+                if (!ok) break;
+                cellShape_[cell] = *et.shape;
+                cellPhysical_[cell] = physical;
+                cellEntity_[cell] = entity;
+                if (!countTags) cellTag_[base.tag + cell - base.cell] = tag;
+                std::copy(nodes, nodes + et.corners,
+                          cellVertices_.values.begin() + static_cast<std::ptrdiff_t>(cellValue));
+                cellValue += static_cast<std::size_t>(et.corners);
+                cellVertices_.offsets[++cell] = static_cast<label>(cellValue);
+            }
+            else
+            {
+                ok = face < faceEnd;
+                if (!ok) break;
+                boundaryPhysical_[face] = physical;
+                boundaryEntity_[face] = entity;
+                std::copy(nodes, nodes + et.corners,
+                          boundaryFaces_.values.begin() + static_cast<std::ptrdiff_t>(faceValue));
+                faceValue += static_cast<std::size_t>(et.corners);
+                boundaryFaces_.offsets[++face] = static_cast<label>(faceValue);
+            }
+        }
+        return ok && cell == cellEnd && face == faceEnd;
+    }
+
     // Elements "tag type nTags tags... nodes...", one per line; false (nothing changed) to
     // fall back to the serial parser. Count, then fill: a first pass over each chunk reads
     // only the element number and type of every line, which fixes each chunk's place in the
@@ -788,177 +967,49 @@ class GmshReader
         const std::vector<const char*> cuts =
             splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
-        constexpr std::uint64_t intMax = 2147483647;
-        struct ChunkCount
-        {
-            bool ok = true;
-            long elements = 0;
-            label higherOrder = 0;
-            std::size_t cells = 0, cellValues = 0, faces = 0, faceValues = 0;
-            std::uint64_t firstCellTag = 0;
-            bool consecutiveCellTags = true;
-        };
-        std::vector<ChunkCount> counts(nChunks);
+        std::vector<ElementChunkCount> counts(nChunks);
 #pragma omp parallel for schedule(static, 1)
-        for (int k = 0; k < nChunks; ++k)
-        {
-            ChunkCount& c = counts[k];
-            LineScanner line(cuts[k], cuts[k + 1]);
-            while (!line.atEnd())
-            {
-                std::uint64_t tag, type;
-                c.ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax;
-                const ElementType et = c.ok ? elementType(static_cast<int>(type)) : ElementType{};
-                c.ok = c.ok && et.dim >= 0;
-                if (!c.ok) break;
-                line.skipLine();
-                ++c.elements;
-                if (et.dim < 2) continue;
-                if (et.higherOrder) ++c.higherOrder;
-                if (et.dim == 3)
-                {
-                    if (c.cells == 0)
-                        c.firstCellTag = tag;
-                    else if (tag != c.firstCellTag + c.cells)
-                        c.consecutiveCellTags = false;
-                    ++c.cells;
-                    c.cellValues += static_cast<std::size_t>(et.corners);
-                }
-                else
-                {
-                    ++c.faces;
-                    c.faceValues += static_cast<std::size_t>(et.corners);
-                }
-            }
-        }
+        for (int k = 0; k < nChunks; ++k) counts[k] = countElementLines(cuts[k], cuts[k + 1]);
         long total = 0;
-        for (const ChunkCount& c : counts)
+        for (const ElementChunkCount& c : counts)
         {
             if (!c.ok) return false;
             total += c.elements;
         }
         if (total != n) return false;
 
-        std::vector<std::size_t> cellAt(nChunks + 1, 0), cellValueAt(nChunks + 1, 0),
-            faceAt(nChunks + 1, 0), faceValueAt(nChunks + 1, 0);
-        for (int k = 0; k < nChunks; ++k)
-        {
-            cellAt[k + 1] = cellAt[k] + counts[k].cells;
-            cellValueAt[k + 1] = cellValueAt[k] + counts[k].cellValues;
-            faceAt[k + 1] = faceAt[k] + counts[k].faces;
-            faceValueAt[k + 1] = faceValueAt[k] + counts[k].faceValues;
-        }
-        // Element numbers that continue the run so far are only counted (addCellTag).
-        bool countTags = consecutiveCellTags_;
-        std::uint64_t firstTag = firstCellTag_, nextTag = firstCellTag_ + nCellTags_;
-        bool anyTag = nCellTags_ > 0;
-        for (const ChunkCount& c : counts)
-        {
-            if (c.cells == 0) continue;
-            if (!c.consecutiveCellTags || (anyTag && c.firstCellTag != nextTag)) countTags = false;
-            if (!anyTag) firstTag = c.firstCellTag;
-            anyTag = true;
-            nextTag = c.firstCellTag + c.cells;
-        }
-        if (!countTags && consecutiveCellTags_)
+        const ElementPlaces at = elementPlaces(counts);
+        const CellTagRun tags = cellTagRun(counts);
+        if (!tags.counted && consecutiveCellTags_)
         {
             cellTag_.resize(nCellTags_);
             std::iota(cellTag_.begin(), cellTag_.end(), firstCellTag_);
             consecutiveCellTags_ = false;
         }
 
-        const std::size_t c0 = cellShape_.size(), cv0 = cellVertices_.values.size();
-        const std::size_t f0 = boundaryFaces_.size(), fv0 = boundaryFaces_.values.size();
-        const std::size_t t0 = cellTag_.size();
-        auto resizeAll =
-            [&](std::size_t nc, std::size_t ncv, std::size_t nf, std::size_t nfv, std::size_t nt)
-        {
-            cellShape_.resize(nc);
-            cellPhysical_.resize(nc);
-            cellEntity_.resize(nc);
-            cellVertices_.values.resize(ncv);
-            cellVertices_.offsets.resize(nc + 1);
-            boundaryPhysical_.resize(nf);
-            boundaryEntity_.resize(nf);
-            boundaryFaces_.values.resize(nfv);
-            boundaryFaces_.offsets.resize(nf + 1);
-            cellTag_.resize(nt);
-        };
-        resizeAll(c0 + cellAt.back(), cv0 + cellValueAt.back(), f0 + faceAt.back(),
-                  fv0 + faceValueAt.back(), countTags ? t0 : t0 + cellAt.back());
+        const ElementBase base{cellShape_.size(), cellVertices_.values.size(),
+                               static_cast<std::size_t>(boundaryFaces_.size()),
+                               boundaryFaces_.values.size(), cellTag_.size()};
+        resizeElementArrays(base.cell + at.cellAt.back(), base.cellValue + at.cellValueAt.back(),
+                            base.face + at.faceAt.back(), base.faceValue + at.faceValueAt.back(),
+                            tags.counted ? base.tag : base.tag + at.cellAt.back());
         const std::vector<label>& tagToNode =
             tagToNode_.dense(); // misses fall back to the serial parser
         std::vector<char> chunkOk(nChunks, 1);
 #pragma omp parallel for schedule(static, 1)
         for (int k = 0; k < nChunks; ++k)
-        {
-            std::size_t cell = c0 + cellAt[k], cellValue = cv0 + cellValueAt[k];
-            std::size_t face = f0 + faceAt[k], faceValue = fv0 + faceValueAt[k];
-            const std::size_t cellEnd = c0 + cellAt[k + 1], faceEnd = f0 + faceAt[k + 1];
-            LineScanner line(cuts[k], cuts[k + 1]);
-            label nodes[64];
-            bool ok = true;
-            while (ok && !line.atEnd())
-            {
-                std::uint64_t tag, type, nTags, t;
-                ok = line.unsignedInt(tag) && line.unsignedInt(type) && type <= intMax &&
-                     line.unsignedInt(nTags) && nTags <= 64;
-                const ElementType et = ok ? elementType(static_cast<int>(type)) : ElementType{};
-                ok = ok && et.dim >= 0;
-                int physical = 0, entity = 0;
-                for (std::uint64_t i = 0; ok && i < nTags; ++i)
-                {
-                    ok = line.unsignedInt(t) && t <= intMax;
-                    if (i == 0) physical = static_cast<int>(t);
-                    if (i == 1) entity = static_cast<int>(t);
-                }
-                for (int i = 0; ok && i < et.nodes; ++i)
-                {
-                    ok = line.unsignedInt(t) && t < tagToNode.size() && tagToNode[t] != NO_INDEX;
-                    if (ok) nodes[i] = tagToNode[t];
-                }
-                ok = ok && line.endLine();
-                if (!ok || et.dim < 2) continue;
-                if (et.dim == 3)
-                {
-                    // The count pass read the same types; the guards only keep writes in place.
-                    ok = cell < cellEnd;
-                    if (!ok) break;
-                    cellShape_[cell] = *et.shape;
-                    cellPhysical_[cell] = physical;
-                    cellEntity_[cell] = entity;
-                    if (!countTags) cellTag_[t0 + cell - c0] = tag;
-                    std::copy(nodes, nodes + et.corners,
-                              cellVertices_.values.begin() +
-                                  static_cast<std::ptrdiff_t>(cellValue));
-                    cellValue += static_cast<std::size_t>(et.corners);
-                    cellVertices_.offsets[++cell] = static_cast<label>(cellValue);
-                }
-                else
-                {
-                    ok = face < faceEnd;
-                    if (!ok) break;
-                    boundaryPhysical_[face] = physical;
-                    boundaryEntity_[face] = entity;
-                    std::copy(nodes, nodes + et.corners,
-                              boundaryFaces_.values.begin() +
-                                  static_cast<std::ptrdiff_t>(faceValue));
-                    faceValue += static_cast<std::size_t>(et.corners);
-                    boundaryFaces_.offsets[++face] = static_cast<label>(faceValue);
-                }
-            }
-            chunkOk[k] = ok && cell == cellEnd && face == faceEnd;
-        }
+            chunkOk[k] =
+                fillElementLines(cuts[k], cuts[k + 1], base, at, k, tags.counted, tagToNode);
         if (std::find(chunkOk.begin(), chunkOk.end(), 0) != chunkOk.end())
         {
-            resizeAll(c0, cv0, f0, fv0, t0);
+            resizeElementArrays(base.cell, base.cellValue, base.face, base.faceValue, base.tag);
             return false;
         }
-        for (const ChunkCount& c : counts) info_.higherOrderElements += c.higherOrder;
-        if (countTags && anyTag)
+        for (const ElementChunkCount& c : counts) info_.higherOrderElements += c.higherOrder;
+        if (tags.counted && tags.anyTag)
         {
-            firstCellTag_ = firstTag;
-            nCellTags_ += cellAt.back();
+            firstCellTag_ = tags.firstTag;
+            nCellTags_ += at.cellAt.back();
         }
         in_.jump(end, 1 + n);
         return true;
