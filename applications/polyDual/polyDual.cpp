@@ -429,7 +429,7 @@ void run(const Settings& s)
     timer.stop();
     if (!s.quiet) printInputNotes(inputReport);
 
-    if (!s.noDual && inputReport.format == "OpenFOAM polyMesh")
+    if (!s.noDual && inputReport.kind == InputKind::foamPolyMesh)
         checkPrimalTopology(primal, s.input);
     if (!s.noDual)
         if (const label dropped =

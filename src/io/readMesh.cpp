@@ -18,6 +18,7 @@ PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order)
     if (!fs::exists(path)) throw InputError(path, 0, "no such file or directory");
     if (fs::is_directory(path))
     {
+        report.kind = InputKind::foamPolyMesh;
         report.format = "OpenFOAM polyMesh";
         return readFoamMesh(path);
     }
@@ -30,6 +31,7 @@ PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order)
             PD_PROFILE("parse Gmsh file");
             return readGmsh(path, info);
         }();
+        report.kind = InputKind::gmsh;
         report.format = std::string("Gmsh ") + (info.version < 4 ? "2.2" : "4.1") +
                         (info.binary ? " binary" : " ASCII");
         report.higherOrderElements = info.higherOrderElements;
@@ -41,6 +43,7 @@ PolyMesh readMesh(const std::string& path, InputReport& report, MeshOrder order)
         NetgenInfo info;
         ShapeMesh shapes =
             ext == ".vol" ? readNetgenVol(path, info) : readNetgenNeutral(path, info);
+        report.kind = ext == ".vol" ? InputKind::netgenVol : InputKind::netgenNeutral;
         report.format = ext == ".vol" ? "NETGEN .vol" : "NETGEN neutral";
         report.higherOrderElements = info.higherOrderElements;
         return polyMeshFromShapes(std::move(shapes), path, report.conversion, order);

@@ -1,6 +1,6 @@
 #pragma once
-// Reads any supported input into a PolyMesh: a Gmsh .msh file, a NETGEN .vol/.neu file (when
-// that reader is built), or an OpenFOAM case / polyMesh directory.
+// Reads any supported input into a PolyMesh: a Gmsh .msh file, a NETGEN .vol/.neu file, or an
+// OpenFOAM case / polyMesh directory.
 #include "mesh/PolyMesh.hpp"
 #include "mesh/ShapeMesh.hpp"
 
@@ -9,8 +9,18 @@
 namespace pd
 {
 
+// Which reader read the input: what callers test (the format string is for people).
+enum class InputKind
+{
+    gmsh,
+    netgenVol,
+    netgenNeutral,
+    foamPolyMesh
+};
+
 struct InputReport
 {
+    InputKind kind = InputKind::gmsh;
     std::string format; // "Gmsh 2.2 ASCII", "OpenFOAM polyMesh", ...
     label higherOrderElements = 0;
     ConversionReport conversion;

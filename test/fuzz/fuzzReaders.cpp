@@ -73,7 +73,7 @@ void convert(const std::string& path)
     {
         pd::InputReport report;
         pd::PolyMesh primal = pd::readMesh(path, report);
-        if (report.format == "OpenFOAM polyMesh") pd::checkPrimalTopology(primal, path);
+        if (report.kind == pd::InputKind::foamPolyMesh) pd::checkPrimalTopology(primal, path);
         pd::removeUnusedPoints(primal);
         if (primal.nCells() > 5000) return; // big meshes are the bench's business, not the fuzzer's
         pd::DualReport dualReport;

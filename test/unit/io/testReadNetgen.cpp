@@ -91,6 +91,7 @@ TEST(ReadNetgen, VolPatchesFromBcNamesZonesFromMaterials)
 {
     InputReport report;
     const PolyMesh m = readMesh(writeFile("two.vol", twoTetsVol), report);
+    EXPECT_EQ(report.kind, InputKind::netgenVol);
     EXPECT_EQ(report.format, "NETGEN .vol");
     EXPECT_EQ(m.nCells(), 2);
     EXPECT_EQ(m.nPoints(), 5);
@@ -110,6 +111,7 @@ TEST(ReadNetgen, NeutralPatchesByNumber)
 {
     InputReport report;
     const PolyMesh m = readMesh(writeFile("two.neu", twoTetsNeu), report);
+    EXPECT_EQ(report.kind, InputKind::netgenNeutral);
     EXPECT_EQ(report.format, "NETGEN neutral");
     EXPECT_EQ(m.nCells(), 2);
     ASSERT_EQ(m.patches.size(), 3u);
