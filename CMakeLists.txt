@@ -69,9 +69,14 @@ pd_layer(io pd_mesh)
 pd_layer(check pd_mesh)
 pd_layer(dual pd_check pd_mesh)
 
+# applications/common: the applications' start-up (memory policy: replacement operator new,
+# glibc huge-page re-exec), linked into the applications only, never into the library, the
+# unit tests or the fuzzers (whose sanitizers check the stock allocator).
+file(GLOB common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/applications/common/*.cpp)
 foreach(app polyDual checkPolyMesh)
   file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/applications/${app}/*.cpp)
-  add_executable(${app} ${app_sources})
+  add_executable(${app} ${app_sources} ${common_sources})
+  target_include_directories(${app} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/applications)
 endforeach()
 target_link_libraries(polyDual PRIVATE pd_dual pd_io Boost::program_options)
 target_link_libraries(checkPolyMesh PRIVATE pd_check pd_io Boost::program_options)

@@ -2,8 +2,8 @@
 // ones on any polyMesh. Exit 0 when the mesh passes, 1 when a counted check fails or the mesh
 // cannot be read, 2 on bad usage.
 #include "check/meshCheckReport.hpp"
+#include "common/startUp.hpp"
 #include "core/Error.hpp"
-#include "core/Memory.hpp"
 #include "io/foamMesh.hpp"
 
 #include <boost/program_options.hpp>

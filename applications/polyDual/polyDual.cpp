@@ -1,7 +1,7 @@
 // polyDual: converts a tetrahedral (or mixed, or polyhedral) mesh into its polyhedral dual,
 // one polyhedron around every primal vertex, and writes it as an OpenFOAM polyMesh.
+#include "common/startUp.hpp"
 #include "core/Error.hpp"
-#include "core/Memory.hpp"
 #include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
 #include "dual/DualMesh.hpp"

@@ -1,46 +1,14 @@
-// Memory: peak resident size for the summaries, and the large-allocation policy.
-//
-// Big flat arrays (faces, addressing, geometry: tens to hundreds of MB) are first touched
-// right after allocation, and with 4 KB pages each touch is a page fault: profiling the 2.3M
-// tet run showed a quarter of the CPU time in the kernel's fault path and page zeroing.
-// Allocations of 4 MB and more are therefore advised into transparent huge pages (2 MB),
-// which cuts those faults ~500-fold; the machine's THP mode is "madvise", so nothing else
-// uses them. The replacement operator new keeps malloc/free semantics (operator delete is
-// the default one, which calls free). Sanitizer builds keep the stock allocator, whose
-// new/delete bookkeeping they check. Once the programs re-execute with glibc's huge-page
-// tunable (reexecWithHugePages, below), glibc advises the whole heap itself; the advice here
-// remains for runs without it.
-//
-// glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
-// mmap'd block freed so far, after which blocks of tens of MB come from the heap and stay
-// resident once freed (the stages free and allocate arrays of many sizes). Blocks below the
-// threshold come from the heap and are reused there without the kernel zeroing fresh pages
-// again; blocks above it are mapped and unmapped. Measured (with the heap in huge pages,
-// reexecWithHugePages; msh 4.1 binary, 2 cores): threshold 4 / 8 / 16 / 64 MB: 300k tets
-// 0.24 / 0.20 / 0.19 / 0.19 s, 72 / 74 / 73 / 80 MB; 2.2M tets 1.61 / 1.59 / 1.41 / 1.37 s,
-// 473 / 472 / 480 / 505 MB (msh 2.2: 473 / 486 / 496 / 536 MB). Earlier, without huge pages
-// for the heap, 2.2M tets peaked at 590-606 MB with the default threshold.
-#include "core/Memory.hpp"
+// Memory: the peak resident size for the summaries (declared in core/Stopwatch.hpp). The
+// allocation policy (huge pages, mmap threshold) is the applications' (applications/common).
 #include "core/Stopwatch.hpp"
 
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <malloc.h>
-#include <new>
-#include <string>
-#include <sys/mman.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 namespace pd
 {
-
-namespace
-{
-const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 16 << 20) == 1; }();
-} // namespace
 
 std::size_t peakResidentBytes()
 {
@@ -62,40 +30,4 @@ std::size_t peakResidentBytes()
     return static_cast<std::size_t>(usage.ru_maxrss) * 1024;
 }
 
-void reexecWithHugePages(char** argv)
-{
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-    const char* given = std::getenv("GLIBC_TUNABLES");
-    if (given && std::strstr(given, "glibc.malloc.hugetlb")) return; // set (or the exec happened)
-    const std::string tunables = given ? given : "";
-    const std::string value = (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
-    if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-    execv("/proc/self/exe", argv);
-    // Still here: the exec failed; restore the environment and go on.
-    if (given)
-        setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
-    else
-        unsetenv("GLIBC_TUNABLES");
-#else
-    (void)argv;
-#endif
-}
-
 } // namespace pd
-
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-void* operator new(std::size_t size)
-{
-    void* p = std::malloc(size == 0 ? 1 : size);
-    if (!p) throw std::bad_alloc();
-    constexpr std::uintptr_t hugePage = std::uintptr_t{1} << 21;
-    if (size >= 2 * hugePage)
-    {
-        const auto begin = (reinterpret_cast<std::uintptr_t>(p) + hugePage - 1) & ~(hugePage - 1);
-        const auto end = (reinterpret_cast<std::uintptr_t>(p) + size) & ~(hugePage - 1);
-        if (end > begin)
-            madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only
-    }
-    return p;
-}
-#endif

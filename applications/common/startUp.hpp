@@ -1,6 +1,7 @@
 #pragma once
-// The process's memory policy (core/Memory.cpp): huge pages for the big flat arrays. The peak
-// resident size for summaries is peakResidentBytes() (core/Stopwatch.hpp).
+// The applications' start-up (applications/common/startUp.cpp, linked into polyDual and
+// checkPolyMesh only): the process's memory policy, huge pages for the big flat arrays. The
+// peak resident size for summaries is peakResidentBytes() (core/Stopwatch.hpp).
 
 namespace pd
 {
