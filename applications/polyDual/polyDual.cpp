@@ -1,8 +1,8 @@
 // polyDual: converts a tetrahedral (or mixed, or polyhedral) mesh into its polyhedral dual,
 // one polyhedron around every primal vertex, and writes it as an OpenFOAM polyMesh.
 #include "check/meshCheckReport.hpp"
+#include "common/startUp.hpp"
 #include "core/Error.hpp"
-#include "core/Memory.hpp"
 #include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
 #include "dual/DualMesh.hpp"
@@ -475,7 +475,7 @@ int run(const Settings& s)
     timer.stop();
     if (!s.quiet) printInputNotes(inputReport);
 
-    if (!s.noDual && inputReport.format == "OpenFOAM polyMesh")
+    if (!s.noDual && inputReport.kind == InputKind::foamPolyMesh)
         checkPrimalTopology(primal, s.input);
     if (!s.noDual)
         if (const label dropped =
