@@ -134,7 +134,8 @@ class CheckPolyMeshAgreesWithCheckMesh(unittest.TestCase):
                 case = cls.case("%s_%s" % (name, variant))
                 shutil.rmtree(case)
                 shutil.copytree(tet, case)
-                t.openfoam("polyDualMesh -case %s 30 -overwrite%s" % (case, flags))
+                # In the case: polyDualMesh writes featureEdges.obj etc. into its working directory.
+                t.openfoam("polyDualMesh -case %s 30 -overwrite%s" % (case, flags), cwd=case)
             t.polyDual(msh, "-case", cls.case(name + "_pd"))
         t.polyDual(cube, "-case", cls.case("cube_pd_ascii_gz"), "-format", "ascii", "-compress")
         t.polyDual(cls.cases["cube_pd"], "-case", cls.case("cube_pd_dual_of_dual"))
