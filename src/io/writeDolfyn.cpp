@@ -34,8 +34,8 @@ long i8(long v)
     return v;
 }
 
-// A real for '1pe16.9': a decimal point and an exponent always (formats/dolfyn.md), two exponent
-// digits (Fortran drops the 'E' for three), so magnitudes below 1e-99 are written as zero.
+// A real for '1pe16.9': a decimal point and an exponent always (../shared/formats/dolfyn.md), two
+// exponent digits (Fortran drops the 'E' for three), so magnitudes below 1e-99 are written as zero.
 double e16(double v)
 {
     if (!std::isfinite(v) || std::abs(v) >= 1e99)
@@ -43,7 +43,7 @@ double e16(double v)
     return std::abs(v) < 1e-99 ? 0.0 : v;
 }
 
-// Geometry the DOLFYN solver reads, by the formulas of formats/dolfyn.md.
+// Geometry the DOLFYN solver reads, by the formulas of ../shared/formats/dolfyn.md.
 struct DolfynGeometry
 {
     std::vector<Vec3> cellCentre;     // (nCells) vertex average
@@ -314,7 +314,8 @@ std::string dgeFile(const PolyMesh& mesh, const DolfynGeometry& g, const std::ve
 }
 
 // ------------------------------------------------------------------ preprocessor input
-// .cel vertex layout of each shape: positions into the Gmsh-ordered corners (formats/dolfyn.md).
+// .cel vertex layout of each shape: positions into the Gmsh-ordered corners
+// (../shared/formats/dolfyn.md).
 constexpr int celLayout[4][8] = {
     {0, 1, 2, 2, 3, 3, 3, 3}, // tet      1 2 3 3 4 4 4 4
     {0, 1, 2, 3, 4, 4, 4, 4}, // pyramid  1 2 3 4 5 5 5 5

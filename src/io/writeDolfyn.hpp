@@ -1,7 +1,7 @@
 #pragma once
-// DOLFYN writer (formats/dolfyn.md, DOLFYN 0.527): the preprocessor's input NAME.vrt (vertices),
-// NAME.cel (cells as 8 vertices, shapes by repetition), NAME.bnd (boundary faces, region),
-// NAME.inp (region names) for meshes of tets, pyramids, prisms and hexes; and the solver's
+// DOLFYN writer (../shared/formats/dolfyn.md, DOLFYN 0.527): the preprocessor's input NAME.vrt
+// (vertices), NAME.cel (cells as 8 vertices, shapes by repetition), NAME.bnd (boundary faces,
+// region), NAME.inp (region names) for meshes of tets, pyramids, prisms and hexes; and the solver's
 // geometry NAME.dge (ASCII or gfortran-unformatted binary) for any mesh. A mesh beyond stock
 // 0.527 (faces of more than 4 vertices, cells of more than 12 faces, 10 in ASCII) gets the
 // n-gon layout of NAME.dge: sections `cfn:`/`fcn:` instead of `cf:`/`fc:` (README).

@@ -94,7 +94,7 @@ class PolyMesh
     const labelCompactList& cellFaces() const;  // (nCells) faces of the cell
     const labelCompactList& cellPoints() const; // (nCells) points of the cell
 
-    // Derived geometry (OpenFOAM's formulas, see formats/openfoam-polymesh.md).
+    // Derived geometry (OpenFOAM's formulas, see ../shared/formats/openfoam-polymesh.md).
     const std::vector<Vec3>& faceCentres() const;   // (nFaces)
     const std::vector<Vec3>& faceAreas() const;     // (nFaces) area vectors
     const std::vector<Vec3>& cellCentres() const;   // (nCells)

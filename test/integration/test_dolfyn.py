@@ -1,5 +1,5 @@
 """Issue 6: DOLFYN output. The .dge values (cell centres, volumes, face area vectors, face
-centres, lambda, wall distance) must equal those the formulas of formats/dolfyn.md give, computed
+centres, lambda, wall distance) must equal those the formulas of ../shared/formats/dolfyn.md give, computed
 here in numpy from the polyMesh polyDual wrote (read by pdtest's independent reader); the fixed
 Fortran formats are read by column, as DOLFYN's reader does. Meshes: a Gmsh tet mesh (primal),
 the dual of a structured Gmsh hex block (all hexahedra), and the polyhedral dual of the tet mesh
@@ -17,7 +17,7 @@ import pdtest as t
 CUBE = os.path.join(t.GEOMETRY, "cube.geo")
 HEXBLOCK = os.path.join(t.GEOMETRY, "hexblock.geo")
 
-# DOLFYN hex faces in .cel numbering (formats/dolfyn.md), 0-based.
+# DOLFYN hex faces in .cel numbering (../shared/formats/dolfyn.md), 0-based.
 DOLFYN_HEX_FACES = [(0, 1, 2, 3), (4, 5, 6, 7), (0, 1, 5, 4), (3, 2, 6, 7), (0, 4, 7, 3), (1, 5, 6, 2)]
 
 
@@ -174,7 +174,7 @@ def read_dge_binary(path):
 # ------------------------------------------------------------------ the formulas of dolfyn.md
 
 class Expected:
-    """What formats/dolfyn.md says the .dge holds, computed from a polyMesh."""
+    """What ../shared/formats/dolfyn.md says the .dge holds, computed from a polyMesh."""
 
     def __init__(self, case):
         m = t.PolyMeshData(case)
