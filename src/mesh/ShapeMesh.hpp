@@ -4,9 +4,8 @@
 //   points             (nPoints)
 //   cellShape          (nCells)          tet, pyramid, prism or hex, Gmsh vertex order
 //   cellVertices       (nCells) CSR      corner vertices
-//   cellTag            (nCells or 0)     the element's number in the file, for messages (when
-//   empty:
-//                                        firstCellTag + c)
+//   cellTag            (nCells or 0)     the element's number in the file, for messages
+//                                        (when empty: firstCellTag + c)
 //   cellRegion         (nCells)          index into regionNames, NO_INDEX when none
 //   boundaryFaces      (nElements) CSR   triangle / quad loops of the surface elements
 //   boundaryPatch      (nElements)       index into patchNames
