@@ -84,25 +84,25 @@ void addReport(DualReport& total, const DualReport& r, const std::vector<label>&
 namespace
 {
 
-// One pass over the regions: each region's dual (the points in forceSplit split into corner
-// pieces on every side), joined. cellPoint: (merged nCells) the primal point of each cell;
-// unsplitBad: primal points a region could not repair alone.
-RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cellRegion,
-                           const std::vector<std::string>& names, const DualOptions& options,
-                           const std::vector<std::uint8_t>& forceSplit, DualReport& report,
-                           bool keepRegionMeshes, std::vector<label>& cellPoint,
-                           std::vector<label>& unsplitBad)
+// Points on an interface are never split (their interface faces must be the same from both
+// sides); where an interface meets another surface (a patch, another interface) they are kept
+// in every region, as the sides may see different numbers of patches there.
+struct InterfacePoints
 {
-    const label nRegions = static_cast<label>(names.size());
+    std::vector<std::uint8_t> onInterface; // (primal nPoints)
+    std::vector<std::uint8_t> keep;        // (primal nPoints)
+};
+
+InterfacePoints interfacePoints(const PolyMesh& primal, const std::vector<label>& cellRegion,
+                                label nRegions)
+{
     const label nPrimalPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
-    RegionDual out;
-    out.names = names;
-
-    // Points on an interface are never split (their interface faces must be the same from
-    // both sides); where an interface meets another surface (a patch, another interface) they
-    // are kept in every region, as the sides may see different numbers of patches there.
-    std::vector<std::uint8_t> onInterface(nPrimalPoints, 0), keep(nPrimalPoints, 0);
+    InterfacePoints out;
+    std::vector<std::uint8_t>& onInterface = out.onInterface;
+    std::vector<std::uint8_t>& keep = out.keep;
+    onInterface.assign(nPrimalPoints, 0);
+    keep.assign(nPrimalPoints, 0);
     std::vector<label> firstPair(nPrimalPoints, NO_INDEX);
     for (label f = 0; f < nInternal; ++f)
     {
@@ -121,174 +121,170 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
     for (label f = nInternal; f < primal.nFaces(); ++f)
         for (label p : primal.faces[f])
             if (onInterface[p]) keep[p] = 1;
+    return out;
+}
 
-    SharedPoints shared;
-    shared.ofPoint.assign(nPrimalPoints, NO_INDEX);
-    std::vector<Vec3> points;
-    FaceSet set;
-    std::map<std::vector<label>, PendingFace> pending;
-    std::vector<label> cellStart{0};
-    out.regions.resize(keepRegionMeshes ? nRegions : 0);
-
-    for (label r = 0; r < nRegions; ++r)
+// The region's dual options: its interface points kept / never split alone, the forced ones
+// split, its interface faces' dual points on their centroids.
+DualOptions regionDualOptions(const DualOptions& options, const RegionSubset& sub,
+                              const InterfacePoints& iface,
+                              const std::vector<std::uint8_t>& forceSplit)
+{
+    DualOptions regionOptions = options;
+    const label nSubPoints = sub.mesh.nPoints();
+    regionOptions.keepPoints.assign(nSubPoints, 0);
+    regionOptions.noSplitPoints.assign(nSubPoints, 0);
+    regionOptions.centroidBoundaryFaces.assign(sub.mesh.nBoundaryFaces(), 0);
+    for (label b = 0; b < sub.mesh.nBoundaryFaces(); ++b)
+        regionOptions.centroidBoundaryFaces[b] =
+            sub.interfaceRegion[sub.mesh.patchOfFace(sub.mesh.nInternalFaces() + b)] != NO_INDEX;
+    regionOptions.forceSplitPoints.assign(nSubPoints, 0);
+    for (label p = 0; p < nSubPoints; ++p)
     {
-        RegionSubset sub = subsetRegion(primal, cellRegion, r, names);
-        if (sub.cellMap.empty())
+        regionOptions.keepPoints[p] = iface.keep[sub.pointMap[p]];
+        regionOptions.noSplitPoints[p] = iface.onInterface[sub.pointMap[p]];
+        regionOptions.forceSplitPoints[p] = forceSplit[sub.pointMap[p]];
+    }
+    regionOptions.recordPointOrigins = true;
+    return regionOptions;
+}
+
+// The merged index of each of a region dual's points: the shared ones (by what they are the dual
+// point of) once, the others appended to `points` as they are.
+std::vector<label> mergeRegionPoints(const PolyMesh& dual, const DualReport& regionReport,
+                                     const RegionSubset& sub, SharedPoints& shared,
+                                     std::vector<Vec3>& points)
+{
+    // Points: the shared ones once, the others as they are.
+    const auto& origins = regionReport.pointOrigins;
+    PD_ASSERT(origins.size() == dual.points.size());
+    const label subInternal = sub.mesh.nInternalFaces();
+    std::vector<label> mergedPoint(dual.points.size());
+    std::vector<label> key;
+    for (std::size_t i = 0; i < origins.size(); ++i)
+    {
+        const DualPointOrigin& o = origins[i];
+        label* slot = nullptr;
+        switch (o.kind)
         {
-            cellStart.push_back(cellStart.back());
+        case DualPointKind::cellCentre:
+            break;
+        case DualPointKind::faceCentre:
+            if (o.a >= subInternal && sub.interfaceRegion[sub.mesh.patchOfFace(o.a)] != NO_INDEX)
+            {
+                key.clear();
+                for (label v : sub.mesh.faces[o.a]) key.push_back(sub.pointMap[v]);
+                std::sort(key.begin(), key.end());
+                slot = &shared.ofFace.try_emplace(key, NO_INDEX).first->second;
+            }
+            break;
+        case DualPointKind::edgeMidpoint:
+        {
+            label a = sub.pointMap[o.a], b = sub.pointMap[o.b];
+            if (a > b) std::swap(a, b);
+            slot = &shared.ofEdge
+                        .try_emplace(static_cast<std::uint64_t>(a) << 32 |
+                                         static_cast<std::uint32_t>(b),
+                                     NO_INDEX)
+                        .first->second;
+            break;
+        }
+        case DualPointKind::primalPoint:
+            slot = &shared.ofPoint[sub.pointMap[o.a]];
+            break;
+        }
+        if (slot && *slot != NO_INDEX)
+        {
+            mergedPoint[i] = *slot;
             continue;
         }
-        DualOptions regionOptions = options;
-        const label nSubPoints = sub.mesh.nPoints();
-        regionOptions.keepPoints.assign(nSubPoints, 0);
-        regionOptions.noSplitPoints.assign(nSubPoints, 0);
-        regionOptions.centroidBoundaryFaces.assign(sub.mesh.nBoundaryFaces(), 0);
-        for (label b = 0; b < sub.mesh.nBoundaryFaces(); ++b)
-            regionOptions.centroidBoundaryFaces[b] =
-                sub.interfaceRegion[sub.mesh.patchOfFace(sub.mesh.nInternalFaces() + b)] !=
-                NO_INDEX;
-        regionOptions.forceSplitPoints.assign(nSubPoints, 0);
-        for (label p = 0; p < nSubPoints; ++p)
-        {
-            regionOptions.keepPoints[p] = keep[sub.pointMap[p]];
-            regionOptions.noSplitPoints[p] = onInterface[sub.pointMap[p]];
-            regionOptions.forceSplitPoints[p] = forceSplit[sub.pointMap[p]];
-        }
-        regionOptions.recordPointOrigins = true;
-        DualReport regionReport;
-        PolyMesh dual = buildDualMesh(sub.mesh, regionOptions, regionReport);
-        addReport(report, regionReport, sub.pointMap);
-        for (label p : regionReport.unsplitBadPoints) unsplitBad.push_back(sub.pointMap[p]);
-        for (label p = 0; p < nSubPoints; ++p)
-            for (label d = regionReport.cellStart[p]; d < regionReport.cellStart[p + 1]; ++d)
-                cellPoint.push_back(sub.pointMap[p]);
-
-        // Points: the shared ones once, the others as they are.
-        const auto& origins = regionReport.pointOrigins;
-        PD_ASSERT(origins.size() == dual.points.size());
-        const label subInternal = sub.mesh.nInternalFaces();
-        std::vector<label> mergedPoint(dual.points.size());
-        std::vector<label> key;
-        for (std::size_t i = 0; i < origins.size(); ++i)
-        {
-            const DualPointOrigin& o = origins[i];
-            label* slot = nullptr;
-            switch (o.kind)
-            {
-            case DualPointKind::cellCentre:
-                break;
-            case DualPointKind::faceCentre:
-                if (o.a >= subInternal &&
-                    sub.interfaceRegion[sub.mesh.patchOfFace(o.a)] != NO_INDEX)
-                {
-                    key.clear();
-                    for (label v : sub.mesh.faces[o.a]) key.push_back(sub.pointMap[v]);
-                    std::sort(key.begin(), key.end());
-                    slot = &shared.ofFace.try_emplace(key, NO_INDEX).first->second;
-                }
-                break;
-            case DualPointKind::edgeMidpoint:
-            {
-                label a = sub.pointMap[o.a], b = sub.pointMap[o.b];
-                if (a > b) std::swap(a, b);
-                slot = &shared.ofEdge
-                            .try_emplace(static_cast<std::uint64_t>(a) << 32 |
-                                             static_cast<std::uint32_t>(b),
-                                         NO_INDEX)
-                            .first->second;
-                break;
-            }
-            case DualPointKind::primalPoint:
-                slot = &shared.ofPoint[sub.pointMap[o.a]];
-                break;
-            }
-            if (slot && *slot != NO_INDEX)
-            {
-                mergedPoint[i] = *slot;
-                continue;
-            }
-            mergedPoint[i] = static_cast<label>(points.size());
-            points.push_back(dual.points[i]);
-            if (slot) *slot = mergedPoint[i];
-        }
-
-        // Faces: internal and patch faces as they are; interface faces paired with the other
-        // side's.
-        const label offset = cellStart.back();
-        const label nDualInternal = dual.nInternalFaces();
-        const std::vector<label> dualPatch = dual.boundaryFacePatch();
-        std::vector<label> loop;
-        for (label f = 0; f < dual.nFaces(); ++f)
-        {
-            loop.clear();
-            for (label v : dual.faces[f]) loop.push_back(mergedPoint[v]);
-            const label back = dual.owner[f] + offset;
-            if (f < nDualInternal)
-            {
-                set.faces.appendRow(loop.begin(), loop.end());
-                set.backCell.push_back(back);
-                set.frontCell.push_back(dual.neighbour[f] + offset);
-                set.patch.push_back(NO_INDEX);
-                continue;
-            }
-            const label patch = dualPatch[f - nDualInternal];
-            if (sub.interfaceRegion[patch] == NO_INDEX)
-            {
-                set.faces.appendRow(loop.begin(), loop.end());
-                set.backCell.push_back(back);
-                set.frontCell.push_back(NO_INDEX);
-                set.patch.push_back(patch); // the primal's patches come first in every region
-                continue;
-            }
-            std::vector<label> sorted = loop;
-            std::sort(sorted.begin(), sorted.end());
-            auto it = pending.find(sorted);
-            if (it == pending.end())
-            {
-                pending.emplace(std::move(sorted), PendingFace{loop, back});
-                continue;
-            }
-            set.faces.appendRow(it->second.loop.begin(), it->second.loop.end());
-            set.backCell.push_back(it->second.cell);
-            set.frontCell.push_back(back);
-            set.patch.push_back(NO_INDEX);
-            pending.erase(it);
-        }
-        cellStart.push_back(offset + dual.nCells());
-        if (keepRegionMeshes)
-        {
-            // Each region's mesh on its own: only the patches it has faces on.
-            // Interfaces become mappedWall patch pairs, each naming its partner, as OpenFOAM's
-            // splitMeshRegions writes them for multi-region solvers.
-            std::vector<Patch> kept;
-            for (std::size_t i = 0; i < dual.patches.size(); ++i)
-            {
-                Patch p = dual.patches[i];
-                if (p.size == 0) continue;
-                if (const label other = sub.interfaceRegion[i]; other != NO_INDEX)
-                {
-                    p.type = "mappedWall";
-                    p.inGroups = {"wall"};
-                    p.entries = {{"sampleMode", "nearestPatchFace"},
-                                 {"sampleRegion", names[other]},
-                                 {"samplePatch", names[other] + "_to_" + names[r]}};
-                }
-                kept.push_back(std::move(p));
-            }
-            dual.patches = std::move(kept);
-            out.regions[r] = std::move(dual);
-        }
+        mergedPoint[i] = static_cast<label>(points.size());
+        points.push_back(dual.points[i]);
+        if (slot) *slot = mergedPoint[i];
     }
-    if (!pending.empty())
-        throw std::logic_error("region dual: " + std::to_string(pending.size()) +
-                               " interface faces have no partner on the other side (the two "
-                               "regions' duals differ there)");
+    return mergedPoint;
+}
 
-    std::vector<Patch> patches = emptyPatches(primal.patches);
-    out.merged = orderFaces(std::move(points), std::move(set), std::move(patches));
+// The region dual's faces into the joined set (cells offset by `offset`): internal and patch
+// faces as they are, interface faces paired with the other side's (`pending` until it comes).
+void appendRegionFaces(const PolyMesh& dual, const RegionSubset& sub,
+                       const std::vector<label>& mergedPoint, label offset, FaceSet& set,
+                       std::map<std::vector<label>, PendingFace>& pending)
+{
+    // Faces: internal and patch faces as they are; interface faces paired with the other
+    // side's.
+    const label nDualInternal = dual.nInternalFaces();
+    const std::vector<label> dualPatch = dual.boundaryFacePatch();
+    std::vector<label> loop;
+    for (label f = 0; f < dual.nFaces(); ++f)
+    {
+        loop.clear();
+        for (label v : dual.faces[f]) loop.push_back(mergedPoint[v]);
+        const label back = dual.owner[f] + offset;
+        if (f < nDualInternal)
+        {
+            set.faces.appendRow(loop.begin(), loop.end());
+            set.backCell.push_back(back);
+            set.frontCell.push_back(dual.neighbour[f] + offset);
+            set.patch.push_back(NO_INDEX);
+            continue;
+        }
+        const label patch = dualPatch[f - nDualInternal];
+        if (sub.interfaceRegion[patch] == NO_INDEX)
+        {
+            set.faces.appendRow(loop.begin(), loop.end());
+            set.backCell.push_back(back);
+            set.frontCell.push_back(NO_INDEX);
+            set.patch.push_back(patch); // the primal's patches come first in every region
+            continue;
+        }
+        std::vector<label> sorted = loop;
+        std::sort(sorted.begin(), sorted.end());
+        auto it = pending.find(sorted);
+        if (it == pending.end())
+        {
+            pending.emplace(std::move(sorted), PendingFace{loop, back});
+            continue;
+        }
+        set.faces.appendRow(it->second.loop.begin(), it->second.loop.end());
+        set.backCell.push_back(it->second.cell);
+        set.frontCell.push_back(back);
+        set.patch.push_back(NO_INDEX);
+        pending.erase(it);
+    }
+}
 
-    // Zones: the regions' cells, and the faces between cells of different regions.
-    PolyMesh& m = out.merged;
+// Region r's mesh on its own: only the patches it has faces on. Interfaces become mappedWall
+// patch pairs, each naming its partner, as OpenFOAM's splitMeshRegions writes them for
+// multi-region solvers.
+PolyMesh regionMeshOnItsOwn(PolyMesh dual, const RegionSubset& sub,
+                            const std::vector<std::string>& names, label r)
+{
+    std::vector<Patch> kept;
+    for (std::size_t i = 0; i < dual.patches.size(); ++i)
+    {
+        Patch p = dual.patches[i];
+        if (p.size == 0) continue;
+        if (const label other = sub.interfaceRegion[i]; other != NO_INDEX)
+        {
+            p.type = "mappedWall";
+            p.inGroups = {"wall"};
+            p.entries = {{"sampleMode", "nearestPatchFace"},
+                         {"sampleRegion", names[other]},
+                         {"samplePatch", names[other] + "_to_" + names[r]}};
+        }
+        kept.push_back(std::move(p));
+    }
+    dual.patches = std::move(kept);
+    return dual;
+}
+
+// The joined mesh's zones: the regions' cells (cellStart: the first cell of each region), and
+// the faces between cells of different regions.
+void addRegionZones(PolyMesh& m, const std::vector<label>& cellStart,
+                    const std::vector<std::string>& names)
+{
+    const label nRegions = static_cast<label>(names.size());
     std::vector<label> regionOfCell(cellStart.back());
     for (label r = 0; r < nRegions; ++r)
     {
@@ -313,6 +309,62 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
         z.flipMap.push_back(ro != pair.first);
     }
     for (auto& [pair, z] : faceZones) m.faceZones.push_back(std::move(z));
+}
+
+// One pass over the regions: each region's dual (the points in forceSplit split into corner
+// pieces on every side), joined. cellPoint: (merged nCells) the primal point of each cell;
+// unsplitBad: primal points a region could not repair alone.
+RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cellRegion,
+                           const std::vector<std::string>& names, const DualOptions& options,
+                           const std::vector<std::uint8_t>& forceSplit, DualReport& report,
+                           bool keepRegionMeshes, std::vector<label>& cellPoint,
+                           std::vector<label>& unsplitBad)
+{
+    const label nRegions = static_cast<label>(names.size());
+    RegionDual out;
+    out.names = names;
+    const InterfacePoints iface = interfacePoints(primal, cellRegion, nRegions);
+
+    SharedPoints shared;
+    shared.ofPoint.assign(primal.nPoints(), NO_INDEX);
+    std::vector<Vec3> points;
+    FaceSet set;
+    std::map<std::vector<label>, PendingFace> pending;
+    std::vector<label> cellStart{0};
+    out.regions.resize(keepRegionMeshes ? nRegions : 0);
+
+    for (label r = 0; r < nRegions; ++r)
+    {
+        RegionSubset sub = subsetRegion(primal, cellRegion, r, names);
+        if (sub.cellMap.empty())
+        {
+            cellStart.push_back(cellStart.back());
+            continue;
+        }
+        const DualOptions regionOptions = regionDualOptions(options, sub, iface, forceSplit);
+        DualReport regionReport;
+        PolyMesh dual = buildDualMesh(sub.mesh, regionOptions, regionReport);
+        addReport(report, regionReport, sub.pointMap);
+        for (label p : regionReport.unsplitBadPoints) unsplitBad.push_back(sub.pointMap[p]);
+        for (label p = 0; p < sub.mesh.nPoints(); ++p)
+            for (label d = regionReport.cellStart[p]; d < regionReport.cellStart[p + 1]; ++d)
+                cellPoint.push_back(sub.pointMap[p]);
+
+        const std::vector<label> mergedPoint =
+            mergeRegionPoints(dual, regionReport, sub, shared, points);
+        const label offset = cellStart.back();
+        appendRegionFaces(dual, sub, mergedPoint, offset, set, pending);
+        cellStart.push_back(offset + dual.nCells());
+        if (keepRegionMeshes) out.regions[r] = regionMeshOnItsOwn(std::move(dual), sub, names, r);
+    }
+    if (!pending.empty())
+        throw std::logic_error("region dual: " + std::to_string(pending.size()) +
+                               " interface faces have no partner on the other side (the two "
+                               "regions' duals differ there)");
+
+    std::vector<Patch> patches = emptyPatches(primal.patches);
+    out.merged = orderFaces(std::move(points), std::move(set), std::move(patches));
+    addRegionZones(out.merged, cellStart, names);
     return out;
 }
 
