@@ -1000,6 +1000,75 @@ void applySectors(const PolyMesh& primal, const std::vector<bool>& multiCell, Se
 
 } // namespace
 
+namespace
+{
+
+// The central points of the primal's cells and boundary faces by the options' rule (the
+// interfaces' faces on centroids), with room for the dual points the assembly appends.
+void placeCentralPoints(const PolyMesh& primal, const DualOptions& options, DualInputs& in,
+                        DualReport& report)
+{
+    PD_PROFILE("central points");
+    // The cell centres become the dual's first points and the assembly appends the rest:
+    // room for all of them up front spares it a reallocation of the whole array.
+    const auto nKept = std::count_if(in.cls.keepPoint.begin(), in.cls.keepPoint.end(),
+                                     [](std::uint8_t k) { return k != 0; });
+    in.cellCentres.reserve(static_cast<std::size_t>(primal.nCells() + primal.nBoundaryFaces() +
+                                                    in.cls.nSplitEdges + nKept));
+    report.liftedCapTets =
+        computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
+    const label nInternalFaces = primal.nInternalFaces();
+    for (label b = 0; b < static_cast<label>(options.centroidBoundaryFaces.size()); ++b)
+        if (options.centroidBoundaryFaces[b])
+        {
+            Vec3 area;
+            const auto face = primal.faces[nInternalFaces + b];
+            if (face.size() == 3)
+                in.boundaryCentres[b] =
+                    triangleCentre(primal.points[face[0]], primal.points[face[1]],
+                                   primal.points[face[2]], CentreRule::centroid);
+            else
+                faceCentreAndArea(face, primal.points, in.boundaryCentres[b], area);
+        }
+}
+
+// What the repair did, into the report: the cells repaired (sites), the re-entrant splits,
+// the internal surfaces' sides and the corner pieces apart, the face centres inserted, and the
+// final figures.
+void reportRepairs(const PolyMesh& primal, const DualOptions& options, const CellSplit& split,
+                   const std::vector<bool>& repaired, const std::vector<bool>& multiCell,
+                   const std::vector<bool>& cornerSplit,
+                   const std::vector<std::vector<label>>& surfaceSectors,
+                   const std::vector<bool>& insert, const CellQuality& quality, DualReport& report)
+{
+    const label nPoints = primal.nPoints();
+    if (options.recordPointOrigins) report.cellStart = split.cellStart;
+    report.repairedCells = static_cast<label>(std::count(repaired.begin(), repaired.end(), true));
+    for (label p = 0; p < nPoints; ++p)
+        if (repaired[p]) report.repairSites.push_back({p, primal.points[p], multiCell[p]});
+    // Re-entrant repairs and internal-surface sides are reported apart.
+    report.splitCells = report.splitPieces = report.surfacePoints = 0;
+    for (label p = 0; p < nPoints; ++p)
+    {
+        if (!multiCell[p]) continue;
+        if (cornerSplit[p])
+        {
+            ++report.cornerSplitCells;
+            report.cornerPieces += split.cellStart[p + 1] - split.cellStart[p];
+            continue;
+        }
+        const bool surface = !surfaceSectors.empty() && !surfaceSectors[p].empty();
+        (surface ? report.surfacePoints : report.splitCells) += 1;
+        if (!surface) report.splitPieces += split.cellStart[p + 1] - split.cellStart[p];
+    }
+    report.insertedFaceCentres = static_cast<label>(std::count(insert.begin(), insert.end(), true));
+    report.badCellsAfterRepair = quality.nBad;
+    report.maxNonOrthogonality = quality.maxNonOrthogonality;
+    report.maxSkewness = quality.maxSkewness;
+}
+
+} // namespace
+
 PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualReport& report)
 {
     const label nPoints = primal.nPoints();
@@ -1017,30 +1086,7 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     report.featureEdges = in.cls.nFeatureEdges;
     report.featurePoints = in.cls.nFeaturePoints;
     report.splitEdges = in.cls.nSplitEdges;
-    {
-        PD_PROFILE("central points");
-        // The cell centres become the dual's first points and the assembly appends the rest:
-        // room for all of them up front spares it a reallocation of the whole array.
-        const auto nKept = std::count_if(in.cls.keepPoint.begin(), in.cls.keepPoint.end(),
-                                         [](std::uint8_t k) { return k != 0; });
-        in.cellCentres.reserve(static_cast<std::size_t>(primal.nCells() + primal.nBoundaryFaces() +
-                                                        in.cls.nSplitEdges + nKept));
-        report.liftedCapTets =
-            computeCentralPoints(primal, options.centre, in.cellCentres, in.boundaryCentres);
-        const label nInternalFaces = primal.nInternalFaces();
-        for (label b = 0; b < static_cast<label>(options.centroidBoundaryFaces.size()); ++b)
-            if (options.centroidBoundaryFaces[b])
-            {
-                Vec3 area;
-                const auto face = primal.faces[nInternalFaces + b];
-                if (face.size() == 3)
-                    in.boundaryCentres[b] =
-                        triangleCentre(primal.points[face[0]], primal.points[face[1]],
-                                       primal.points[face[2]], CentreRule::centroid);
-                else
-                    faceCentreAndArea(face, primal.points, in.boundaryCentres[b], area);
-            }
-    }
+    placeCentralPoints(primal, options, in, report);
 
     in.cutFaces = &options.cutFaces;
     CellSplit split = unsplit(nPoints);
@@ -1227,29 +1273,8 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         quality = assessCells(dual, options.limits);
         ++report.repairRounds;
     }
-    if (options.recordPointOrigins) report.cellStart = split.cellStart;
-    report.repairedCells = static_cast<label>(std::count(repaired.begin(), repaired.end(), true));
-    for (label p = 0; p < nPoints; ++p)
-        if (repaired[p]) report.repairSites.push_back({p, primal.points[p], multiCell[p]});
-    // Re-entrant repairs and internal-surface sides are reported apart.
-    report.splitCells = report.splitPieces = report.surfacePoints = 0;
-    for (label p = 0; p < nPoints; ++p)
-    {
-        if (!multiCell[p]) continue;
-        if (cornerSplit[p])
-        {
-            ++report.cornerSplitCells;
-            report.cornerPieces += split.cellStart[p + 1] - split.cellStart[p];
-            continue;
-        }
-        const bool surface = !surfaceSectors.empty() && !surfaceSectors[p].empty();
-        (surface ? report.surfacePoints : report.splitCells) += 1;
-        if (!surface) report.splitPieces += split.cellStart[p + 1] - split.cellStart[p];
-    }
-    report.insertedFaceCentres = static_cast<label>(std::count(insert.begin(), insert.end(), true));
-    report.badCellsAfterRepair = quality.nBad;
-    report.maxNonOrthogonality = quality.maxNonOrthogonality;
-    report.maxSkewness = quality.maxSkewness;
+    reportRepairs(primal, options, split, repaired, multiCell, cornerSplit, surfaceSectors, insert,
+                  quality, report);
     return dual;
 }
 
