@@ -100,6 +100,10 @@ struct DualReport
 // shapes use OpenFOAM's centroid). cellCentres: (nCells); boundaryFaceCentres: (nBoundaryFaces).
 // A cap tet (two boundary faces meeting at a shallow angle: a flat tet lying on a curved wall)
 // has its central point lifted off the wall (liftCapTets). Returns the number of cap tets.
+// The central point of face f (a boundary face) by `rule`: triangles by the rule, other faces
+// OpenFOAM's centroid.
+Vec3 boundaryFaceCentre(const PolyMesh& primal, label f, CentreRule rule);
+
 label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<Vec3>& cellCentres,
                            std::vector<Vec3>& boundaryFaceCentres);
 

@@ -1020,16 +1020,8 @@ void placeCentralPoints(const PolyMesh& primal, const DualOptions& options, Dual
     const label nInternalFaces = primal.nInternalFaces();
     for (label b = 0; b < static_cast<label>(options.centroidBoundaryFaces.size()); ++b)
         if (options.centroidBoundaryFaces[b])
-        {
-            Vec3 area;
-            const auto face = primal.faces[nInternalFaces + b];
-            if (face.size() == 3)
-                in.boundaryCentres[b] =
-                    triangleCentre(primal.points[face[0]], primal.points[face[1]],
-                                   primal.points[face[2]], CentreRule::centroid);
-            else
-                faceCentreAndArea(face, primal.points, in.boundaryCentres[b], area);
-        }
+            in.boundaryCentres[b] =
+                boundaryFaceCentre(primal, nInternalFaces + b, CentreRule::centroid);
 }
 
 // What the repair did, into the report: the cells repaired (sites), the re-entrant splits,
@@ -1132,10 +1124,11 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         for (label c : primal.pointCells()[p])
         {
             const auto v = primal.cellPoints()[c];
-            const Vec3 centroid = v.size() == 4
-                                      ? 0.25 * (primal.points[v[0]] + primal.points[v[1]] +
-                                                primal.points[v[2]] + primal.points[v[3]])
-                                      : primal.cellCentres()[c];
+            const Vec3 centroid =
+                v.size() == 4
+                    ? tetCentre(primal.points[v[0]], primal.points[v[1]], primal.points[v[2]],
+                                primal.points[v[3]], CentreRule::centroid)
+                    : primal.cellCentres()[c];
             trueCentroid[c] = true;
             if (!(in.cellCentres[c] == centroid)) in.cellCentres[c] = centroid, changed = true;
         }

@@ -67,13 +67,23 @@ label liftCapTets(const PolyMesh& primal, const std::vector<char>& isTet,
 
 } // namespace
 
+Vec3 boundaryFaceCentre(const PolyMesh& primal, label f, CentreRule rule)
+{
+    const auto face = primal.faces[f];
+    const auto& points = primal.points;
+    if (face.size() == 3)
+        return triangleCentre(points[face[0]], points[face[1]], points[face[2]], rule);
+    Vec3 centre, area;
+    faceCentreAndArea(face, points, centre, area);
+    return centre;
+}
+
 label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<Vec3>& cellCentres,
                            std::vector<Vec3>& boundaryFaceCentres)
 {
     const label nCells = primal.nCells();
     const auto& cellPoints = primal.cellPoints();
     const auto& points = primal.points;
-    const auto& faces = primal.faces;
     cellCentres.resize(nCells);
     // Tets (the cells on four points) directly from their vertices; other cells take
     // OpenFOAM's centroid, whose mesh-wide computation is only paid for when there are such
@@ -104,17 +114,7 @@ label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<
     boundaryFaceCentres.resize(nBoundary);
 #pragma omp parallel for schedule(static)
     for (label b = 0; b < nBoundary; ++b)
-    {
-        const auto face = faces[nInternal + b];
-        if (face.size() == 3)
-            boundaryFaceCentres[b] =
-                triangleCentre(points[face[0]], points[face[1]], points[face[2]], rule);
-        else
-        {
-            Vec3 area;
-            faceCentreAndArea(face, points, boundaryFaceCentres[b], area);
-        }
-    }
+        boundaryFaceCentres[b] = boundaryFaceCentre(primal, nInternal + b, rule);
     return nCaps;
 }
 
