@@ -65,6 +65,31 @@ def slice_ids():
     return [mm.mesh_id(p, lv) for p in parts.part_ids() for lv in (0, 1, 2) if in_slice(mm.mesh_id(p, lv))]
 
 
+def mesh_records(ids, cases):
+    """The manifest records of the meshes `ids` (made if missing), keyed by mesh id ('_failed':
+    the parts Gmsh could not mesh); the polyDual cases go under WORK/cad/<cases>, apart from a
+    concurrent sweep's. For the unittest modules that check the slice."""
+    global CASES
+    CASES = os.path.join(mm.WORK, cases)
+    partids = sorted({i.rsplit("_s", 1)[0] for i in ids})
+    levels = sorted({int(i.rsplit("_s", 1)[1]) for i in ids})
+    manifest = mm.ensure(partids, jobs=2, levels=levels, log=lambda *a: None, write_manifest=False)
+    recs = {r["mesh"]: r for r in manifest["meshes"]}
+    recs["_failed"] = manifest["failed"]
+    return recs
+
+
+def add_mesh_tests(case_class, ids):
+    """One test method per mesh id on case_class, each calling case_class.check(mesh_id)."""
+    def make(mesh_id):
+        def test(self):
+            self.check(mesh_id)
+        test.__doc__ = mesh_id
+        return test
+    for mesh_id in ids:
+        setattr(case_class, "test_" + mesh_id, make(mesh_id))
+
+
 # ------------------------------------------------------------------ primal mesh (numpy)
 
 def read_msh22(path):

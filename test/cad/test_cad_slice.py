@@ -18,7 +18,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "integration"))
 sys.path.insert(0, HERE)
 import pdtest as t  # noqa: E402,F401
-import make_meshes as mm  # noqa: E402
 import sweep  # noqa: E402
 
 IDS = os.environ["CAD_ONLY"].split(",") if os.environ.get("CAD_ONLY") else sweep.slice_ids()
@@ -26,13 +25,7 @@ RECS = {}
 
 
 def setUpModule():
-    sweep.CASES = os.path.join(mm.WORK, "slice-cases")  # apart from a concurrent sweep's cases
-    partids = sorted({i.rsplit("_s", 1)[0] for i in IDS})
-    levels = sorted({int(i.rsplit("_s", 1)[1]) for i in IDS})
-    manifest = mm.ensure(partids, jobs=2, levels=levels, log=lambda *a: None, write_manifest=False)
-    for r in manifest["meshes"]:
-        RECS[r["mesh"]] = r
-    RECS["_failed"] = manifest["failed"]
+    RECS.update(sweep.mesh_records(IDS, "slice-cases"))
 
 
 def _where(res):
@@ -73,15 +66,7 @@ class CadSlice(unittest.TestCase):
             self.fail("%s (%d tets, case %s):\n  %s\n%s" % (mesh_id, res["tets"], res["case"], "\n  ".join(problems), _where(res)))
 
 
-def _make(mesh_id):
-    def test(self):
-        self.check(mesh_id)
-    test.__doc__ = mesh_id
-    return test
-
-
-for _m in IDS:
-    setattr(CadSlice, "test_" + _m, _make(_m))
+sweep.add_mesh_tests(CadSlice, IDS)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,6 @@ CAD = os.path.join(os.path.dirname(HERE), "cad")
 sys.path.insert(0, HERE)
 sys.path.insert(0, CAD)
 import pdtest as t  # noqa: E402,F401
-import make_meshes as mm  # noqa: E402
 import sweep  # noqa: E402
 
 IDS = os.environ["CAD_ONLY"].split(",") if os.environ.get("CAD_ONLY") else sweep.slice_ids()
@@ -27,13 +26,7 @@ RECS = {}
 
 
 def setUpModule():
-    sweep.CASES = os.path.join(mm.WORK, "validity-cases")  # apart from a concurrent sweep's
-    partids = sorted({i.rsplit("_s", 1)[0] for i in IDS})
-    levels = sorted({int(i.rsplit("_s", 1)[1]) for i in IDS})
-    manifest = mm.ensure(partids, jobs=2, levels=levels, log=lambda *a: None, write_manifest=False)
-    for r in manifest["meshes"]:
-        RECS[r["mesh"]] = r
-    RECS["_failed"] = manifest["failed"]
+    RECS.update(sweep.mesh_records(IDS, "validity-cases"))
 
 
 class CadValidity(unittest.TestCase):
@@ -55,15 +48,7 @@ class CadValidity(unittest.TestCase):
         self.assertEqual(os.path.exists(vtu), res["exit"] == 3, "%s: failingCells.vtu" % where)
 
 
-def _make(mesh_id):
-    def test(self):
-        self.check(mesh_id)
-    test.__doc__ = mesh_id
-    return test
-
-
-for _m in IDS:
-    setattr(CadValidity, "test_" + _m, _make(_m))
+sweep.add_mesh_tests(CadValidity, IDS)
 
 
 if __name__ == "__main__":
