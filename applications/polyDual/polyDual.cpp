@@ -382,6 +382,10 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
         fmt::print("  last resort: the cells of {} points split into {} corner pieces (one per "
                    "primal cell around the point)\n",
                    dualReport.cornerSplitCells, dualReport.cornerPieces);
+    if (dualReport.relaxedPoints > 0)
+        fmt::print("  relaxed: {} interior dual points of the failing cells moved to lower "
+                   "their worst face (boundary and interfaces stay)\n",
+                   dualReport.relaxedPoints);
     const std::size_t shown = std::min<std::size_t>(dualReport.repairSites.size(), 8);
     for (std::size_t i = 0; i < shown; ++i)
     {

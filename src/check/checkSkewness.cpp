@@ -6,11 +6,6 @@
 namespace pd::check
 {
 
-namespace
-{
-
-// primitiveMeshTools::faceSkewness given d (cell to cell, or to the mirrored cell on the
-// boundary) and the normalisation floor (0.2|d| inside, 0.4|d| on the boundary).
 double skewness(std::span<const label> face, const std::vector<Vec3>& points, const Vec3& xf,
                 const Vec3& S, const Vec3& Cpf, const Vec3& d, double floorFactor)
 {
@@ -20,8 +15,6 @@ double skewness(std::span<const label> face, const std::vector<Vec3>& points, co
     for (label v : face) fd = std::max(fd, std::abs(dot(svHat, points[v] - xf)));
     return mag(sv) / fd;
 }
-
-} // namespace
 
 double faceSkewness(const PolyMesh& mesh, label f)
 {

@@ -181,6 +181,11 @@ struct SkewnessReport
 SkewnessReport checkSkewness(const PolyMesh& mesh, double threshold = 4);
 // The skewness of one face (the mesh's geometry must be built: not thread-safe otherwise).
 double faceSkewness(const PolyMesh& mesh, label f);
+// primitiveMeshTools::faceSkewness of the face (vertex loop, centre xf, area vector S) given
+// Cpf (owner centre to face centre), d (owner to neighbour centre, or on the boundary to the
+// owner's mirror image) and the normalisation floor (0.2 |d| inside, 0.4 |d| on the boundary).
+double skewness(std::span<const label> face, const std::vector<Vec3>& points, const Vec3& xf,
+                const Vec3& S, const Vec3& Cpf, const Vec3& d, double floorFactor);
 
 struct FaceTetsReport
 {

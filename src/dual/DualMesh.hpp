@@ -91,6 +91,7 @@ struct DualReport
     label surfacePoints = 0;      // points on cut faces whose cell was split into sides
     label cornerSplitCells = 0;   // points whose cell became one piece per primal cell
     label cornerPieces = 0;       // the pieces those became
+    label relaxedPoints = 0;      // free points moved by the final stage (relaxFailingCells)
     // Points that still failed after refinement but are noSplitPoints: the caller may force
     // their split on every side (DualOptions::forceSplitPoints).
     std::vector<label> unsplitBadPoints;

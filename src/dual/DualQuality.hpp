@@ -5,6 +5,7 @@
 // formats/openfoam-polymesh.md).
 #include "mesh/PolyMesh.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace pd
@@ -29,5 +30,24 @@ struct CellQuality
 
 // Assesses every cell of `mesh` (geometry from its cached OpenFOAM-formula centres/areas).
 CellQuality assessCells(const PolyMesh& mesh, const QualityLimits& limits);
+
+struct RelaxReport
+{
+    label movedPoints = 0;
+    int sweeps = 0;
+};
+
+// The repair's final stage, for the cells that still fail the limits: each free point of such
+// a cell (fixedPoint: (nPoints) mask of points that stay) moves by compass search to lower the
+// worst face of the cells around it (non-orthogonality, with failing pyramids and skewness
+// worse than any angle), point by point in id order (deterministic), for at most maxSweeps
+// sweeps over the failing cells. Only interior points move, so the boundary and the volume
+// stay exact.
+RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<std::uint8_t>& fixedPoint,
+                              const QualityLimits& limits, int maxSweeps = 8);
+
+// (nPoints) the points of boundary faces and of faceZone faces (interfaces and internal
+// surfaces): what relaxFailingCells must not move.
+std::vector<std::uint8_t> pointsOnBoundaryAndZones(const PolyMesh& mesh);
 
 } // namespace pd

@@ -1224,26 +1224,34 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
                 multiCell[p] = newSplits = changed = true;
                 continue;
             }
-            // From the third round on, a failing cell goes straight to the last resort: the
-            // cells that fail so late are the neighbours of earlier repairs, and each split is
-            // final (its pieces stay valid whatever is split next to them), so the rounds end.
-            if (refined[p] || round >= 2)
+            // The barycentric refinement first. From the third round on, a failing cell goes
+            // straight to the last resort: the cells that fail so late are the neighbours of
+            // earlier repairs, and each split is final (its pieces stay valid whatever is split
+            // next to them), so the rounds end. So does a refinement that would change nothing
+            // (its faces' centres inserted and its centres on centroids by its neighbours'
+            // repairs): the rounds would otherwise stop with p still failing.
+            if (!refined[p] && round < 2)
             {
-                // Refined and still failing: split into corner pieces, or, where this side
-                // alone may not, ask the caller to split it on every side.
-                if (maySplit && splitIntoCorners(p, changed))
-                    newSplits = changed = true;
-                else if (!maySplit && !reportedUnsplit[p])
+                refined[p] = true;
+                bool refinedSomething = false;
+                for (label f : pointFaces[p])
+                    if (f < nInternal && !insert[f]) insert[f] = refinedSomething = true;
+                useCentroidsAt(p, refinedSomething);
+                if (refinedSomething)
                 {
-                    reportedUnsplit[p] = true;
-                    report.unsplitBadPoints.push_back(p);
+                    changed = true;
+                    continue;
                 }
-                continue;
             }
-            refined[p] = true;
-            for (label f : pointFaces[p])
-                if (f < nInternal && !insert[f]) insert[f] = changed = true;
-            useCentroidsAt(p, changed);
+            // Split into corner pieces, or, where this side alone may not, ask the caller to
+            // split it on every side.
+            if (maySplit && splitIntoCorners(p, changed))
+                newSplits = changed = true;
+            else if (!maySplit && !reportedUnsplit[p])
+            {
+                reportedUnsplit[p] = true;
+                report.unsplitBadPoints.push_back(p);
+            }
         }
         if (!changed) break;
         if (newSplits)

@@ -1,5 +1,6 @@
 #include "dual/PartitionedDual.hpp"
 
+#include "core/Profile.hpp"
 #include "core/UnionFind.hpp"
 #include "dual/RegionDual.hpp"
 #include "geometry/Polygon.hpp"
@@ -130,8 +131,12 @@ class ThreadsForCells
 
 } // namespace
 
-PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
-                                     DualReport& report, const PartitionOptions& partition)
+namespace
+{
+
+// The dual of the mesh or of its parts, joined, as the repair leaves it.
+PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, DualReport& report,
+                            const PartitionOptions& partition)
 {
     const ThreadsForCells threads(primal.nCells());
     PartitionedDual out;
@@ -374,6 +379,32 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
 
     out.mesh =
         finishZones(std::move(dual), kindOf, std::move(cellZones), partition.baffles && anyCut);
+    return out;
+}
+
+// The repair's final stage on the cells that still fail, on the finished mesh (where the
+// faces between regions are faces like any other) and on each region's own mesh.
+void relaxWhereFailing(PolyMesh& mesh, const QualityLimits& limits, DualReport& report)
+{
+    if (assessCells(mesh, limits).nBad == 0) return;
+    const RelaxReport relaxed = relaxFailingCells(mesh, pointsOnBoundaryAndZones(mesh), limits);
+    report.relaxedPoints += relaxed.movedPoints;
+}
+
+} // namespace
+
+PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
+                                     DualReport& report, const PartitionOptions& partition)
+{
+    PartitionedDual out = dualOfParts(primal, options, report, partition);
+    if (!options.repair || report.badCellsAfterRepair == 0) return out;
+    PD_PROFILE("relax failing cells");
+    relaxWhereFailing(out.mesh, options.limits, report);
+    for (PolyMesh& region : out.regionMeshes) relaxWhereFailing(region, options.limits, report);
+    const CellQuality quality = assessCells(out.mesh, options.limits);
+    report.badCellsAfterRepair = quality.nBad;
+    report.maxNonOrthogonality = quality.maxNonOrthogonality;
+    report.maxSkewness = quality.maxSkewness;
     return out;
 }
 
