@@ -53,6 +53,16 @@ find_package(OpenMP REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Boost REQUIRED COMPONENTS program_options)
+# METIS: the graph partitioner of polyDual -decompose (Debian: libmetis-dev).
+find_path(METIS_INCLUDE_DIR metis.h)
+find_library(METIS_LIBRARY metis)
+if(NOT METIS_INCLUDE_DIR OR NOT METIS_LIBRARY)
+  message(FATAL_ERROR "METIS not found (metis.h, libmetis): polyDual -decompose needs it; "
+                      "install Debian's libmetis-dev (etc/install-deps does)")
+endif()
+add_library(pd_metis INTERFACE)
+target_include_directories(pd_metis INTERFACE ${METIS_INCLUDE_DIR})
+target_link_libraries(pd_metis INTERFACE ${METIS_LIBRARY})
 
 # One library target per layer of src/, each depending only on the layers below it.
 function(pd_layer name)
@@ -68,6 +78,7 @@ pd_layer(mesh pd_geometry pd_core)
 pd_layer(io pd_mesh)
 pd_layer(check pd_mesh)
 pd_layer(dual pd_check pd_mesh)
+pd_layer(decompose pd_io pd_mesh pd_metis)
 
 # applications/common: the applications' start-up (memory policy: replacement operator new,
 # glibc huge-page re-exec), linked into the applications only, never into the library, the
@@ -78,7 +89,7 @@ foreach(app polyDual checkPolyMesh)
   add_executable(${app} ${app_sources} ${common_sources})
   target_include_directories(${app} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/applications)
 endforeach()
-target_link_libraries(polyDual PRIVATE pd_dual pd_check pd_io Boost::program_options)
+target_link_libraries(polyDual PRIVATE pd_dual pd_decompose pd_check pd_io Boost::program_options)
 target_link_libraries(checkPolyMesh PRIVATE pd_check pd_io Boost::program_options)
 
 install(TARGETS polyDual checkPolyMesh RUNTIME DESTINATION bin)
@@ -88,7 +99,7 @@ if(POLYDUAL_TESTS)
   enable_testing()
   file(GLOB_RECURSE unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/*.cpp)
   add_executable(unitTests ${unit_sources})
-  target_link_libraries(unitTests PRIVATE pd_dual pd_check pd_io GTest::gtest_main)
+  target_link_libraries(unitTests PRIVATE pd_dual pd_decompose pd_check pd_io GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(unitTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()

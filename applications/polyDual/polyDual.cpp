@@ -5,9 +5,12 @@
 #include "core/Error.hpp"
 #include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
+#include "decompose/decomposeRequest.hpp"
+#include "decompose/writeDecomposedCase.hpp"
 #include "dual/DualMesh.hpp"
 #include "dual/PartitionedDual.hpp"
 #include "io/caseSkeleton.hpp"
+#include "io/decomposeParDict.hpp"
 #include "io/foamMesh.hpp"
 #include "io/readMesh.hpp"
 #include "io/writeDolfyn.hpp"
@@ -15,6 +18,7 @@
 #include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <filesystem>
@@ -81,6 +85,9 @@ struct Settings
     bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;
     std::string dolfynName, vtkFile;
     bool dolfynBinary = false;
+    int decompose = -1; // -decompose N (0: N from system/decomposeParDict), -1: not asked
+    std::string method;
+    bool noSerial = false;
 };
 
 // The visible options (what --help prints), bound to the settings.
@@ -135,6 +142,17 @@ po::options_description visibleOptions(Settings& s)
         "write NAME.dge as gfortran-unformatted binary, not ASCII")(
         "vtk", po::value(&s.vtkFile),
         "also write FILE.vtu (VTK_POLYHEDRON cells) and FILE_boundary.vtp for ParaView")(
+        "decompose", po::value(&s.decompose)->implicit_value(0),
+        "also write the case decomposed for mpirun: CASE/processor0..N-1/constant/polyMesh with "
+        "processor patches and decomposePar's *ProcAddressing files (reconstructPar works), "
+        "CASE/constant/cellDecomposition and system/decomposeParDict (method manual, so "
+        "decomposePar agrees); without N: numberOfSubdomains of CASE/system/decomposeParDict")(
+        "method", po::value(&s.method),
+        "-decompose's partition: metis = METIS graph partition, fewest processor faces "
+        "(default) | morton = cells cut into N runs along a space-filling curve (cheaper, more "
+        "processor faces); default: decomposeParDict's method if the case has one")(
+        "noSerial", po::bool_switch(&s.noSerial),
+        "with -decompose: do not write the undecomposed CASE/constant/polyMesh")(
         "quiet", po::bool_switch(&s.quiet), "print only errors and the final summary");
     return options;
 }
@@ -157,6 +175,8 @@ void validateSettings(const Settings& s)
         throw UsageError("-regions split needs the dual (not -noDual)");
     if (!(s.featureAngle >= 0 && s.featureAngle <= 180))
         throw UsageError("-featureAngle must be in [0, 180]");
+    if (s.decompose < 0 && (s.noSerial || !s.method.empty()))
+        throw UsageError("-noSerial and -method go with -decompose");
 }
 
 // Fills the settings from the command line, then the case's polyDualDict (the command line
@@ -198,6 +218,7 @@ std::optional<int> parseArguments(int argc, char** argv, Settings& s)
             po::store(po::command_line_parser(dictArgs).options(options).run(), vm);
         po::notify(vm);
         validateSettings(s);
+        if (s.decompose >= 0) decomposeRequest(s.caseDir, s.decompose, s.method); // fail early
     }
     catch (const po::error& e)
     {
@@ -299,7 +320,11 @@ void writeOutputs(const RunResult& result, const Settings& s)
     FoamWriteOptions writeOptions;
     writeOptions.format = s.format == "ascii" ? FoamFormat::ascii : FoamFormat::binary;
     writeOptions.compress = s.compress;
-    if (result.regionMeshes.empty())
+    if (s.noSerial)
+    {
+        // -decompose -noSerial: the processor directories only
+    }
+    else if (result.regionMeshes.empty())
     {
         PD_PROFILE("write polyMesh");
         writeFoamMesh(result.mesh, s.caseDir, writeOptions);
@@ -335,6 +360,37 @@ void writeOutputs(const RunResult& result, const Settings& s)
         writeVtk(result.mesh, s.vtkFile);
         if (!s.quiet)
             fmt::print("  note: VTK: wrote {} and {}\n", s.vtkFile, vtkBoundaryPath(s.vtkFile));
+    }
+}
+
+// -decompose: the processor directories (per region with -regions split), and a line each.
+void writeDecomposition(const RunResult& result, const Settings& s)
+{
+    const DecomposeRequest request = decomposeRequest(s.caseDir, s.decompose, s.method);
+    DecomposeOptions options;
+    options.nProcs = request.nProcs;
+    options.method = request.method;
+    options.write.format = s.format == "ascii" ? FoamFormat::ascii : FoamFormat::binary;
+    options.write.compress = s.compress;
+    std::vector<std::pair<const PolyMesh*, std::string>> meshes;
+    if (result.regionMeshes.empty()) meshes.emplace_back(&result.mesh, "");
+    for (std::size_t r = 0; r < result.regionMeshes.size(); ++r)
+        if (result.regionMeshes[r].nCells() > 0)
+            meshes.emplace_back(&result.regionMeshes[r], result.regionMeshNames[r]);
+    const auto reports = writeDecomposedCase(meshes, s.caseDir, options);
+    if (request.writeDict)
+        writeDecomposeParDict(s.caseDir, request.nProcs,
+                              fmt::format("{} parts, method {}", request.nProcs,
+                                          partitionMethodName(request.method)));
+    for (const auto& report : reports)
+    {
+        const auto [least, most] =
+            std::minmax_element(report.processorCells.begin(), report.processorCells.end());
+        fmt::print("  decomposed{}{} into {} processors ({}): {} to {} cells each, {} processor "
+                   "faces -> {}/processor*\n",
+                   report.region.empty() ? "" : " region ", report.region, request.nProcs,
+                   partitionMethodName(request.method), *least, *most, report.processorFaces,
+                   s.caseDir);
     }
 }
 
@@ -513,6 +569,12 @@ int run(const Settings& s)
     timer.start("write");
     writeOutputs(result, s);
     timer.stop();
+    if (s.decompose >= 0)
+    {
+        timer.start("decompose");
+        writeDecomposition(result, s);
+        timer.stop();
+    }
 
     printSummary(result, s, primalCounts, primalVolume, timer);
     return reportFailingCells(result, s);

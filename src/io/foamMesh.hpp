@@ -31,6 +31,13 @@ void writeFoamMesh(const PolyMesh& mesh, const std::string& caseDir,
 void writeFoamMeshFiles(const PolyMesh& mesh, const std::string& dir,
                         const FoamWriteOptions& options);
 
+// Writes the labelList file `path` (.gz appended when compressed) in the options' format, with
+// the header's object `object` (empty: the file name) and location `location`: e.g.
+// decomposePar's addressing files.
+void writeLabelList(const std::string& path, const std::vector<label>& list,
+                    const FoamWriteOptions& options, const std::string& object = "",
+                    const std::string& location = "constant/polyMesh");
+
 // Reads a polyMesh: `path` is a case directory (reads constant/polyMesh) or a polyMesh
 // directory. Each file may be plain or .gz, ASCII or binary. Throws InputError.
 PolyMesh readFoamMesh(const std::string& path);

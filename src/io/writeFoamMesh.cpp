@@ -82,7 +82,7 @@ class OutFile
 };
 
 void header(fmt::memory_buffer& b, FoamFormat format, const char* cls, const char* object,
-            const std::string& note = "")
+            const std::string& note = "", const char* location = "constant/polyMesh")
 {
     fmt::format_to(
         std::back_inserter(b),
@@ -101,9 +101,9 @@ void header(fmt::memory_buffer& b, FoamFormat format, const char* cls, const cha
     if (!note.empty()) fmt::format_to(std::back_inserter(b), "    note        \"{}\";\n", note);
     fmt::format_to(
         std::back_inserter(b),
-        "    location    \"constant/polyMesh\";\n    object      {};\n}}\n"
+        "    location    \"{}\";\n    object      {};\n}}\n"
         "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n\n",
-        object);
+        location, object);
 }
 
 constexpr std::size_t flushSize = 1 << 22;
@@ -169,11 +169,12 @@ void binaryList(OutFile& out, fmt::memory_buffer& b, const T* data, std::size_t 
 }
 
 void labelListFile(const std::string& path, const std::vector<label>& list,
-                   const FoamWriteOptions& opt, const char* object, const std::string& note)
+                   const FoamWriteOptions& opt, const char* object, const std::string& note,
+                   const char* location = "constant/polyMesh")
 {
     OutFile out(path, opt.compress);
     fmt::memory_buffer b;
-    header(b, opt.format, "labelList", object, note);
+    header(b, opt.format, "labelList", object, note, location);
     if (opt.format == FoamFormat::binary)
         binaryList(out, b, list.data(), list.size());
     else
@@ -322,6 +323,14 @@ void writeZones(const std::vector<Zone>& zones, const std::string& path, const c
 }
 
 } // namespace
+
+void writeLabelList(const std::string& path, const std::vector<label>& list,
+                    const FoamWriteOptions& options, const std::string& object,
+                    const std::string& location)
+{
+    const std::string name = object.empty() ? fs::path(path).filename().string() : object;
+    labelListFile(path, list, options, name.c_str(), "", location.c_str());
+}
 
 void writeFoamMeshFiles(const PolyMesh& mesh, const std::string& dir, const FoamWriteOptions& opt)
 {
