@@ -189,8 +189,8 @@ def _read_list(data, pos, binary, dtype, width):
 class PolyMeshData:
     """points (N,3), faces (offsets, values), owner, neighbour, patches [(name, type, start, size)]."""
 
-    def __init__(self, case):
-        d = os.path.join(case, "constant", "polyMesh")
+    def __init__(self, case, region=""):
+        d = os.path.join(case, "constant", region, "polyMesh")
         data = _open(os.path.join(d, "points"))
         h, pos = _header(data)
         self.points = _read_list(data, pos, h["format"] == "binary", np.float64, 3)[0].reshape(-1, 3)
