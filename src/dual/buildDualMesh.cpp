@@ -1112,6 +1112,21 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
             if (!trueCentroid[c] && !(in.cellCentres[c] == centroidCentres[c]))
                 in.cellCentres[c] = centroidCentres[c], changed = true;
     };
+    // Whether the barycentric refinement of p would change the dual: a face centre to insert,
+    // or a central point not yet on its centroid.
+    auto refinementChanges = [&](label p)
+    {
+        for (label f : primal.pointFaces()[p])
+            if (f < nInternal && !insert[f]) return true;
+        if (centroidCentres.empty()) return options.centre != CentreRule::centroid;
+        for (label f : primal.pointFaces()[p])
+            if (f >= nInternal &&
+                !(in.boundaryCentres[f - nInternal] == centroidBoundaryCentres[f - nInternal]))
+                return true;
+        for (label c : primal.pointCells()[p])
+            if (!trueCentroid[c] && !(in.cellCentres[c] == centroidCentres[c])) return true;
+        return false;
+    };
     auto splitIntoCorners = [&](label p, bool& changed)
     {
         if (primal.pointCells()[p].size() < 2) return false;
@@ -1213,6 +1228,12 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         std::vector<bool> badPoint(nPoints, false);
         for (label d = 0; d < static_cast<label>(quality.bad.size()); ++d)
             if (quality.bad[d]) badPoint[pointOfDualCell(split, d)] = true;
+        // Judged on the state the last assembly used, before this round's repairs change it:
+        // the points whose refinement would add nothing.
+        std::vector<bool> refinementIsIdle(nPoints, false);
+        for (label p = 0; p < nPoints; ++p)
+            if (badPoint[p] && !cornerSplit[p] && !refined[p])
+                refinementIsIdle[p] = !refinementChanges(p);
         for (label p = 0; p < nPoints; ++p)
         {
             if (!badPoint[p] || cornerSplit[p]) continue;
@@ -1230,18 +1251,13 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
             // next to them), so the rounds end. So does a refinement that would change nothing
             // (its faces' centres inserted and its centres on centroids by its neighbours'
             // repairs): the rounds would otherwise stop with p still failing.
-            if (!refined[p] && round < 2)
+            if (!refined[p] && round < 2 && !refinementIsIdle[p])
             {
-                refined[p] = true;
-                bool refinedSomething = false;
+                refined[p] = changed = true;
                 for (label f : pointFaces[p])
-                    if (f < nInternal && !insert[f]) insert[f] = refinedSomething = true;
-                useCentroidsAt(p, refinedSomething);
-                if (refinedSomething)
-                {
-                    changed = true;
-                    continue;
-                }
+                    if (f < nInternal) insert[f] = true;
+                useCentroidsAt(p, changed);
+                continue;
             }
             // Split into corner pieces, or, where this side alone may not, ask the caller to
             // split it on every side.

@@ -62,15 +62,16 @@ bool failsLimits(double score, const QualityLimits& limits)
     return score > limits.maxNonOrthogonality;
 }
 
-// The worst face score of the cells around a point, and the sum of their scores above the
-// limit less a margin (which breaks ties between moves that keep the same worst face).
+// The faces of the cells around a point: the sum of the squares of their scores above the limit
+// less a margin (what a move must lower), and the worst score (which a move must not raise,
+// unless to just below the limit). The sum moves the faces that fail and those about to, where
+// the worst alone would stall on a face this point cannot help.
 struct PatchScore
 {
-    double worst = 0, excess = 0;
+    double worst = 0, excess = 0, limit = 70;
     bool betterThan(const PatchScore& o) const
     {
-        if (worst < o.worst - 1e-9) return true;
-        return worst <= o.worst + 1e-9 && excess < o.excess - 1e-12;
+        return excess < o.excess * (1 - 1e-12) && worst <= std::max(o.worst, limit - 1) + 1e-9;
     }
 };
 
@@ -197,12 +198,13 @@ class PointMover
     PatchScore score() const
     {
         PatchScore s;
-        const double margin = limits_.maxNonOrthogonality - 5;
+        s.limit = limits_.maxNonOrthogonality;
+        const double margin = limits_.maxNonOrthogonality - 10;
         for (label f : faces_)
         {
             const double x = faceScore(mesh_, g_, limits_, f);
             s.worst = std::max(s.worst, x);
-            if (x > margin) s.excess += x - margin;
+            if (x > margin) s.excess += (x - margin) * (x - margin);
         }
         return s;
     }
