@@ -73,15 +73,80 @@ pd_layer(dual pd_check pd_mesh)
 # glibc huge-page re-exec), linked into the applications only, never into the library, the
 # unit tests or the fuzzers (whose sanitizers check the stock allocator).
 file(GLOB common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/applications/common/*.cpp)
+# -version: the project version and the git commit, written at every build (only when they
+# change) by cmake/version.cmake. Outside git, POLYDUAL_GIT_COMMIT names the commit.
+set(POLYDUAL_GIT_COMMIT "" CACHE STRING "commit -version names when the source is not a git checkout")
+set(version_source ${CMAKE_BINARY_DIR}/generated/polyDualVersion.cpp)
+add_custom_target(pd_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${version_source}
+          -DVERSION=${PROJECT_VERSION} -DGIT_COMMIT=${POLYDUAL_GIT_COMMIT}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${version_source}
+  COMMENT "polyDual version and git commit")
 foreach(app polyDual checkPolyMesh)
   file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/applications/${app}/*.cpp)
-  add_executable(${app} ${app_sources} ${common_sources})
+  add_executable(${app} ${app_sources} ${common_sources} ${version_source})
+  add_dependencies(${app} pd_version)
   target_include_directories(${app} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/applications)
 endforeach()
 target_link_libraries(polyDual PRIVATE pd_dual pd_check pd_io Boost::program_options)
 target_link_libraries(checkPolyMesh PRIVATE pd_check pd_io Boost::program_options)
 
+# Debian's python3 (numpy, VTK, NETGEN bindings): the man pages' generator, the integration tests.
+find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+
+# Man pages written from each application's -help and -version at build time
+# (cmake/help2man.py), so that they say what -help says.
+option(POLYDUAL_MANPAGES "Generate the man pages from -help (needs python3)" ON)
+set(man_summary_polyDual "convert a tetrahedral mesh into its polyhedral dual, an OpenFOAM polyMesh")
+set(man_summary_checkPolyMesh "check an OpenFOAM polyMesh as checkMesh does, plus polyhedral checks")
+set(man_pages "")
+if(POLYDUAL_MANPAGES)
+  if(NOT DEBIAN_PYTHON)
+    message(FATAL_ERROR "POLYDUAL_MANPAGES needs python3 (or configure with -DPOLYDUAL_MANPAGES=OFF)")
+  endif()
+  foreach(app polyDual checkPolyMesh)
+    set(page ${CMAKE_BINARY_DIR}/man/${app}.1)
+    add_custom_command(OUTPUT ${page}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
+      COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/help2man.py $<TARGET_FILE:${app}>
+              "${man_summary_${app}}" ${page}
+      DEPENDS ${app} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/help2man.py
+      COMMENT "Man page ${app}.1 from ${app} -help" VERBATIM)
+    list(APPEND man_pages ${page})
+  endforeach()
+  add_custom_target(man_pages ALL DEPENDS ${man_pages})
+endif()
+
+# The installed tree works on its own (README, "Installing"): bin/, etc/bashrc (puts bin on
+# PATH, sets POLYDUAL_DIR), etc/openfoam-env, the tutorials to copy, the man pages.
 install(TARGETS polyDual checkPolyMesh RUNTIME DESTINATION bin)
+install(FILES etc/bashrc DESTINATION etc)
+install(PROGRAMS etc/openfoam-env DESTINATION etc)
+install(DIRECTORY tutorials/ DESTINATION share/polyDual/tutorials USE_SOURCE_PERMISSIONS
+  # what the tutorials' Allrun scripts write, should they have been run in the source tree
+  REGEX "/(tet|poly|hex|run|results|__pycache__)$" EXCLUDE
+  REGEX "/log\\.[^/]*$" EXCLUDE REGEX "\\.msh$" EXCLUDE)
+if(man_pages)
+  install(FILES ${man_pages} DESTINATION share/man/man1)
+endif()
+
+# A Debian package (cpack -G DEB): the same tree under /opt/polyDual, as OpenFOAM's own
+# packages install under /opt (source /opt/polyDual/etc/bashrc). Library dependencies from
+# dpkg-shlibdeps; the tools the tutorials run are suggestions.
+set(CPACK_PACKAGE_NAME polyDual)
+set(CPACK_PACKAGE_VENDOR "polyDual")
+set(CPACK_PACKAGE_CONTACT "polyDual developers <polydual@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "polyhedral duals of tetrahedral meshes, written as OpenFOAM polyMesh cases")
+set(CPACK_PACKAGE_DESCRIPTION
+    "polyDual converts Gmsh, NETGEN and OpenFOAM tet meshes into their polyhedral duals; checkPolyMesh checks polyMesh cases as checkMesh does. Source /opt/polyDual/etc/bashrc to put them on PATH.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /opt/polyDual)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "openfoam, gmsh, python3-netgen, gnuplot-nox | gnuplot, python3-numpy, python3-vtk9")
+include(CPack)
 
 if(POLYDUAL_TESTS)
   find_package(GTest REQUIRED)
@@ -94,15 +159,14 @@ if(POLYDUAL_TESTS)
 endif()
 
 # Integration tests: Python scripts running the real tools (Gmsh, NETGEN, OpenFOAM) against
-# the applications of this build tree. Debian's python3 has numpy, VTK and NETGEN bindings.
-find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# the applications of this build tree (test_install.py: against its install and its package).
 file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/integration/test_*.py)
 foreach(script ${integration_tests})
   get_filename_component(name ${script} NAME_WE)
   string(REGEX REPLACE "^test_" "" name ${name})
   add_test(NAME integration.${name} COMMAND ${DEBIAN_PYTHON} ${script})
   set_tests_properties(integration.${name} PROPERTIES
-    ENVIRONMENT "POLYDUAL_BIN=${CMAKE_BINARY_DIR};POLYDUAL_TEST_WORK=${CMAKE_BINARY_DIR}/test-work;PYTHONDONTWRITEBYTECODE=1"
+    ENVIRONMENT "POLYDUAL_BIN=${CMAKE_BINARY_DIR};POLYDUAL_TEST_WORK=${CMAKE_BINARY_DIR}/test-work;PYTHONDONTWRITEBYTECODE=1;POLYDUAL_CMAKE=${CMAKE_COMMAND};POLYDUAL_CPACK=${CMAKE_CPACK_COMMAND}"
     TIMEOUT 1500 LABELS integration)
   # A script opts into the sanitizer run (Alltest) with a line "# ctest-labels: sanitize".
   file(STRINGS ${script} extra_labels REGEX "^# ctest-labels:")

@@ -2,6 +2,7 @@
 // ones on any polyMesh. Exit 0 when the mesh passes, 1 when a counted check fails or the mesh
 // cannot be read, 2 on bad usage.
 #include "check/meshCheckReport.hpp"
+#include "common/help.hpp"
 #include "common/startUp.hpp"
 #include "core/Error.hpp"
 #include "io/foamMesh.hpp"
@@ -21,37 +22,48 @@ int main(int argc, char* argv[])
     pd::reexecWithHugePages(argv);
     std::string caseDir = ".", jsonFile;
     bool allGeometry = false, allTopology = false, writeSets = false;
-    po::options_description options(
-        "Usage: checkPolyMesh [-case DIR] [-allGeometry] [-allTopology] [-json FILE] [-writeSets]\n"
-        "Checks DIR/constant/polyMesh as OpenFOAM's checkMesh does, plus polyhedral checks.\n"
-        "Exit status: 0 mesh OK, 1 a counted check failed (or the mesh is unreadable), 2 bad "
-        "usage.\n\n"
-        "Options");
-    options.add_options()("help,h", "print this help")("case",
-                                                       po::value(&caseDir)->default_value("."),
-                                                       "case directory (or a polyMesh directory)")(
-        "allGeometry", po::bool_switch(&allGeometry), "also the -allGeometry checks of checkMesh")(
+    const pd::HelpText help{
+        "checkPolyMesh [OPTIONS]",
+        "Checks <dir>/constant/polyMesh as OpenFOAM's checkMesh does (v1912's formulas and "
+        "thresholds), plus polyhedral checks.",
+        {{"0", "mesh OK"},
+         {"1", "a counted check failed, or the mesh cannot be read"},
+         {"2", "bad usage"}}};
+    po::options_description options;
+    options.add_options()("help,h", "print this help and exit")(
+        "version", "print the version and the git commit and exit")(
+        "case", po::value(&caseDir)->default_value(".")->value_name("dir"),
+        "case directory (or a polyMesh directory)")("allGeometry", po::bool_switch(&allGeometry),
+                                                    "also the -allGeometry checks of checkMesh")(
         "allTopology", po::bool_switch(&allTopology), "also the -allTopology checks of checkMesh")(
-        "json", po::value(&jsonFile), "write every figure and offending id to FILE as JSON")(
+        "json", po::value(&jsonFile)->value_name("file"),
+        "write every figure, offending id, patch and zone to <file> as JSON")(
         "writeSets", po::bool_switch(&writeSets),
-        "write the offending cells to DIR/postProcessing/checkPolyMesh/offendingCells.vtu "
+        "write the offending cells to <dir>/postProcessing/checkPolyMesh/offendingCells.vtu "
         "(ParaView)");
     po::variables_map vm;
     try
     {
-        const auto style =
-            po::command_line_style::default_style | po::command_line_style::allow_long_disguise;
-        po::store(po::command_line_parser(argc, argv).options(options).style(style).run(), vm);
+        po::store(po::command_line_parser(argc, argv)
+                      .options(options)
+                      .style(pd::commandLineStyle())
+                      .run(),
+                  vm);
         if (vm.count("help"))
         {
-            std::cout << options << "\n";
+            pd::printHelp(std::cout, help, options);
+            return 0;
+        }
+        if (vm.count("version"))
+        {
+            std::cout << pd::versionLine("checkPolyMesh") << "\n";
             return 0;
         }
         po::notify(vm);
     }
     catch (const po::error& e)
     {
-        std::fprintf(stderr, "checkPolyMesh: %s (see checkPolyMesh --help)\n", e.what());
+        std::fprintf(stderr, "checkPolyMesh: %s (see checkPolyMesh -help)\n", e.what());
         return 2;
     }
 

@@ -1,6 +1,7 @@
 // polyDual: converts a tetrahedral (or mixed, or polyhedral) mesh into its polyhedral dual,
 // one polyhedron around every primal vertex, and writes it as an OpenFOAM polyMesh.
 #include "check/meshCheckReport.hpp"
+#include "common/help.hpp"
 #include "common/startUp.hpp"
 #include "core/Error.hpp"
 #include "core/Profile.hpp"
@@ -83,33 +84,46 @@ struct Settings
     bool dolfynBinary = false;
 };
 
-// The visible options (what --help prints), bound to the settings.
+// What -help prints around the options (and the man page says: cmake/help2man.py).
+HelpText helpText()
+{
+    return {"polyDual [OPTIONS] <input>",
+            "Converts the mesh <input> (Gmsh .msh 2.2/4.1 ASCII or binary, NETGEN .vol or .neu, or "
+            "an OpenFOAM case directory: any polyMesh, ASCII, binary or gzip) into its polyhedral "
+            "dual, one polyhedron around every primal vertex, and writes it to "
+            "<case>/constant/polyMesh.\n\nOptions may also be given as 'name value;' lines in "
+            "<case>/system/polyDualDict; the command line wins.",
+            {{"0", "success"},
+             {"1", "bad input (the message names file and line) or another error, e.g. the case "
+                   "cannot be written"},
+             {"2", "bad usage"},
+             {"3", "the mesh is written but some cells still fail the quality limits after repair "
+                   "(named on stderr and written to "
+                   "<case>/postProcessing/polyDual/failingCells.vtu)"}}};
+}
+
+// The visible options (what -help prints), bound to the settings.
 po::options_description visibleOptions(Settings& s)
 {
-    po::options_description options(
-        "Usage: polyDual [options] INPUT\n\n"
-        "Converts the mesh INPUT (Gmsh .msh 2.2/4.1 ASCII or binary, NETGEN .vol or .neu, or an "
-        "OpenFOAM\n"
-        "case directory: any polyMesh, ASCII, binary or gzip) into its polyhedral dual and writes\n"
-        "it to <case>/constant/polyMesh. Options may also be given as 'name value;' lines in\n"
-        "<case>/system/polyDualDict; the command line wins.\n\nOptions");
+    po::options_description options;
     options.add_options()("help,h", "print this help and exit")(
-        "case", po::value(&s.caseDir)->default_value("."),
+        "version", "print the version and the git commit and exit")(
+        "case", po::value(&s.caseDir)->default_value(".")->value_name("dir"),
         "case directory to write constant/polyMesh into")(
         "noDual", po::bool_switch(&s.noDual),
         "write the primal mesh as read (face-addressed), no dual")(
-        "format", po::value(&s.format)->default_value("binary"),
+        "format", po::value(&s.format)->default_value("binary")->value_name("word"),
         "polyMesh write format: ascii | binary")("compress", po::bool_switch(&s.compress),
                                                  "gzip the polyMesh files (.gz)")(
-        "featureAngle", po::value(&s.featureAngle)->default_value(30),
+        "featureAngle", po::value(&s.featureAngle)->default_value(30)->value_name("degrees"),
         "boundary edges whose faces' normals differ by more than this angle (degrees) are feature "
         "edges")(
-        "centre", po::value(&s.centre)->default_value("hybrid"),
+        "centre", po::value(&s.centre)->default_value("hybrid")->value_name("word"),
         "central points of primal cells and boundary triangles: centroid | circumcentre | hybrid")(
-        "boundary", po::value(&s.boundary)->default_value("preserve"),
+        "boundary", po::value(&s.boundary)->default_value("preserve")->value_name("word"),
         "preserve: dual boundary lies exactly on the primal one; smooth: thesis' basic rule "
         "(face centres joined directly away from features)")(
-        "regions", po::value(&s.regionsMode)->default_value("zones"),
+        "regions", po::value(&s.regionsMode)->default_value("zones")->value_name("word"),
         "meshes with several regions (Gmsh physical volumes, NETGEN materials, cellZones): zones = "
         "one mesh, "
         "a dual cell per region at each interface point, regions as cellZones and interfaces as "
@@ -120,7 +134,8 @@ po::options_description visibleOptions(Settings& s)
         "baffles", po::bool_switch(&s.baffles),
         "internal surfaces (Gmsh physical surfaces inside a volume) become pairs of wall patches "
         "<name>_master / <name>_slave, as OpenFOAM's createBaffles makes them (default: a faceZone "
-        "<name>)")("numbering", po::value(&s.numbering)->default_value("spatial"),
+        "<name>)")("numbering",
+                   po::value(&s.numbering)->default_value("spatial")->value_name("word"),
                    "Gmsh/NETGEN input: spatial = nodes along a space-filling curve and elements by "
                    "their lowest node "
                    "(fast, and the dual's cells come out in a compact, solver-friendly order) | "
@@ -128,13 +143,13 @@ po::options_description visibleOptions(Settings& s)
                    "the i-th used node of the file")(
         "noRepair", po::bool_switch(&s.noRepair),
         "do not repair dual cells that fail the quality limits (for studying the raw dual)")(
-        "dolfyn", po::value(&s.dolfynName),
-        "also write DOLFYN files NAME.dge (and NAME.vrt/.cel/.bnd/.inp for "
+        "dolfyn", po::value(&s.dolfynName)->value_name("name"),
+        "also write DOLFYN files <name>.dge (and <name>.vrt/.cel/.bnd/.inp for "
         "tet/pyramid/prism/hex meshes)")(
         "dolfynBinary", po::bool_switch(&s.dolfynBinary),
-        "write NAME.dge as gfortran-unformatted binary, not ASCII")(
-        "vtk", po::value(&s.vtkFile),
-        "also write FILE.vtu (VTK_POLYHEDRON cells) and FILE_boundary.vtp for ParaView")(
+        "write <name>.dge (-dolfyn) as gfortran-unformatted binary, not ASCII")(
+        "vtk", po::value(&s.vtkFile)->value_name("file"),
+        "also write <file>.vtu (VTK_POLYHEDRON cells) and <file>_boundary.vtp for ParaView")(
         "quiet", po::bool_switch(&s.quiet), "print only errors and the final summary");
     return options;
 }
@@ -142,7 +157,7 @@ po::options_description visibleOptions(Settings& s)
 // Refuses values the run cannot use (UsageError).
 void validateSettings(const Settings& s)
 {
-    if (s.input.empty()) throw UsageError("no INPUT mesh given (see polyDual --help)");
+    if (s.input.empty()) throw UsageError("no <input> mesh given (see polyDual -help)");
     if (s.format != "ascii" && s.format != "binary")
         throw UsageError("-format must be ascii or binary");
     if (s.centre != "centroid" && s.centre != "circumcentre" && s.centre != "hybrid")
@@ -161,7 +176,7 @@ void validateSettings(const Settings& s)
 
 // Fills the settings from the command line, then the case's polyDualDict (the command line
 // winning: boost keeps the first value stored). Returns the exit status when the run ends
-// here (--help: 0, bad usage: 2, unreadable dictionary: 1).
+// here (-help, -version: 0, bad usage: 2, unreadable dictionary: 1).
 std::optional<int> parseArguments(int argc, char** argv, Settings& s)
 {
     const po::options_description options = visibleOptions(s);
@@ -175,21 +190,20 @@ std::optional<int> parseArguments(int argc, char** argv, Settings& s)
     po::variables_map vm;
     try
     {
-        const auto style =
-            po::command_line_style::default_style | po::command_line_style::allow_long_disguise;
         po::store(po::command_line_parser(argc, argv)
                       .options(all)
                       .positional(positional)
-                      .style(style)
+                      .style(commandLineStyle())
                       .run(),
                   vm);
         if (vm.count("help"))
         {
-            std::cout << options
-                      << "\nExit status: 0 success, 1 bad input (message names file and line), 2 "
-                         "bad usage, 3 the mesh is written but some cells still fail the quality\n"
-                         "limits after repair (named on stderr and written to\n"
-                         "CASE/postProcessing/polyDual/failingCells.vtu).\n";
+            printHelp(std::cout, helpText(), options);
+            return 0;
+        }
+        if (vm.count("version"))
+        {
+            std::cout << versionLine("polyDual") << "\n";
             return 0;
         }
         const std::string caseForDict = vm.count("case") ? vm["case"].as<std::string>() : ".";
@@ -201,7 +215,7 @@ std::optional<int> parseArguments(int argc, char** argv, Settings& s)
     }
     catch (const po::error& e)
     {
-        std::cerr << "polyDual: " << e.what() << " (see polyDual --help)\n";
+        std::cerr << "polyDual: " << e.what() << " (see polyDual -help)\n";
         return 2;
     }
     catch (const UsageError& e)

@@ -712,18 +712,69 @@ std::string jsonNumber(double x)
     return fmt::format("{:.17g}", x);
 }
 
-std::string jsonString(const std::string& s)
+// The length of the UTF-8 sequence starting at s[i] (1 to 4), or 0 when the bytes there are
+// not one (a stray continuation byte, an overlong form, a surrogate, beyond U+10FFFF, cut short).
+std::size_t utf8Length(const std::string& s, std::size_t i)
 {
-    std::string out = "\"";
-    for (char c : s)
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char c = byte(i);
+    if (c < 0x80) return 1;
+    std::size_t n;
+    unsigned char lo = 0x80, hi = 0xBF; // allowed range of the second byte
+    if (c >= 0xC2 && c <= 0xDF)
+        n = 2;
+    else if (c >= 0xE0 && c <= 0xEF)
     {
-        if (c == '"' || c == '\\') out += '\\';
-        out += c;
+        n = 3;
+        if (c == 0xE0) lo = 0xA0; // overlong
+        if (c == 0xED) hi = 0x9F; // surrogates
     }
-    return out + "\"";
+    else if (c >= 0xF0 && c <= 0xF4)
+    {
+        n = 4;
+        if (c == 0xF0) lo = 0x90; // overlong
+        if (c == 0xF4) hi = 0x8F; // beyond U+10FFFF
+    }
+    else
+        return 0;
+    if (i + n > s.size()) return 0;
+    if (byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+    for (std::size_t k = 2; k < n; ++k)
+        if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
+    return n;
 }
 
 } // namespace
+
+std::string jsonString(const std::string& s)
+{
+    std::string out = "\"";
+    for (std::size_t i = 0; i < s.size();)
+    {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
+        const std::size_t n = utf8Length(s, i);
+        if (n == 0)
+        {
+            out += "\\ufffd"; // not UTF-8: the replacement character
+            ++i;
+            continue;
+        }
+        if (n > 1)
+            out.append(s, i, n);
+        else if (c == '"' || c == '\\')
+            out += {'\\', static_cast<char>(c)};
+        else if (c == '\n')
+            out += "\\n";
+        else if (c == '\t')
+            out += "\\t";
+        else if (c < 0x20)
+            out += fmt::format("\\u{:04x}", c);
+        else
+            out += static_cast<char>(c);
+        i += n;
+    }
+    return out + "\"";
+}
 
 const CheckOutcome* MeshCheckResult::find(const std::string& name) const
 {
@@ -740,6 +791,11 @@ MeshCheckResult runMeshChecks(const PolyMesh& mesh, const MeshCheckOptions& opti
     topology(mesh, options, out);
     geometry(mesh, options, out);
     polyhedral(mesh, out);
+    for (const Patch& p : mesh.patches) result.patches.push_back({p.name, p.type, p.size});
+    for (const Zone& z : mesh.faceZones)
+        result.faceZones.push_back({z.name, "", static_cast<label>(z.labels.size())});
+    for (const Zone& z : mesh.cellZones)
+        result.cellZones.push_back({z.name, "", static_cast<label>(z.labels.size())});
     out.line("");
     if (result.ok())
         out.line("Mesh OK.");
@@ -775,6 +831,20 @@ void writeCheckJson(const MeshCheckResult& result, const std::string& file)
     };
     histogram("polyhedraByFaces", s.polyhedraByFaces);
     histogram("cellsByFaces", s.cellsByFaces);
+    auto sets = [&](const char* name, const std::vector<NamedEntitySet>& list, const char* size)
+    {
+        os << "  " << jsonString(name) << ": [";
+        for (std::size_t i = 0; i < list.size(); ++i)
+        {
+            os << (i ? ", " : "") << "{\"name\": " << jsonString(list[i].name);
+            if (!list[i].type.empty()) os << ", \"type\": " << jsonString(list[i].type);
+            os << ", \"" << size << "\": " << list[i].size << "}";
+        }
+        os << "],\n";
+    };
+    sets("patches", result.patches, "faces");
+    sets("faceZones", result.faceZones, "faces");
+    sets("cellZones", result.cellZones, "cells");
     os << "  \"checks\": {\n";
     for (std::size_t i = 0; i < result.checks.size(); ++i)
     {

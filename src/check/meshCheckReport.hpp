@@ -28,6 +28,14 @@ struct CheckOutcome
     std::vector<std::pair<std::string, double>> figures;
 };
 
+// A patch or zone of the mesh checked, as the JSON lists it.
+struct NamedEntitySet
+{
+    std::string name; // as read: any bytes (JSON escapes them)
+    std::string type; // patch type ("wall", ...); empty for zones
+    label size = 0;   // faces (patches, faceZones) or cells (cellZones)
+};
+
 struct MeshCheckResult
 {
     std::string text;                                  // the report, checkMesh's layout
@@ -35,14 +43,19 @@ struct MeshCheckResult
     std::vector<CheckOutcome> checks;                  // every check run, in report order
     std::vector<std::pair<std::string, double>> stats; // mesh statistics (counts, volume)
     CellShapesReport shapes;
+    std::vector<NamedEntitySet> patches, faceZones, cellZones;
     bool ok() const { return nFailedChecks == 0; }
     const CheckOutcome* find(const std::string& name) const;
 };
 
+// `s` as a JSON string literal, quotes included.
+std::string jsonString(const std::string& s);
+
 // Runs every check that `options` selects on `mesh`.
 MeshCheckResult runMeshChecks(const PolyMesh& mesh, const MeshCheckOptions& options);
 
-// Every figure and id of `result` as JSON.
+// Every figure and id of `result`, and its patches and zones, as JSON (RFC 8259: names are
+// escaped, control characters as \u00XX, bytes that are not UTF-8 as U+FFFD).
 void writeCheckJson(const MeshCheckResult& result, const std::string& file);
 
 // The cells that failed a check (cell checks, and both cells of failed faces) as a VTK
