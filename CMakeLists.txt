@@ -126,7 +126,7 @@ install(PROGRAMS etc/openfoam-env DESTINATION etc)
 install(DIRECTORY tutorials/ DESTINATION share/polyDual/tutorials USE_SOURCE_PERMISSIONS
   # what the tutorials' Allrun scripts write, should they have been run in the source tree
   REGEX "/(tet|poly|hex|run|results|__pycache__)$" EXCLUDE
-  REGEX "/log\\.[^/]*$" EXCLUDE REGEX "\\.msh$" EXCLUDE)
+  REGEX "/log\\.[^/]*$" EXCLUDE REGEX "\\.msh$" EXCLUDE PATTERN .gitignore EXCLUDE)
 if(man_pages)
   install(FILES ${man_pages} DESTINATION share/man/man1)
 endif()

@@ -3,8 +3,9 @@ polyDual, blockMesh, simpleFoam on tet, poly and hex meshes) and its iteration t
 the polyhedral mesh converging in fewer iterations than the tet mesh; the cylinder tutorial runs
 its first 20 time steps on the coarse mesh (the full study is run by hand, results committed).
 
-Each tutorial runs in a copy under the test work directory (beside a link to etc/, so the
-script's ../../etc/bashrc resolves), with POLYDUAL_BIN pointing at this build tree."""
+Each tutorial runs in a copy under the test work directory (a copy needs nothing of the
+checkout), with POLYDUAL_BIN pointing at this build tree; test_install.py runs the installed
+tutorial with only PATH."""
 import math
 import os
 import re
@@ -15,14 +16,12 @@ import pdtest as t
 
 TUTORIALS = os.path.join(t.ROOT, "tutorials")
 # what Allrun/Allclean make: never copied from the source tree
-GENERATED = shutil.ignore_patterns("run", "tet", "poly", "hex", "log.*", "*.msh")
+GENERATED = shutil.ignore_patterns("run", "results", "tet", "poly", "hex", "log.*", "*.msh")
 
 
 def tutorial_copy(name):
-    """A fresh copy of tutorials/<name> in <work>/tutorials/<root>/tutorials/<name>."""
-    root = t.workdir("tutorials/" + name)
-    os.symlink(os.path.join(t.ROOT, "etc"), os.path.join(root, "etc"))
-    case = os.path.join(root, "tutorials", name)
+    """A fresh copy of tutorials/<name> in <work>/tutorials/<name>/<name>."""
+    case = os.path.join(t.workdir("tutorials/" + name), name)
     shutil.copytree(os.path.join(TUTORIALS, name), case, ignore=GENERATED)
     return case
 
@@ -75,10 +74,10 @@ class CubeTutorial(unittest.TestCase):
             self.assertTrue(log.rstrip().endswith("End"), m)
 
     def test_results_md_and_plot(self):
-        md = read(self.case, "results.md")
+        md = read(self.case, "results", "results.md")
         for line in re.findall(r"^RESULT .*$", self.out, re.M):
             self.assertIn(line, md)
-        png = os.path.join(self.case, "residuals.png")
+        png = os.path.join(self.case, "results", "residuals.png")
         self.assertTrue(os.path.getsize(png) > 5000)
         with open(png, "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
@@ -113,10 +112,10 @@ class CylinderTutorial(unittest.TestCase):
         self.assertEqual(r["St"], "nan")      # 20 steps: no shedding cycle yet
 
     def test_results_md_and_pictures(self):
-        md = read(self.case, "results.md")
+        md = read(self.case, "results", "results.md")
         self.assertIn(re.search(r"^RESULT .*$", self.out, re.M).group(0), md)
         for png in ("coefficients.png", "velocity.png"):
-            path = os.path.join(self.case, png)
+            path = os.path.join(self.case, "results", png)
             self.assertTrue(os.path.exists(path) and os.path.getsize(path) > 5000, png)
 
 
