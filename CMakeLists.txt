@@ -131,6 +131,11 @@ if(man_pages)
   install(FILES ${man_pages} DESTINATION share/man/man1)
 endif()
 
+# make install and cpack install what was built and build nothing themselves (as cmake --install):
+# a cpack while tests run this build tree's binaries (test_install.py) must not relink them.
+# Build first (./Allwmake, cmake --build).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 # A Debian package (cpack -G DEB): the same tree under /opt/polyDual, as OpenFOAM's own
 # packages install under /opt (source /opt/polyDual/etc/bashrc). Library dependencies from
 # dpkg-shlibdeps; the tools the tutorials run are suggestions.
