@@ -27,6 +27,26 @@ def workdir(name, clean=True):
     return d
 
 
+def tree_snapshot(root):
+    """{relative path: (kind, mode bits, sha256 or link target)} of every entry under root: equal
+    snapshots are the same tree, byte for byte."""
+    import hashlib
+    out = {}
+    for d, dirs, files in os.walk(root):
+        for name in dirs + files:
+            p = os.path.join(d, name)
+            rel = os.path.relpath(p, root)
+            st = os.lstat(p)
+            if os.path.islink(p):
+                out[rel] = ("link", 0, os.readlink(p))
+            elif os.path.isdir(p):
+                out[rel] = ("dir", st.st_mode & 0o777, "")
+            else:
+                with open(p, "rb") as f:
+                    out[rel] = ("file", st.st_mode & 0o777, hashlib.sha256(f.read()).hexdigest())
+    return out
+
+
 def run(cmd, cwd=None, check=True, env=None, timeout=1800):
     """Runs cmd (a list, or a string for bash); returns CompletedProcess with text output."""
     shell = isinstance(cmd, str)

@@ -7,7 +7,6 @@ lines in an environment holding nothing but PATH = <prefix>/bin and the system's
 sourced, no POLYDUAL_* variable; OpenFOAM's environment the tutorial sources itself), and its
 Allclean returns the copy to the installed original byte for byte. Small -size and -maxIter
 keep it quick (the full tutorial runs in test_tutorials.py)."""
-import hashlib
 import os
 import re
 import shutil
@@ -28,24 +27,6 @@ def clean_env(path, **extra):
     """Nothing of this test run's environment: PATH, a HOME, a locale."""
     home = tempfile.mkdtemp(prefix="polyDual-home-")
     return dict({"PATH": path, "HOME": home, "LANG": "C.UTF-8"}, **extra)
-
-
-def snapshot(root):
-    """{relative path: (kind, mode bits, sha256 or link target)} of every entry under root."""
-    out = {}
-    for d, dirs, files in os.walk(root):
-        for name in dirs + files:
-            p = os.path.join(d, name)
-            rel = os.path.relpath(p, root)
-            st = os.lstat(p)
-            if os.path.islink(p):
-                out[rel] = ("link", 0, os.readlink(p))
-            elif os.path.isdir(p):
-                out[rel] = ("dir", st.st_mode & 0o777, "")
-            else:
-                with open(p, "rb") as f:
-                    out[rel] = ("file", st.st_mode & 0o777, hashlib.sha256(f.read()).hexdigest())
-    return out
 
 
 class InstalledTree:
@@ -109,9 +90,9 @@ class InstalledTree:
             self.assertIn("\nMesh OK.", f.read())
         with open(os.path.join(case, "results", "results.md")) as f:
             self.assertIn(RESULT.search(p.stdout).group(0), f.read())
-        self.assertNotEqual(snapshot(case), snapshot(installed))
+        self.assertNotEqual(t.tree_snapshot(case), t.tree_snapshot(installed))
         t.run(["bash", "-c", "cd %s && ./Allclean" % case], env=env)
-        self.assertEqual(snapshot(case), snapshot(installed), "Allclean left the copy changed")
+        self.assertEqual(t.tree_snapshot(case), t.tree_snapshot(installed), "Allclean left the copy changed")
 
     def test_copy_without_polyDual_on_path_says_so(self):
         """The control: the same copy with only the system's PATH finds no polyDual (nothing

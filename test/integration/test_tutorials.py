@@ -42,12 +42,23 @@ def assert_mesh_ok(test, case):
     test.assertIn("\nMesh OK.", log, "%s: checkMesh did not say Mesh OK" % case)
 
 
-class CubeTutorial(unittest.TestCase):
+class AllcleanLast:
+    """Allclean returns the copy to its state before Allrun (named to run after the class's other
+    tests, which read what Allrun wrote: unittest runs a class's tests in name order)."""
+
+    def test_zz_allclean_returns_the_copy_to_pristine(self):
+        self.assertNotEqual(t.tree_snapshot(self.case), self.pristine)
+        t.run(["bash", os.path.join(self.case, "Allclean")])
+        self.assertEqual(t.tree_snapshot(self.case), self.pristine)
+
+
+class CubeTutorial(AllcleanLast, unittest.TestCase):
     PATTERN = r"^RESULT (?P<mesh>tet|poly|hex) cells=(?P<cells>\d+) iterations=(?P<iterations>\S+)$"
 
     @classmethod
     def setUpClass(cls):
         cls.case = tutorial_copy("cube")
+        cls.pristine = t.tree_snapshot(cls.case)
         cls.out = allrun(cls.case)
         cls.results = {m.group("mesh"): m.groupdict() for m in re.finditer(cls.PATTERN, cls.out, re.M)}
 
@@ -83,12 +94,13 @@ class CubeTutorial(unittest.TestCase):
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
 
-class CylinderTutorial(unittest.TestCase):
+class CylinderTutorial(AllcleanLast, unittest.TestCase):
     PATTERN = r"^RESULT (?P<mesh>poly|hex) cells=(?P<cells>\d+) St=(?P<St>\S+) Cd=(?P<Cd>\S+)$"
 
     @classmethod
     def setUpClass(cls):
         cls.case = tutorial_copy("cylinder")
+        cls.pristine = t.tree_snapshot(cls.case)
         cls.out = allrun(cls.case, "-steps", "20")
         cls.results = [m.groupdict() for m in re.finditer(cls.PATTERN, cls.out, re.M)]
 
