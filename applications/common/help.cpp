@@ -48,11 +48,17 @@ std::string wrap(const std::string& text, std::size_t firstIndent, std::size_t i
 }
 
 // "-name <arg>" and the default ("" when none) of one option, from boost's own formatting
-// ("arg (=value)"; a value_name replaces "arg").
+// ("arg (=value)"; a value_name replaces "arg"; "[=arg(=value)]" for an optional argument).
 std::pair<std::string, std::string> nameAndDefault(const po::option_description& option)
 {
     std::string name = "-" + option.long_name();
     std::string parameter = option.format_parameter(), defaultValue;
+    // An optional argument (an implicit value) comes as "[=N(=0)]": shown as "[<N>]".
+    if (parameter.starts_with("[="))
+    {
+        const auto end = parameter.find_first_of("(]");
+        return {name + " [<" + parameter.substr(2, end - 2) + ">]", ""};
+    }
     if (const auto open = parameter.find(" (="); open != std::string::npos)
     {
         defaultValue = parameter.substr(open + 3, parameter.size() - open - 4);
