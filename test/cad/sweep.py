@@ -3,7 +3,7 @@
 
     POLYDUAL_BIN=/work/cadbin /usr/bin/python3 test/cad/sweep.py [--jobs 2] [--class C[,C]]
         [--only ID[,ID]] [--levels 0,1] [--slice] [--no-openfoam] [--out FILE] [--json FILE]
-        [--compare OLD.json]
+        [--compare OLD.json] [--openfoam-from EARLIER.json]
 
 For every mesh of make_meshes.py (meshed first if missing): polyDual with default options into
 a fresh case, its exit status, wall time and repair summary; OpenFOAM checkMesh on the result
@@ -599,6 +599,8 @@ def main():
     ap.add_argument("--levels", default=None, help="comma-separated size levels")
     ap.add_argument("--slice", action="store_true", help="only the fixed Alltest slice")
     ap.add_argument("--no-openfoam", action="store_true")
+    ap.add_argument("--openfoam-from", default=None,
+                    help="an earlier results.json of the same meshes: OpenFOAM's figures from it instead of running its pipeline again (it does not depend on polyDual)")
     ap.add_argument("--out", default=None, help="table (default test/cad/RESULTS.md for a full run, else none; '-': stdout)")
     ap.add_argument("--json", default=None, help="results file (default WORK/cad/results.json)")
     ap.add_argument("--compare", default=None, help="an earlier results.json")
@@ -624,7 +626,7 @@ def main():
     t1 = time.time()
     results = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        futs = {ex.submit(run_mesh, r, not a.no_openfoam): r["mesh"] for r in recs}
+        futs = {ex.submit(run_mesh, r, not (a.no_openfoam or a.openfoam_from)): r["mesh"] for r in recs}
         for fut in concurrent.futures.as_completed(futs):
             try:
                 res = fut.result()
@@ -635,6 +637,14 @@ def main():
             results[res["mesh"]] = res
             print(line_of(res), flush=True)
     sweep_seconds = time.time() - t1
+    if a.openfoam_from:
+        with open(a.openfoam_from) as f:
+            earlier = {r["mesh"]: r for r in json.load(f)["results"]}
+        missing = [m for m in results if not (earlier.get(m) or {}).get("openfoam")]
+        if missing:
+            sys.exit("sweep: %s has no OpenFOAM figures for %d meshes (e.g. %s)" % (a.openfoam_from, len(missing), missing[0]))
+        for m, res in results.items():
+            res["openfoam"] = earlier[m]["openfoam"]
     ordered = [results[r["mesh"]] for r in recs]
     order = {p: i for i, p in enumerate(parts.part_ids())}
     ordered.sort(key=lambda r: (order[r["part"]], r["level"]))
@@ -655,7 +665,9 @@ def main():
         times = "%d meshes of %d parts; %d parts could not be meshed%s; this run: meshing/cache check %.0f s, sweep %.0f s with %d jobs" % (
             len(manifest["meshes"]), len(manifest["parts"]), len(manifest["failed"]),
             (" (" + ", ".join(f["part"] for f in manifest["failed"]) + ")") if manifest["failed"] else "",
-            mesh_seconds, sweep_seconds, a.jobs)
+            mesh_seconds, sweep_seconds, a.jobs) + (
+            "; OpenFOAM's figures from the earlier run %s of the same meshes (its pipeline does not depend on polyDual)" % os.path.basename(a.openfoam_from)
+            if a.openfoam_from else "")
         descs = {p: manifest["parts"][p] for p in sorted({r["part"] for r in ordered}, key=lambda p: order[p])}
         lines = header(command.strip(), ordered, times) + summary_tables(ordered) + failure_section(ordered)
         if manifest["failed"]:
