@@ -83,6 +83,7 @@ struct Settings
 {
     std::string input, caseDir, format, centre, boundary, regionsMode, numbering;
     double featureAngle = 30;
+    QualityLimits limits; // what the repair aims for, and what exit status 3 judges
     bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;
     std::string dolfynName, vtkFile;
     bool dolfynBinary = false;
@@ -148,6 +149,14 @@ po::options_description visibleOptions(Settings& s)
                    "(fast, and the dual's cells come out in a compact, solver-friendly order) | "
                    "input = dual cell i is "
                    "the i-th used node of the file")(
+        "maxNonOrthogonality",
+        po::value(&s.limits.maxNonOrthogonality)
+            ->default_value(QualityLimits{}.maxNonOrthogonality)
+            ->value_name("degrees"),
+        "the repair's limit on non-orthogonality: cells above it are repaired, and exit "
+        "status 3 if some still are")(
+        "maxSkewness", po::value(&s.limits.maxSkewness)->default_value(QualityLimits{}.maxSkewness),
+        "the repair's limit on skewness (checkMesh's)")(
         "noRepair", po::bool_switch(&s.noRepair),
         "do not repair dual cells that fail the quality limits (for studying the raw dual)")(
         "dolfyn", po::value(&s.dolfynName)->value_name("name"),
@@ -190,6 +199,9 @@ void validateSettings(const Settings& s)
         throw UsageError("-regions split needs the dual (not -noDual)");
     if (!(s.featureAngle >= 0 && s.featureAngle <= 180))
         throw UsageError("-featureAngle must be in [0, 180]");
+    if (!(s.limits.maxNonOrthogonality > 0 && s.limits.maxNonOrthogonality < 90))
+        throw UsageError("-maxNonOrthogonality must be in (0, 90)");
+    if (!(s.limits.maxSkewness > 0)) throw UsageError("-maxSkewness must be positive");
     if (s.decompose < 0 && (s.noSerial || !s.method.empty()))
         throw UsageError("-noSerial and -method go with -decompose");
 }
@@ -295,6 +307,7 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
     RunResult out;
     DualOptions dualOptions;
     dualOptions.featureAngle = s.featureAngle;
+    dualOptions.limits = s.limits;
     dualOptions.centre = s.centre == "centroid"       ? CentreRule::centroid
                          : s.centre == "circumcentre" ? CentreRule::circumcentre
                                                       : CentreRule::hybrid;
@@ -505,7 +518,7 @@ int reportFailingCells(const RunResult& result, const Settings& s)
 {
     if (s.noDual || s.noRepair || result.dualReport.badCellsAfterRepair == 0) return 0;
     const PolyMesh& mesh = result.mesh;
-    const CellQuality quality = assessCells(mesh, DualOptions{}.limits);
+    const CellQuality quality = assessCells(mesh, s.limits);
     check::CheckOutcome outcome;
     outcome.name = "qualityLimits";
     outcome.failed = outcome.counted = true;
@@ -524,9 +537,8 @@ int reportFailingCells(const RunResult& result, const Settings& s)
                "(non-orthogonality {} deg, skewness {}, or a face pyramid not positive; worst "
                "non-orthogonality {:.1f}, skewness {:.2f}); the mesh is written but not fit to "
                "solve on; failing cells in {}\n",
-               outcome.ids.size(), DualOptions{}.limits.maxNonOrthogonality,
-               DualOptions{}.limits.maxSkewness, quality.maxNonOrthogonality, quality.maxSkewness,
-               file);
+               outcome.ids.size(), s.limits.maxNonOrthogonality, s.limits.maxSkewness,
+               quality.maxNonOrthogonality, quality.maxSkewness, file);
     const std::size_t shown = std::min<std::size_t>(outcome.ids.size(), 3);
     for (std::size_t i = 0; i < shown; ++i)
     {

@@ -1,15 +1,20 @@
 """Issue 17 in CI: valid duals of generated CAD parts never used to develop the repair, and an
 honest exit status. The fixed slice of test/cad (sweep.slice_ids: 6 meshes per part class, size
 levels 0-2, 54 meshes of Gmsh OpenCASCADE parts, made by test/cad/make_meshes.py and cached):
-for each, polyDual with default options must give a dual on which OpenFOAM's checkMesh prints
-`Mesh OK.`, with the primal's total volume to 1e-9 relative; and polyDual's exit status must be
-0 exactly when the quality limits hold (non-orthogonality < 70, skewness < 4, by checkMesh's
-own figures), else 3 with the failing cells in CASE/postProcessing/polyDual/failingCells.vtu.
+for each, polyDual with default options must exit 0 and give a dual on which OpenFOAM's
+checkMesh prints `Mesh OK.`, with max non-orthogonality below 70 degrees and max skewness below
+4 (checkMesh's own figures) and the primal's total volume to 1e-9 relative.
 
-The full quality criterion on the slice (every mesh below 70 deg and skewness 4: issue 17's
-goal) is test/cad/test_cad_slice.py; the whole corpus with OpenFOAM's pipeline beside it is
-test/cad/sweep.py (test/cad/RESULTS.md). CAD_ONLY=mesh_id,mesh_id narrows the run."""
+Exit status 3 (cells still failing after repair): a limit no dual of the mesh meets
+(-maxNonOrthogonality 20 on a coarse swept part whose best is about 25 degrees) must give 3, a
+warning naming how many cells fail, and exactly those cells in
+CASE/postProcessing/polyDual/failingCells.vtu, with the mesh written and valid.
+
+The whole corpus with OpenFOAM's pipeline beside it is test/cad/sweep.py (test/cad/RESULTS.md).
+CAD_ONLY=mesh_id,mesh_id narrows the run."""
 import os
+import re
+import subprocess
 import sys
 import unittest
 import warnings
@@ -36,16 +41,36 @@ class CadValidity(unittest.TestCase):
             self.fail("%s was not meshed: %s" % (mesh_id, RECS.get("_failed")))
         res = sweep.run_polydual(rec, locate=False)
         where = "%s (%d tets, case %s)" % (mesh_id, res["tets"], res["case"])
-        self.assertIn(res.get("exit"), (0, 3), "%s: polyDual exit %s %s" % (where, res.get("exit"), res.get("stderr", "")[-300:]))
+        self.assertEqual(res.get("exit"), 0, "%s: polyDual exit %s %s" % (where, res.get("exit"), res.get("stderr", "")[-300:]))
         self.assertEqual(res.get("verdict"), "Mesh OK", "%s: checkMesh %s (%s)" % (where, res.get("verdict"), "; ".join(res.get("failedChecks", []))))
+        self.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT, "%s: checkMesh's max non-orthogonality" % where)
+        self.assertLess(res.get("maxSkewness") or 0, sweep.SKEW_LIMIT, "%s: checkMesh's max skewness" % where)
         self.assertIsNotNone(res.get("volumeError"), where)
         self.assertLess(res["volumeError"], sweep.VOLUME_TOL, "%s: volume error" % where)
-        quality = res["maxNonOrth"] < sweep.NONORTH_LIMIT and (res.get("maxSkewness") or 0) < sweep.SKEW_LIMIT
-        self.assertEqual(res["exit"], 0 if quality else 3,
-                         "%s: exit %s but checkMesh's max non-orthogonality %.1f, skewness %.2f" % (
-                             where, res["exit"], res["maxNonOrth"], res.get("maxSkewness") or 0))
         vtu = os.path.join(res["case"], "postProcessing", "polyDual", "failingCells.vtu")
-        self.assertEqual(os.path.exists(vtu), res["exit"] == 3, "%s: failingCells.vtu" % where)
+        self.assertFalse(os.path.exists(vtu), "%s: failingCells.vtu written on success" % where)
+
+
+class ExitStatus(unittest.TestCase):
+    MESH = "swept_6_s0"
+
+    def test_a_limit_no_dual_meets_gives_exit_3_and_the_failing_cells(self):
+        rec = sweep.mesh_records([self.MESH], "validity-cases")[self.MESH]
+        case = sweep.fresh(os.path.join(sweep.CASES, self.MESH, "strict"))
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case, "-maxNonOrthogonality", "20"],
+                           capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 3, p.stdout[-500:] + p.stderr[-500:])
+        m = re.search(r"warning: (\d+) cells still fail the quality limits after repair \(non-orthogonality 20 deg", p.stderr)
+        self.assertIsNotNone(m, p.stderr)
+        vtu = os.path.join(case, "postProcessing", "polyDual", "failingCells.vtu")
+        with open(vtu) as f:
+            cells = re.search(r'NumberOfCells="(\d+)"', f.read())
+        self.assertIsNotNone(cells, vtu)
+        self.assertEqual(int(cells.group(1)), int(m.group(1)))
+        res = {}
+        sweep.check_case(case, res, sweep.primal_volume(*sweep.read_msh22(rec["msh"]))[0])
+        self.assertEqual(res.get("verdict"), "Mesh OK", res)
+        self.assertGreater(res["maxNonOrth"], 20)
 
 
 sweep.add_mesh_tests(CadValidity, IDS)
