@@ -599,6 +599,8 @@ def main():
     ap.add_argument("--levels", default=None, help="comma-separated size levels")
     ap.add_argument("--slice", action="store_true", help="only the fixed Alltest slice")
     ap.add_argument("--no-openfoam", action="store_true")
+    ap.add_argument("--seed", type=int, default=parts.BASE_SEED,
+                    help="base seed of the parts (default: the committed corpus's); another seed draws a fresh corpus (use its own POLYDUAL_TEST_WORK)")
     ap.add_argument("--openfoam-from", default=None,
                     help="an earlier results.json of the same meshes: OpenFOAM's figures from it instead of running its pipeline again (it does not depend on polyDual)")
     ap.add_argument("--out", default=None, help="table (default test/cad/RESULTS.md for a full run, else none; '-': stdout)")
@@ -608,13 +610,13 @@ def main():
     classes = a.classes.split(",") if a.classes else None
     only = a.only.split(",") if a.only else None
     levels = [int(x) for x in a.levels.split(",")] if a.levels else list(LEVELS)
-    full = not (classes or only or a.levels or a.slice)
+    full = not (classes or only or a.levels or a.slice or a.seed != parts.BASE_SEED)
     t0 = time.time()
     ids = mm.select_parts(classes, only)
     if a.slice:
         keep = {i.rsplit("_s", 1)[0] for i in slice_ids()}
         ids = [p for p in ids if p in keep]
-    manifest = mm.ensure(ids, jobs=a.jobs, levels=(0, 1, 2, 3) if full else sorted(set(levels) | ({0, 1, 2} if a.slice else set())),
+    manifest = mm.ensure(ids, seed=a.seed, jobs=a.jobs, levels=(0, 1, 2, 3) if full else sorted(set(levels) | ({0, 1, 2} if a.slice else set())),
                          log=lambda *x: None, write_manifest=full)
     mesh_seconds = time.time() - t0
     recs = [r for r in manifest["meshes"] if r["level"] in levels]

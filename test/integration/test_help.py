@@ -82,7 +82,7 @@ class Help(unittest.TestCase):
             self.assertIn("-version", h["options"])
             self.assertIn("-case <dir>", h["options"])
             for option in h["options"]:
-                self.assertRegex(option, r"^-[a-zA-Z]\w*( <[\w|]+>)?$")
+                self.assertRegex(option, r"^-[a-zA-Z]\w*( <[\w|]+>| \[<[\w|]+>\])?$")
             # no double-dash spelling is shown, except the one sentence saying they are accepted
             self.assertEqual([line for line in out.split("\n") if "--" in line],
                              ["Double-dash spellings (--case <dir>) are accepted too."])
@@ -161,7 +161,7 @@ class ManPages(unittest.TestCase):
             # OPTIONS: each option at the left margin + 7, its description indented below
             options, current, notes = {}, None, []
             for line in s["OPTIONS"]:
-                m = re.match(r"^ {7}(-\w+(?: <[^>]+>)?)(?:\s+(.*))?$", line)
+                m = re.match(r"^ {7}(-\w+(?: <[^>]+>| \[<[^>]+>\])?)(?:\s+(.*))?$", line)
                 if m:  # the option; its description below it, or beside it when it is short
                     current = options[m.group(1)] = words(m.group(2) or "")
                 elif line.startswith(" " * 14) and current is not None:
