@@ -2,12 +2,15 @@
 
 #include "core/Error.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
+#include <vector>
 
 namespace pd
 {
@@ -19,20 +22,61 @@ namespace
 
 constexpr const char* marker = "// Written by polyDual -decompose";
 
-// The text with comments removed and every nested {...} block (FoamFile, *Coeffs) blanked out,
-// so only top-level entries remain.
-std::string topLevelText(std::string text)
+// The words of the dictionary's top-level entries, with each ';' a word of its own: comments
+// removed and every nested {...} block (FoamFile, *Coeffs) left out.
+std::vector<std::string> topLevelWords(const std::string& text)
 {
-    text = std::regex_replace(text, std::regex(R"(/\*[\s\S]*?\*/|//[^\n]*)"), " ");
-    std::string out;
-    int depth = 0;
-    for (char c : text)
+    std::vector<std::string> words;
+    std::string word;
+    auto endWord = [&]
     {
-        if (c == '{') ++depth;
-        if (depth == 0) out.push_back(c);
-        if (c == '}' && depth > 0) --depth;
+        if (!word.empty()) words.push_back(std::move(word));
+        word.clear();
+    };
+    int depth = 0;
+    for (std::size_t i = 0; i < text.size(); ++i)
+    {
+        const char c = text[i];
+        if (c == '/' && i + 1 < text.size() && text[i + 1] == '/')
+        {
+            endWord();
+            i = std::min(text.find('\n', i), text.size());
+            continue;
+        }
+        if (c == '/' && i + 1 < text.size() && text[i + 1] == '*')
+        {
+            endWord();
+            const std::size_t end = text.find("*/", i + 2);
+            i = end == std::string::npos ? text.size() : end + 1;
+            continue;
+        }
+        if (c == '{' || c == '}')
+        {
+            endWord();
+            depth = c == '{' ? depth + 1 : std::max(depth - 1, 0);
+            if (c == '}' && depth == 0) words.emplace_back(";"); // a block ends its entry
+            continue;
+        }
+        if (depth > 0) continue;
+        if (std::isspace(static_cast<unsigned char>(c)) || c == ';')
+        {
+            endWord();
+            if (c == ';') words.emplace_back(";");
+        }
+        else
+            word.push_back(c);
     }
-    return out;
+    endWord();
+    return words;
+}
+
+// The value of the top-level entry `key value;`, or nothing.
+std::optional<std::string> entryValue(const std::vector<std::string>& words, const std::string& key)
+{
+    for (std::size_t i = 0; i + 2 < words.size(); ++i)
+        if (words[i] == key && (i == 0 || words[i - 1] == ";") && words[i + 2] == ";")
+            return words[i + 1];
+    return std::nullopt;
 }
 
 } // namespace
@@ -44,15 +88,15 @@ std::optional<DecomposeParSettings> readDecomposeParDict(const std::string& case
     if (!in) return std::nullopt;
     std::stringstream buffer;
     buffer << in.rdbuf();
-    const std::string text = topLevelText(buffer.str());
+    const std::vector<std::string> words = topLevelWords(buffer.str());
     DecomposeParSettings settings;
     settings.writtenByPolyDual = buffer.str().find(marker) != std::string::npos;
-    std::smatch m;
-    if (!std::regex_search(text, m, std::regex(R"((^|[\s;])numberOfSubdomains\s+(\d+)\s*;)")))
+    const auto n = entryValue(words, "numberOfSubdomains");
+    if (!n || n->empty() ||
+        !std::all_of(n->begin(), n->end(), [](unsigned char c) { return std::isdigit(c) != 0; }))
         throw InputError(path.string(), 0, "no 'numberOfSubdomains N;' entry");
-    settings.numberOfSubdomains = static_cast<label>(std::stol(m[2].str()));
-    if (std::regex_search(text, m, std::regex(R"((^|[\s;])method\s+(\w+)\s*;)")))
-        settings.method = m[2].str();
+    settings.numberOfSubdomains = static_cast<label>(std::stol(*n));
+    if (const auto method = entryValue(words, "method")) settings.method = *method;
     return settings;
 }
 

@@ -2,8 +2,10 @@
 
 #include "core/Error.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
-#include <regex>
+#include <string_view>
 #include <unistd.h>
 
 namespace pd
@@ -37,13 +39,19 @@ void writeProcessorMesh(const ProcessorMesh& processor, const std::string& proce
 
 void installProcessorDirectories(const std::string& caseDir, label nProcs)
 {
-    const std::regex processorName("processor[0-9]+");
+    // "processor<digits>", as decomposePar names them.
+    auto isProcessorName = [](const std::string& name)
+    {
+        constexpr std::string_view prefix = "processor";
+        return name.size() > prefix.size() && name.starts_with(prefix) &&
+               std::all_of(name.begin() + prefix.size(), name.end(),
+                           [](unsigned char c) { return std::isdigit(c) != 0; });
+    };
     const std::string tag = std::to_string(::getpid());
     std::vector<fs::path> old;
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(caseDir))
-        if (entry.is_directory() &&
-            std::regex_match(entry.path().filename().string(), processorName))
+        if (entry.is_directory() && isProcessorName(entry.path().filename().string()))
             old.push_back(entry.path());
     // Out of the way first (a rename each), then the new ones in, then the old ones deleted.
     for (std::size_t i = 0; i < old.size(); ++i)

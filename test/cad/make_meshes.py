@@ -308,6 +308,9 @@ def ensure(part_list=None, seed=parts.BASE_SEED, jobs=2, levels=(0, 1, 2, 3), lo
     """Meshes (or finds in the cache) every part of part_list at `levels`; returns the manifest
     dict {'meshes': [...], 'parts': {...}, 'failed': [...]}."""
     os.makedirs(MESH_DIR, exist_ok=True)
+    # Imported here, in the main thread: the module installs a signal handler when first
+    # imported, which Python refuses in a worker thread (run_part needs it after a crash).
+    import gmsh  # noqa: F401
     part_list = part_list or parts.part_ids()
     t0 = time.time()
     results = {}
