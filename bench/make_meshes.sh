@@ -1,7 +1,7 @@
 #!/bin/bash
 # Makes the benchmark meshes: Gmsh unit cubes (test/integration/geometry/cube.geo) of about
-# 40k, 300k and 2.3M tets, each as .msh 2.2 ASCII (what gmshToFoam reads) and the same mesh
-# re-saved as .msh 4.1 binary.  Meshing 2.3M tets takes minutes, so the files are cached in
+# 3k (bench/busy_bench.py only), 40k, 300k and 2.3M tets, each as .msh 2.2 ASCII (what
+# gmshToFoam reads) and the same mesh re-saved as .msh 4.1 binary.  Meshing 2.3M tets takes minutes, so the files are cached in
 # bench/cache/ (gitignored) and only made when missing.  Usage: bench/make_meshes.sh [name...]
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
@@ -9,7 +9,7 @@ geo="$here/../test/integration/geometry/cube.geo"
 cache="$here/cache"
 mkdir -p "$cache"
 # name and mesh size (tets ~ 4.9 / size^3 with Gmsh's default 3D algorithm)
-declare -A sizes=([40k]=0.0487 [300k]=0.0254 [2300k]=0.0128)
+declare -A sizes=([3k]=0.118 [40k]=0.0487 [300k]=0.0254 [2300k]=0.0128)
 names=("$@")
 [ ${#names[@]} -eq 0 ] && names=(40k 300k 2300k)
 for n in "${names[@]}"; do

@@ -5,6 +5,7 @@
 #include "common/help.hpp"
 #include "common/startUp.hpp"
 #include "core/Error.hpp"
+#include "core/Threads.hpp"
 #include "io/foamMesh.hpp"
 
 #include <boost/program_options.hpp>
@@ -19,7 +20,8 @@ namespace fs = std::filesystem;
 
 int main(int argc, char* argv[])
 {
-    pd::reexecWithHugePages(argv);
+    pd::reexecWithRuntimeSettings(argv);
+    pd::capThreadsToUsableCores();
     std::string caseDir = ".", jsonFile;
     bool allGeometry = false, allTopology = false, writeSets = false;
     const pd::HelpText help{

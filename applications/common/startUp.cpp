@@ -10,7 +10,7 @@
 // uses them. The replacement operator new keeps malloc/free semantics (operator delete is
 // the default one, which calls free). Sanitizer builds keep the stock allocator, whose
 // new/delete bookkeeping they check. Once the programs re-execute with glibc's huge-page
-// tunable (reexecWithHugePages, below), glibc advises the whole heap itself; the advice here
+// tunable (reexecWithRuntimeSettings, below), glibc advises the whole heap itself; the advice here
 // remains for runs without it.
 //
 // glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
@@ -18,7 +18,7 @@
 // resident once freed (the stages free and allocate arrays of many sizes). Blocks below the
 // threshold come from the heap and are reused there without the kernel zeroing fresh pages
 // again; blocks above it are mapped and unmapped. Measured (with the heap in huge pages,
-// reexecWithHugePages; msh 4.1 binary, 2 cores): threshold 4 / 8 / 16 / 64 MB: 300k tets
+// reexecWithRuntimeSettings; msh 4.1 binary, 2 cores): threshold 4 / 8 / 16 / 64 MB: 300k tets
 // 0.24 / 0.20 / 0.19 / 0.19 s, 72 / 74 / 73 / 80 MB; 2.2M tets 1.61 / 1.59 / 1.41 / 1.37 s,
 // 473 / 472 / 480 / 505 MB (msh 2.2: 473 / 486 / 496 / 536 MB). Earlier, without huge pages
 // for the heap, 2.2M tets peaked at 590-606 MB with the default threshold.
@@ -51,20 +51,31 @@ namespace
 const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 16 << 20) == 1; }();
 } // namespace
 
-void reexecWithHugePages(char** argv)
+void reexecWithRuntimeSettings(char** argv)
 {
 #ifndef PD_SANITIZED
+    bool changed = false;
+    // glibc's huge-page tunable, appended to the user's other tunables.
     const char* given = std::getenv("GLIBC_TUNABLES");
-    if (given && std::strstr(given, "glibc.malloc.hugetlb")) return; // set (or the exec happened)
     const std::string tunables = given ? given : "";
-    const std::string value = (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
-    if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+    if (!given || !std::strstr(given, "glibc.malloc.hugetlb"))
+    {
+        const std::string value =
+            (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
+        changed |= setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0;
+    }
+    // Passive waits, unless the user chose a policy or libgomp's spin count.
+    const bool waitPolicy = !std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT") &&
+                            setenv("OMP_WAIT_POLICY", "PASSIVE", 1) == 0;
+    changed |= waitPolicy;
+    if (!changed) return; // all set (or the exec happened)
     execv("/proc/self/exe", argv);
     // Still here: the exec failed; restore the environment and go on.
     if (given)
         setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
     else
         unsetenv("GLIBC_TUNABLES");
+    if (waitPolicy) unsetenv("OMP_WAIT_POLICY");
 #else
     (void)argv;
 #endif

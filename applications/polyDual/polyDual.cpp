@@ -6,6 +6,7 @@
 #include "core/Error.hpp"
 #include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
+#include "core/Threads.hpp"
 #include "decompose/decomposeRequest.hpp"
 #include "decompose/writeDecomposedCase.hpp"
 #include "dual/DualMesh.hpp"
@@ -27,6 +28,7 @@
 #include <fstream>
 #include <iostream>
 #include <numeric>
+#include <omp.h>
 #include <optional>
 
 namespace po = boost::program_options;
@@ -507,8 +509,8 @@ void printSummary(const RunResult& result, const Settings& s, const Counts& prim
     }
     fmt::print("  volume {:.12g} (primal {:.12g}, relative change {:.6e})\n", volume, primalVolume,
                primalVolume != 0 ? (volume - primalVolume) / primalVolume : 0.0);
-    fmt::print("  time {:.3f} s, peak memory {:.1f} MB\n", timer.total(),
-               peakResidentBytes() / 1048576.0);
+    fmt::print("  time {:.3f} s, peak memory {:.1f} MB, threads {}\n", timer.total(),
+               peakResidentBytes() / 1048576.0, omp_get_max_threads());
 }
 
 // Cells that still fail the quality limits after repair: the mesh is written, but it is not a
@@ -614,7 +616,8 @@ int run(const Settings& s)
 
 int main(int argc, char** argv)
 {
-    reexecWithHugePages(argv);
+    reexecWithRuntimeSettings(argv);
+    capThreadsToUsableCores();
     Settings settings;
     if (const std::optional<int> status = parseArguments(argc, argv, settings)) return *status;
     try

@@ -11,6 +11,7 @@
 // twice (count, then fill) and must emit the same items both times.
 #include "core/Label.hpp"
 #include "core/RawVector.hpp"
+#include "core/Threads.hpp"
 
 #include <vector>
 
@@ -31,7 +32,7 @@ void bucketScatterTo(label nBuckets, label nSources, Produce&& produce,
     { return static_cast<label>(static_cast<long>(nSources) * k / nChunks); };
     // cursor[k * nBuckets + b]: chunk k's count in bucket b, then its first position there.
     RawVector<label> cursor(static_cast<std::size_t>(nChunks) * static_cast<std::size_t>(nBuckets));
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (pd::worthThreads(nSources))
     for (int k = 0; k < nChunks; ++k)
     {
         label* count = cursor.data() + static_cast<std::size_t>(k) * nBuckets;
@@ -54,7 +55,7 @@ void bucketScatterTo(label nBuckets, label nSources, Produce&& produce,
     }
     bucketStart[nBuckets] = total;
     allocate(static_cast<std::size_t>(total));
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (pd::worthThreads(nSources))
     for (int k = 0; k < nChunks; ++k)
     {
         label* at = cursor.data() + static_cast<std::size_t>(k) * nBuckets;

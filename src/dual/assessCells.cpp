@@ -1,6 +1,7 @@
 #include "dual/DualQuality.hpp"
 
 #include "check/checks.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +35,7 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
     std::vector<char> faceBad(nFaces, 0);
     double minCos = 1, maxSkew = 0;
     label nPyr = 0, nOrtho = 0, nSkew = 0;
-#pragma omp parallel for schedule(static) reduction(min : minCos) reduction(max : maxSkew) reduction(+ : nPyr, nOrtho, nSkew)
+#pragma omp parallel for schedule(static) reduction(min : minCos) reduction(max : maxSkew) reduction(+ : nPyr, nOrtho, nSkew) if (pd::worthThreads(nFaces))
     for (label f = 0; f < nFaces; ++f)
     {
         const label own = m.owner[f];

@@ -3,6 +3,7 @@
 #include "core/BucketScatter.hpp"
 #include "core/Profile.hpp"
 #include "core/RawVector.hpp"
+#include "core/Threads.hpp"
 #include "mesh/Addressing.hpp"
 
 #include <algorithm>
@@ -85,7 +86,7 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
     // Each bucket sorted by upper point in a small local copy (buckets hold a few dozen sides);
     // the edges are numbered in (start, end) order.
     std::vector<label> edgeStart(nPoints + 1, 0);
-#pragma omp parallel
+#pragma omp parallel if (pd::worthThreads(nPoints))
     {
         std::vector<Side> bucket;
 #pragma omp for schedule(dynamic, 1024)
@@ -110,7 +111,7 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
     edges.resize(edgeStart.back());
     result.offsets.resize(edgeStart.back() + 1);
     result.offsets.back() = bucketStart.back();
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (pd::worthThreads(nPoints))
     for (label p = 0; p < nPoints; ++p)
     {
         label e = edgeStart[p] - 1;

@@ -1,5 +1,6 @@
 #include "dual/Classification.hpp"
 
+#include "core/Threads.hpp"
 #include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
 
@@ -54,7 +55,7 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
     runStart.push_back(edgeFaces.size());
     const label nRuns = static_cast<label>(runStart.size()) - 1;
     label nFeatureEdges = 0, nSplitEdges = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nFeatureEdges, nSplitEdges)
+#pragma omp parallel for schedule(static) reduction(+ : nFeatureEdges, nSplitEdges) if (pd::worthThreads(nRuns))
     for (label r = 0; r < nRuns; ++r)
     {
         const EdgeFace* bf = edgeFaces.data() + runStart[r];
@@ -97,7 +98,7 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
     const auto& points = mesh.points;
     const bool anyKeepPoints = options.keepPoints && !options.keepPoints->empty();
     label nFeaturePoints = 0;
-#pragma omp parallel reduction(+ : nFeaturePoints)
+#pragma omp parallel reduction(+ : nFeaturePoints) if (pd::worthThreads(nPoints))
     {
         std::vector<label> seen; // p's boundary edges so far (each is on two or more faces)
 #pragma omp for schedule(static)

@@ -1,5 +1,6 @@
 #include "dual/DualMesh.hpp"
 
+#include "core/Threads.hpp"
 #include "geometry/Polygon.hpp"
 
 #include <algorithm>
@@ -90,7 +91,7 @@ label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<
     // cells. The vertex order does not matter to the centre rules.
     std::vector<char> isTet(nCells);
     label nOther = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nOther)
+#pragma omp parallel for schedule(static) reduction(+ : nOther) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         const auto v = cellPoints[c];
@@ -112,7 +113,7 @@ label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<
     const label nInternal = primal.nInternalFaces();
     const label nBoundary = primal.nBoundaryFaces();
     boundaryFaceCentres.resize(nBoundary);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nBoundary))
     for (label b = 0; b < nBoundary; ++b)
         boundaryFaceCentres[b] = boundaryFaceCentre(primal, nInternal + b, rule);
     return nCaps;

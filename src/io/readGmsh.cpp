@@ -1,6 +1,7 @@
 #include "io/readGmsh.hpp"
 
 #include "core/TextCursor.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -670,7 +671,7 @@ class GmshReader
             return x;
         };
         std::size_t firstBad = n;
-#pragma omp parallel for schedule(static) reduction(min : firstBad)
+#pragma omp parallel for schedule(static) reduction(min : firstBad) if (pd::worthThreads(n))
         for (std::size_t e = 0; e < n; ++e)
         {
             cellVertices_.offsets[c0 + e + 1] = static_cast<label>(v0 + (e + 1) * corners);

@@ -1,3 +1,4 @@
+#include "core/Threads.hpp"
 #include "mesh/Addressing.hpp"
 
 #include <algorithm>
@@ -19,7 +20,7 @@ labelCompactList buildBoundaryFaceEdges(const labelCompactList& faces, label nIn
     for (label f = nInternalFaces; f <= nFaces; ++f)
         result.offsets[f - nInternalFaces] = faces.offsets[f] - faces.offsets[nInternalFaces];
     result.values.resize(result.offsets.back());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces - nInternalFaces))
     for (label f = nInternalFaces; f < nFaces; ++f)
     {
         const auto face = faces[f];

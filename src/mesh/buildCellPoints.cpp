@@ -1,3 +1,4 @@
+#include "core/Threads.hpp"
 #include "mesh/Addressing.hpp"
 
 #include <algorithm>
@@ -21,7 +22,7 @@ labelCompactList buildCellPoints(const labelCompactList& cellFaces, const labelC
         std::sort(scratch.begin(), scratch.end());
         scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
     };
-#pragma omp parallel
+#pragma omp parallel if (pd::worthThreads(nCells))
     {
         std::vector<label> scratch;
 #pragma omp for schedule(static)
@@ -33,7 +34,7 @@ labelCompactList buildCellPoints(const labelCompactList& cellFaces, const labelC
     }
     for (label c = 0; c < nCells; ++c) result.offsets[c + 1] += result.offsets[c];
     result.values.resize(result.offsets.back());
-#pragma omp parallel
+#pragma omp parallel if (pd::worthThreads(nCells))
     {
         std::vector<label> scratch;
 #pragma omp for schedule(static)

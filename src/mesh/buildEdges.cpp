@@ -1,6 +1,7 @@
 #include "mesh/Addressing.hpp"
 
 #include "core/RawVector.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -31,7 +32,7 @@ void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>&
     // then number the edges by a prefix sum and fill in parallel; the result does not depend
     // on the thread count.
     std::vector<label> edgeStart(nPoints + 1, 0);
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (pd::worthThreads(nPoints))
     for (label p = 0; p < nPoints; ++p)
     {
         auto first = sides.begin() + bucketStart[p];
@@ -53,7 +54,7 @@ void buildEdges(const labelCompactList& faces, label nPoints, std::vector<Edge>&
     faceEdges.values.resize(nSlots);
     edges.resize(edgeStart.back());
     edges.shrink_to_fit();
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (pd::worthThreads(nPoints))
     for (label p = 0; p < nPoints; ++p)
     {
         label e = edgeStart[p] - 1;

@@ -2,6 +2,7 @@
 
 #include "core/Profile.hpp"
 #include "core/RawVector.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 
@@ -19,7 +20,7 @@ label countEdges(const labelCompactList& faces, label nPoints)
         faces, nPoints, [](label, std::size_t, label a, label b) { return std::max(a, b); }, start,
         upper);
     long nEdges = 0;
-#pragma omp parallel for schedule(dynamic, 4096) reduction(+ : nEdges)
+#pragma omp parallel for schedule(dynamic, 4096) reduction(+ : nEdges) if (pd::worthThreads(nPoints))
     for (label p = 0; p < nPoints; ++p)
     {
         auto first = upper.begin() + start[p], last = upper.begin() + start[p + 1];

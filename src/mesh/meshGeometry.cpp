@@ -1,5 +1,6 @@
 #include "mesh/meshGeometry.hpp"
 
+#include "core/Threads.hpp"
 #include "geometry/Polygon.hpp"
 
 #include <cmath>
@@ -13,7 +14,7 @@ void computeFaceGeometry(const labelCompactList& faces, const std::vector<Vec3>&
     const label nFaces = faces.size();
     faceCentres.resize(nFaces);
     faceAreas.resize(nFaces);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
     for (label f = 0; f < nFaces; ++f)
         faceCentreAndArea(faces[f], points, faceCentres[f], faceAreas[f]);
 }
@@ -28,7 +29,7 @@ void computeCellGeometry(const std::vector<label>& owner, const labelCompactList
     cellCentres.resize(nCells);
     cellVolumes.resize(nCells);
     constexpr double VSMALL = 1e-300;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         const auto cf = cellFaces[c];
@@ -60,7 +61,7 @@ void computeBoundaryFaceGeometry(const labelCompactList& faces, label nInternalF
     const label nBoundary = faces.size() - nInternalFaces;
     centres.resize(nBoundary);
     areas.resize(nBoundary);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nBoundary))
     for (label b = 0; b < nBoundary; ++b)
         faceCentreAndArea(faces[nInternalFaces + b], points, centres[b], areas[b]);
 }

@@ -1,3 +1,4 @@
+#include "core/Threads.hpp"
 #include "mesh/SpatialOrder.hpp"
 
 #include <algorithm>
@@ -49,7 +50,7 @@ std::vector<label> mortonOrder(std::span<const Vec3> points)
         label index;
     };
     std::vector<Keyed> keyed(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(n))
     for (label i = 0; i < n; ++i)
     {
         const Vec3& p = points[i];

@@ -1,6 +1,7 @@
 #include "mesh/orderFaces.hpp"
 
 #include "core/Assert.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <numeric>
@@ -17,7 +18,7 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
     // Orient internal faces from the lower cell to the higher (faces are independent).
     label nInternal = 0;
     label nCells = 0;
-#pragma omp parallel for schedule(static) reduction(+ : nInternal) reduction(max : nCells)
+#pragma omp parallel for schedule(static) reduction(+ : nInternal) reduction(max : nCells) if (pd::worthThreads(nFaces))
     for (label f = 0; f < nFaces; ++f)
     {
         nCells = std::max({nCells, set.backCell[f] + 1, set.frontCell[f] + 1});
@@ -48,7 +49,7 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
         // an insertion sort is stable and allocation-free where std::stable_sort would take a
         // temporary buffer per row.
         const auto* front = set.frontCell.data();
-#pragma omp parallel for schedule(static, 4096)
+#pragma omp parallel for schedule(static, 4096) if (pd::worthThreads(nCells))
         for (label c = 0; c < nCells; ++c)
         {
             label* first = order.data() + ownerStart[c];
@@ -94,7 +95,7 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
     // The dual builder emits its internal faces in order already (edge by edge, edges sorted
     // by their points): then only the boundary faces move, and the loops are not copied.
     bool internalInPlace = true;
-#pragma omp parallel for schedule(static) reduction(&& : internalInPlace)
+#pragma omp parallel for schedule(static) reduction(&& : internalInPlace) if (pd::worthThreads(nInternal))
     for (label i = 0; i < nInternal; ++i) internalInPlace = internalInPlace && order[i] == i;
     if (internalInPlace)
     {
@@ -127,7 +128,7 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
     mesh.faces.values.resize(mesh.faces.offsets.back());
     // Faces first, then the unordered loops are dropped before owner and neighbour are made,
     // so the peak holds one copy of the loops, not two plus the cell lists.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
     for (label i = 0; i < nFaces; ++i)
     {
         const auto loop = set.faces[order[i]];
@@ -136,7 +137,7 @@ PolyMesh orderFaces(std::vector<Vec3> points, FaceSet&& set, std::vector<Patch> 
     set.faces = labelCompactList{};
     mesh.owner.resize(nFaces);
     mesh.neighbour.resize(nInternal);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
     for (label i = 0; i < nFaces; ++i)
     {
         const label f = order[i];

@@ -8,6 +8,7 @@
 #include "core/RawVector.hpp"
 
 #include "core/Error.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <array>
@@ -201,7 +202,7 @@ template <class It> FaceGroup readGroup(It first, It last)
 void remapVertices(RawVector<label>& vertices, const std::vector<label>& newPoint)
 {
     const std::size_t n = vertices.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(n))
     for (std::size_t i = 0; i < n; ++i)
         if (vertices[i] != NO_INDEX) vertices[i] = newPoint[vertices[i]];
 }
@@ -250,7 +251,7 @@ RawVector<label> sortUniformCells(ShapeMesh& shapes, label nPoints, const RawVec
         },
         bucketStart, rows);
     RawVector<label> inputCell(nCells);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         std::copy_n(rows[c].vertex, K,
@@ -267,7 +268,7 @@ RawVector<label> sortCellsByLowestPoint(ShapeMesh& shapes, label nPoints)
 {
     const label nCells = static_cast<label>(shapes.cellShape.size());
     RawVector<label> lowest(nCells);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         const auto v = shapes.cellVertices[c];
@@ -293,7 +294,7 @@ RawVector<label> sortCellsByLowestPoint(ShapeMesh& shapes, label nPoints)
     std::vector<CellShape> shape(nCells);
     const bool hasRegions = shapes.cellRegion.size() == static_cast<std::size_t>(nCells);
     std::vector<label> region(hasRegions ? nCells : 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         const label from = inputCell[c];
@@ -341,7 +342,7 @@ void orientElements(ShapeMesh& shapes, std::span<const label> inputCell,
     const label nCells = static_cast<label>(shapes.cellShape.size());
     auto inputOf = [&](label c) { return inputCell.empty() ? c : inputCell[c]; };
     label nInverted = 0, firstDegenerate = labelMax;
-#pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate)
+#pragma omp parallel for schedule(static) reduction(+ : nInverted) reduction(min : firstDegenerate) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         auto v = shapes.cellVertices[c];
@@ -535,7 +536,7 @@ FaceMatch matchFaces(const ShapeMesh& shapes, std::span<const label> inputCell,
     label nUnmatched = 0;
     for (bool valid : elementValid) nUnmatched += valid ? 0 : 1;
     label firstBad = labelMax, nDefault = 0, nInternalElements = 0;
-#pragma omp parallel for schedule(dynamic, 512) reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad)
+#pragma omp parallel for schedule(dynamic, 512) reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad) if (pd::worthThreads(nPoints))
     for (label p = 0; p < nPoints; ++p)
     {
         FaceKey* first = faceKeys.keys.data() + faceKeys.bucketStart[p];
@@ -608,7 +609,7 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
     // Per cell, its owned internal faces and its boundary faces: counted in parallel, so the
     // boundary faces are listed in cell order without a serial scan of every slot.
     std::vector<label> ownedStart(nCells + 1, 0), boundaryStart(nCells + 1, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         label n = 0, nb = 0;
@@ -632,7 +633,7 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
     auto patchOfSlot = [&](label s)
     { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
     std::vector<label> boundaryWho(boundaryStart.back()); // 8 * cell + local face, in cell order
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         label at = boundaryStart[c];
@@ -646,7 +647,7 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
     for (label q = 0; q < nPatches; ++q) patchStart[q + 1] += patchStart[q];
     std::vector<label>& faceWho = out.faceWho;
     faceWho.resize(patchStart.back());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         label* first = faceWho.data() + ownedStart[c];
@@ -678,13 +679,13 @@ PolyMesh meshFaces(const ShapeMesh& shapes, const FaceMatch& match, const FaceOr
     PolyMesh mesh;
     mesh.faces.offsets.resize(nFaces + 1);
     mesh.faces.offsets[0] = 0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
     for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] = faceSize(order.faceWho[i]);
     for (label i = 0; i < nFaces; ++i) mesh.faces.offsets[i + 1] += mesh.faces.offsets[i];
     mesh.faces.values.resize(mesh.faces.offsets.back());
     mesh.owner.resize(nFaces);
     mesh.neighbour.resize(nInternal);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
     for (label i = 0; i < nFaces; ++i)
     {
         const label who = order.faceWho[i];
@@ -729,7 +730,7 @@ void primeCellPointsFromElements(const PolyMesh& mesh, labelCompactList&& cellVe
     cellPoints.values = std::move(cellVertices.values);
     const label nCells = cellPoints.size();
     bool repeated = false; // collapsed elements (a hex with a repeated vertex): build it then
-#pragma omp parallel for schedule(static) reduction(|| : repeated)
+#pragma omp parallel for schedule(static) reduction(|| : repeated) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         auto row = cellPoints[c];
