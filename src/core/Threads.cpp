@@ -49,19 +49,17 @@ struct CgroupMount
 };
 
 // The cgroup v2 mount (version 2) or the v1 mount holding the cpu controller (version 1).
-bool findCgroupMount(int version, CgroupMount& mount)
+bool findCgroupMount(const std::string& root, int version, CgroupMount& mount)
 {
-    std::ifstream in("/proc/self/mountinfo");
+    std::ifstream in(root + "/proc/self/mountinfo");
     std::string line;
     while (std::getline(in, line))
     {
         // id parent major:minor root mount-point options [optional...] - fstype source super
         std::istringstream words(line);
-        std::string id, parent, device, root, point, options, word;
-        if (!(words >> id >> parent >> device >> root >> point >> options)) continue;
-        while (words >> word && word != "-")
-        {
-        }
+        std::string id, parent, device, mountRoot, point, options, word;
+        if (!(words >> id >> parent >> device >> mountRoot >> point >> options)) continue;
+        while (words >> word && word != "-") continue;
         std::string type, source, super;
         if (!(words >> type >> source >> super)) continue;
         bool match = version == 2 ? type == "cgroup2" : false;
@@ -74,7 +72,7 @@ bool findCgroupMount(int version, CgroupMount& mount)
         }
         if (match)
         {
-            mount = {root, point};
+            mount = {mountRoot, point};
             return true;
         }
     }
@@ -82,9 +80,9 @@ bool findCgroupMount(int version, CgroupMount& mount)
 }
 
 // This process's cgroup path in the v2 hierarchy (version 2) or the v1 cpu one (version 1).
-bool findCgroupPath(int version, std::string& path)
+bool findCgroupPath(const std::string& root, int version, std::string& path)
 {
-    std::ifstream in("/proc/self/cgroup");
+    std::ifstream in(root + "/proc/self/cgroup");
     std::string line;
     while (std::getline(in, line))
     {
@@ -111,11 +109,12 @@ bool findCgroupPath(int version, std::string& path)
 }
 
 // The directories of the process's cgroup and of its ancestors up to the mount point.
-std::vector<std::string> cgroupDirectories(int version)
+std::vector<std::string> cgroupDirectories(const std::string& root, int version)
 {
     CgroupMount mount;
     std::string path;
-    if (!findCgroupMount(version, mount) || !findCgroupPath(version, path)) return {};
+    if (!findCgroupMount(root, version, mount) || !findCgroupPath(root, version, path)) return {};
+    mount.point = root + mount.point;
     // A mount of a sub-tree (a container's): the path is relative to its root.
     if (mount.root != "/" && path.compare(0, mount.root.size(), mount.root) == 0)
         path.erase(0, mount.root.size());
@@ -141,12 +140,12 @@ int tighter(int a, int b)
 
 } // namespace
 
-int cgroupQuotaCores()
+int cgroupQuotaCores(const std::string& root)
 {
     int cores = 0;
-    for (const std::string& dir : cgroupDirectories(2))
+    for (const std::string& dir : cgroupDirectories(root, 2))
         cores = tighter(cores, coresOfCpuMax(firstLine(dir + "/cpu.max")));
-    for (const std::string& dir : cgroupDirectories(1))
+    for (const std::string& dir : cgroupDirectories(root, 1))
     {
         const std::string quota = firstLine(dir + "/cpu.cfs_quota_us");
         const std::string period = firstLine(dir + "/cpu.cfs_period_us");

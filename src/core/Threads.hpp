@@ -32,8 +32,9 @@ int coresOfCpuMax(const std::string& text);
 
 // The CPU quota of the cgroup this process runs in, as coresOfQuota: the smallest along its
 // cgroup's path (v2 cpu.max, else v1 cpu.cfs_quota_us), found through /proc/self/cgroup and
-// /proc/self/mountinfo; 0 when there is none or it cannot be read.
-int cgroupQuotaCores();
+// /proc/self/mountinfo; 0 when there is none or it cannot be read. `root` is prefixed to every
+// path read (a fake tree for the unit test; "" for the real one).
+int cgroupQuotaCores(const std::string& root = "");
 
 // The cores this process may use: the CPUs in its affinity mask, capped by its cgroup's CPU
 // quota; at least 1.
