@@ -733,7 +733,7 @@ class GmshReader
             splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
         std::vector<std::size_t> nodeAt(nChunks + 1, 0);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
             nodeAt[k + 1] = static_cast<std::size_t>(std::count(cuts[k], cuts[k + 1], '\n'));
         for (int k = 0; k < nChunks; ++k) nodeAt[k + 1] += nodeAt[k];
@@ -743,7 +743,7 @@ class GmshReader
         std::vector<std::uint64_t> tags(static_cast<std::size_t>(n));
         points_.resize(p0 + static_cast<std::size_t>(n));
         std::vector<char> chunkOk(nChunks, 1);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
         {
             LineScanner line(cuts[k], cuts[k + 1]);
@@ -969,7 +969,7 @@ class GmshReader
             splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
         std::vector<ElementChunkCount> counts(nChunks);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k) counts[k] = countElementLines(cuts[k], cuts[k + 1]);
         long total = 0;
         for (const ElementChunkCount& c : counts)
@@ -997,7 +997,7 @@ class GmshReader
         const std::vector<label>& tagToNode =
             tagToNode_.dense(); // misses fall back to the serial parser
         std::vector<char> chunkOk(nChunks, 1);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
             chunkOk[k] =
                 fillElementLines(cuts[k], cuts[k + 1], base, at, k, tags.counted, tagToNode);
