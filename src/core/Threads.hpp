@@ -13,10 +13,13 @@
 namespace pd
 {
 
-// Loops of fewer items than this run on the calling thread. Measured on 2 cores (AMD EPYC VM,
-// libgomp, passive waits): starting and joining a region of 2 threads costs 5-15 us on a quiet
-// machine and 30-100 us with two CPU hogs on the cores, while a loop item of the mesh stages
-// costs 5-50 ns: below ~16k items the region cannot win its cost back on a busy machine.
+// Loops of fewer items than this run on the calling thread. Measured with bench/region_cost.cpp
+// on 2 cores (AMD EPYC VM, libgomp, passive waits; the machine shared, load average ~9):
+// starting and joining a region of 2 threads costs ~5 us without hogs and ~23 us with two CPU
+// hogs on the cores (3.3 ms with libgomp's default spinning waits), while a loop item costs
+// 1-5 ns in the lightest loops and 5-50 ns in most mesh stages. With 2 hogs, 4k light items
+// on 2 threads took 25 us against 20 us on one, 16k items 55 us against 77 us: from ~16k
+// items on even the lightest loops win their region back on a busy machine.
 inline constexpr std::int64_t parallelGrain = 16384;
 inline bool worthThreads(std::int64_t nItems)
 {
