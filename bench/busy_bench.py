@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """polyDual on a busy machine: default threads against one thread, with CPU hogs on the cores.
 
-Usage: bench/busy_bench.py [--bin DIR] [--base-bin DIR] [--meshes part_3k,cube_3k,cube_40k,cube_300k]
-                           [--repeat 9] [--hogs N] [--no-quiet] [--out bench/BUSY.md]
+Usage: bench/busy_bench.py [--bin DIR] [--base-bin DIR [--base-label TEXT]] [--repeat 9] [--hogs N]
+                           [--meshes part_3k,cube_3k,cube_40k,cube_300k]
+                           [--no-quiet] [--out bench/BUSY.md]
 
 Issue 22's target: with two CPU-bound processes on the 2 cores (CI jobs, parametric sweeps,
 shared nodes), polyDual with its default threads takes at most 1.2x the time it takes with
@@ -144,6 +145,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", default=os.environ.get("POLYDUAL_BIN", os.path.join(ROOT, "build")))
     ap.add_argument("--base-bin", default=None, help="an earlier build to compare (its default threads)")
+    ap.add_argument("--base-label", default=None, help="what the earlier build is (its commit when -version cannot tell)")
     ap.add_argument("--meshes", default="part_3k,cube_3k,cube_40k,cube_300k")
     ap.add_argument("--repeat", type=int, default=9)
     ap.add_argument("--hogs", type=int, default=os.cpu_count())
@@ -182,7 +184,7 @@ def main():
            % (" ".join(load_before), " ".join(load_busy), " ".join(load_after)),
            "- polyDual build: %s (commit %s)" % (binary, commit_of(binary))]
     if args.base_bin:
-        out.append("- base build: %s (commit %s)" % (configs[2][1], commit_of(configs[2][1])))
+        out.append("- base build: %s (%s)" % (configs[2][1], args.base_label or "commit " + commit_of(configs[2][1])))
     out += ["- %d runs of each configuration, round-robin; wall: median (min-max), cpu: median user + sys; "
             "ratio: median (min-max) of the per-round ratios; threads: what polyDual's summary reports"
             % args.repeat,

@@ -20,46 +20,60 @@ def threads_of(stdout):
     return int(m.group(1))
 
 
+def cgroup_dirs(version):
+    """This process's cgroup directory and its ancestors' in the v2 hierarchy (version 2) or the
+    v1 hierarchy holding the cpu controller (version 1), from /proc/self/cgroup and mountinfo."""
+    with open("/proc/self/cgroup") as f:
+        lines = f.read().splitlines()
+    path = None
+    for line in lines:
+        hid, controllers, rest = line.split(":", 2)
+        if (version == 2 and hid == "0" and controllers == "") or (version == 1 and "cpu" in controllers.split(",")):
+            path = rest
+            break
+    with open("/proc/self/mountinfo") as f:
+        mounts = [line.split() for line in f.read().splitlines()]
+    mount = None
+    for words in mounts:
+        kind, options = words[words.index("-") + 1], words[-1].split(",")
+        if (version == 2 and kind == "cgroup2") or (version == 1 and kind == "cgroup" and "cpu" in options):
+            mount = (words[3], words[4])
+            break
+    if path is None or mount is None:
+        return []
+    root, point = mount
+    if root != "/":
+        path = path[len(root):] if path.startswith(root) else ""
+    dirs = []
+    while True:
+        path = path.rstrip("/")
+        dirs.append(point + path)
+        if path == "":
+            return dirs
+        path = os.path.dirname(path)
+
+
 def quota_cores():
-    """The cgroup v2 cpu.max quota of this process in whole cores (0: none), read here
-    independently of polyDual (the v2 hierarchy only; v1 quotas are left to the unit test)."""
-    try:
-        with open("/proc/self/cgroup") as f:
-            lines = f.read().splitlines()
-        for line in lines:
-            if line.startswith("0::"):
-                path = line.strip()[3:]
-                break
-        else:
-            return 0
-        mount = None
-        with open("/proc/self/mountinfo") as f:
-            mountinfo = f.read().splitlines()
-        for line in mountinfo:
-            words = line.split()
-            if words[words.index("-") + 1] == "cgroup2":
-                mount = (words[3], words[4])
-                break
-        if not mount:
-            return 0
-        root, point = mount
-        rel = path[len(root):] if root != "/" and path.startswith(root) else ("" if root != "/" else path)
-        cores = 0
-        while True:
-            try:
-                with open(os.path.join(point + rel.rstrip("/"), "cpu.max")) as f:
-                    quota, period = f.read().split()
-                if quota != "max":
-                    c = max(1, int(quota) // int(period))
-                    cores = c if cores == 0 else min(cores, c)
-            except (OSError, ValueError):
-                pass
-            if rel in ("", "/"):
-                break
-            rel = os.path.dirname(rel.rstrip("/"))
-        return cores
-    except OSError:
-        return 0
+    """The cgroup CPU quota of this process in whole cores, rounded down (0: none), read here
+    independently of polyDual: the tightest along its cgroup's path, v2 cpu.max or v1 CFS."""
+    def read(path):
+        try:
+            with open(path) as f:
+                return f.read().split()
+        except OSError:
+            return None
+
+    limits = []
+    for d in cgroup_dirs(2):
+        words = read(os.path.join(d, "cpu.max"))
+        if words and words[0] != "max":
+            limits.append((int(words[0]), int(words[1])))
+    for d in cgroup_dirs(1):
+        quota, period = read(os.path.join(d, "cpu.cfs_quota_us")), read(os.path.join(d, "cpu.cfs_period_us"))
+        if quota and period and int(quota[0]) > 0:
+            limits.append((int(quota[0]), int(period[0])))
+    cores = [max(1, q // p) for q, p in limits if q > 0 and p > 0]
+    return min(cores) if cores else 0
 
 
 class ThreadCap(unittest.TestCase):
