@@ -1,6 +1,7 @@
 #include "io/readGmsh.hpp"
 
 #include "core/TextCursor.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -670,7 +671,7 @@ class GmshReader
             return x;
         };
         std::size_t firstBad = n;
-#pragma omp parallel for schedule(static) reduction(min : firstBad)
+#pragma omp parallel for schedule(static) reduction(min : firstBad) if (pd::worthThreads(n))
         for (std::size_t e = 0; e < n; ++e)
         {
             cellVertices_.offsets[c0 + e + 1] = static_cast<label>(v0 + (e + 1) * corners);
@@ -732,7 +733,7 @@ class GmshReader
             splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
         std::vector<std::size_t> nodeAt(nChunks + 1, 0);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
             nodeAt[k + 1] = static_cast<std::size_t>(std::count(cuts[k], cuts[k + 1], '\n'));
         for (int k = 0; k < nChunks; ++k) nodeAt[k + 1] += nodeAt[k];
@@ -742,7 +743,7 @@ class GmshReader
         std::vector<std::uint64_t> tags(static_cast<std::size_t>(n));
         points_.resize(p0 + static_cast<std::size_t>(n));
         std::vector<char> chunkOk(nChunks, 1);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
         {
             LineScanner line(cuts[k], cuts[k + 1]);
@@ -968,7 +969,7 @@ class GmshReader
             splitLines(begin, end, chunkCount(static_cast<std::size_t>(end - begin)));
         const int nChunks = static_cast<int>(cuts.size()) - 1;
         std::vector<ElementChunkCount> counts(nChunks);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k) counts[k] = countElementLines(cuts[k], cuts[k + 1]);
         long total = 0;
         for (const ElementChunkCount& c : counts)
@@ -996,7 +997,7 @@ class GmshReader
         const std::vector<label>& tagToNode =
             tagToNode_.dense(); // misses fall back to the serial parser
         std::vector<char> chunkOk(nChunks, 1);
-#pragma omp parallel for schedule(static, 1)
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
             chunkOk[k] =
                 fillElementLines(cuts[k], cuts[k + 1], base, at, k, tags.counted, tagToNode);
