@@ -303,6 +303,25 @@ class PolyMeshData:
         return float(np.sum(np.einsum("ij,ij->i", S[nI:], C[nI:])) / 3.0)
 
 
+def read_zones(mesh_dir, kind):
+    """{name: (labels, flipMap or None)} from an ASCII cellZones/faceZones file of the polyMesh
+    directory mesh_dir (uniform lists, n{v}, included)."""
+    path = os.path.join(mesh_dir, kind)
+    if not os.path.exists(path):
+        return {}
+    text = open(path).read()
+    text = text[text.index("}", text.index("FoamFile")) + 1:]
+    zones = {}
+    for name, body in re.findall(r"\n(\w+)\s*\{(.*?)\n\}", text, re.S):
+        got = {}
+        for key, n, values, uniform in re.findall(
+                r"(cellLabels|faceLabels|flipMap)\s+List<\w+>\s+(\d+)\s*(?:\((.*?)\)|\{(\w+)\})", body, re.S):
+            got[key] = (np.full(int(n), int(uniform), dtype=np.int64) if uniform
+                        else np.array(values.split(), dtype=np.int64))
+        zones[name] = (got.get("cellLabels", got.get("faceLabels")), got.get("flipMap"))
+    return zones
+
+
 def main():
     unittest.main(verbosity=2)
 

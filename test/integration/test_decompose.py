@@ -64,24 +64,6 @@ def boundary_entries(proc, region=""):
             for name, body in re.findall(r"(\w+)\s*\{([^}]*)\}", text)]
 
 
-def read_zones(mesh_dir, kind):
-    """{name: (labels, flipMap or None)} from an ASCII cellZones/faceZones file."""
-    path = os.path.join(mesh_dir, kind)
-    if not os.path.exists(path):
-        return {}
-    text = open(path).read()
-    text = text[text.index("}", text.index("FoamFile")) + 1:]
-    zones = {}
-    for name, body in re.findall(r"\n(\w+)\s*\{(.*?)\n\}", text, re.S):
-        got = {}
-        for key, n, values, uniform in re.findall(
-                r"(cellLabels|faceLabels|flipMap)\s+List<\w+>\s+(\d+)\s*(?:\((.*?)\)|\{(\w+)\})", body, re.S):
-            got[key] = (np.full(int(n), int(uniform), dtype=np.int64) if uniform
-                        else np.array(values.split(), dtype=np.int64))
-        zones[name] = (got.get("cellLabels", got.get("faceLabels")), got.get("flipMap"))
-    return zones
-
-
 def mpirun(n, command, case):
     t.ensure_system(case)
     p = t.openfoam("%s %s -parallel -case %s" % (MPIRUN % n, command, case), check=False)
@@ -157,14 +139,14 @@ class Decompose(unittest.TestCase):
         return serial
 
     def check_zones(self, case, n):
-        whole = {k: read_zones(os.path.join(case, "constant", "polyMesh"), k) for k in ("cellZones", "faceZones")}
+        whole = {k: t.read_zones(os.path.join(case, "constant", "polyMesh"), k) for k in ("cellZones", "faceZones")}
         self.assertGreater(len(whole["cellZones"]), 1)
         self.assertGreater(len(whole["faceZones"]), 0)
         for kind, zones in whole.items():
             for name, (labels, flips) in zones.items():
                 got = {}
                 for proc in processor_dirs(case):
-                    local, local_flips = read_zones(os.path.join(proc, "constant", "polyMesh"), kind)[name]
+                    local, local_flips = t.read_zones(os.path.join(proc, "constant", "polyMesh"), kind)[name]
                     addr = addressing(proc, "cellProcAddressing" if kind == "cellZones" else "faceProcAddressing")
                     for i, l in enumerate(local):
                         g = int(addr[l])
@@ -221,8 +203,8 @@ class Decompose(unittest.TestCase):
             for name in ("pointProcAddressing", "faceProcAddressing", "cellProcAddressing", "boundaryProcAddressing"):
                 np.testing.assert_array_equal(addressing(proc, name), addressing(other, name), name)
             for kind in ("cellZones", "faceZones"):
-                za = read_zones(os.path.join(proc, "constant", "polyMesh"), kind)
-                zb = read_zones(os.path.join(other, "constant", "polyMesh"), kind)
+                za = t.read_zones(os.path.join(proc, "constant", "polyMesh"), kind)
+                zb = t.read_zones(os.path.join(other, "constant", "polyMesh"), kind)
                 self.assertEqual(sorted(za), sorted(zb))
                 for name in za:
                     order_a, order_b = np.argsort(za[name][0]), np.argsort(zb[name][0])

@@ -35,21 +35,6 @@ maxh = 0.15
 """
 
 
-def read_zones(case, kind):
-    """{name: (labels, flipMap or None)} from an ASCII cellZones/faceZones file."""
-    path = os.path.join(case, "constant", "polyMesh", kind)
-    if not os.path.exists(path):
-        return {}
-    text = open(path).read()
-    text = text[text.index("}", text.index("FoamFile")) + 1:]
-    zones = {}
-    for name, body in re.findall(r"\n(\w+)\s*\{(.*?)\n\}", text, re.S):
-        lists = re.findall(r"(cellLabels|faceLabels|flipMap)\s+List<\w+>\s+(\d+)\s*\((.*?)\)", body, re.S)
-        got = {key: np.array(values.split(), dtype=np.int64) for key, _, values in lists}
-        zones[name] = (got.get("cellLabels", got.get("faceLabels")), got.get("flipMap"))
-    return zones
-
-
 def edge_count(mesh):
     pairs = set()
     for f in range(mesh.nFaces):
@@ -95,7 +80,7 @@ class Regions(unittest.TestCase):
 
     def regions_of(self, case, names):
         mesh = t.PolyMeshData(case)
-        zones = read_zones(case, "cellZones")
+        zones = t.read_zones(os.path.join(case, "constant", "polyMesh"), "cellZones")
         self.assertEqual(sorted(zones), sorted(names))
         region = np.full(mesh.nCells, -1)
         for i, n in enumerate(names):
@@ -137,7 +122,7 @@ class Regions(unittest.TestCase):
         ap, _ = interface_area(primal, primal_region)
         ad, between = interface_area(dual, dual_region)
         self.assertLess(abs(ad - ap) / ap, 1e-12, "interface area %r vs primal %r" % (ad, ap))
-        face_zones = read_zones(case, "faceZones")
+        face_zones = t.read_zones(os.path.join(case, "constant", "polyMesh"), "faceZones")
         zone = face_zones["%s_to_%s" % names]
         self.assertEqual(sorted(zone[0].tolist()), between.tolist())
         # flipMap is false exactly where the normal runs from the first region to the second.
@@ -208,7 +193,7 @@ class Regions(unittest.TestCase):
                 r = t.checkMesh(case)
                 self.assertTrue(r["ok"], r["text"][-3000:])
                 mesh = t.PolyMeshData(case)
-                labels, flip = read_zones(case, "faceZones")["plate"]
+                labels, flip = t.read_zones(os.path.join(case, "constant", "polyMesh"), "faceZones")["plate"]
                 S, C = mesh.face_geometry()
                 self.assertTrue((labels < len(mesh.neighbour)).all())
                 self.assertTrue(np.allclose(C[labels, 0], 0.5, atol=1e-12), "a plate face off the plate")
@@ -216,7 +201,7 @@ class Regions(unittest.TestCase):
                 # Oriented consistently: with flipMap applied, every normal points the same way.
                 nx = S[labels, 0] * np.where(flip == 1, -1, 1)
                 self.assertTrue((nx > 0).all() or (nx < 0).all())
-                self.assertEqual(read_zones(case, "cellZones")["fluid"][0].size, mesh.nCells)
+                self.assertEqual(t.read_zones(os.path.join(case, "constant", "polyMesh"), "cellZones")["fluid"][0].size, mesh.nCells)
 
     def test_baffles_make_two_wall_patches(self):
         case = os.path.join(self.work, "plate_baffles")
@@ -253,7 +238,7 @@ class Regions(unittest.TestCase):
                     primal_case = os.path.join(self.work, "%s_%g_primal" % (geo, size))
                     t.polyDual("-noDual", msh, "-case", primal_case, "-format", "ascii")
                     primal = t.PolyMeshData(primal_case)
-                    pz, _ = read_zones(primal_case, "faceZones")[name]
+                    pz, _ = t.read_zones(os.path.join(primal_case, "constant", "polyMesh"), "faceZones")[name]
                     Sp, _ = primal.face_geometry()
                     primal_area = np.linalg.norm(Sp[pz], axis=1).sum()
                     on_surface = np.unique(np.concatenate([primal.face(f) for f in pz])).size
@@ -267,7 +252,7 @@ class Regions(unittest.TestCase):
                     self.assertEqual(dual.nCells, len(primal.points) + on_surface)  # two sides per surface point
                     self.assertRegex(out, summary_dual_row(dual))
                     self.assertLess(dual.cell_openness().max(), 1e-12)
-                    labels, flip = read_zones(case, "faceZones")[name]
+                    labels, flip = t.read_zones(os.path.join(case, "constant", "polyMesh"), "faceZones")[name]
                     S, C = dual.face_geometry()
                     self.assertLess(abs(np.linalg.norm(S[labels], axis=1).sum() - primal_area) / primal_area, 1e-12)
                     # One sense: with flipMap applied all normals agree with the primal zone's.
