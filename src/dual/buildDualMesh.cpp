@@ -1,23 +1,18 @@
-#include "core/Profile.hpp"
-#include "dual/DualMesh.hpp"
-
-#include "dual/Sectors.hpp"
-
-#include "dual/EdgeLinks.hpp"
-
 #include "core/Error.hpp"
+#include "core/Profile.hpp"
 #include "core/UnionFind.hpp"
+#include "dual/DualAssembly.hpp"
+#include "dual/DualMesh.hpp"
 #include "dual/DualQuality.hpp"
+#include "dual/EdgeLinks.hpp"
+#include "dual/Sectors.hpp"
 #include "geometry/Polygon.hpp"
 #include "mesh/Addressing.hpp"
 #include "mesh/orderFaces.hpp"
 
 #include <algorithm>
-#include <exception>
 #include <numeric>
-#include <optional>
 #include <string>
-#include <tuple>
 
 namespace pd
 {
@@ -25,139 +20,35 @@ namespace pd
 namespace
 {
 
-// +1 when face `loop` runs a -> b, -1 when b -> a, 0 when the edge is not a side of it.
-int edgeDirection(std::span<const label> loop, label a, label b)
+using assembly::CellSplit;
+using assembly::DualInputs;
+using assembly::unsplit;
+
+// The patch of each primal boundary face (nBoundaryFaces); throws when one is in no patch.
+std::vector<label> patchOfEachBoundaryFace(const PolyMesh& primal)
 {
-    const std::size_t k = loop.size();
-    for (std::size_t i = 0; i < k; ++i)
-        if (loop[i] == a)
-        {
-            if (loop[(i + 1) % k] == b) return 1;
-            if (loop[(i + k - 1) % k] == b) return -1;
-            return 0;
-        }
-    return 0;
+    std::vector<label> facePatch = primal.boundaryFacePatch();
+    for (label b = 0; b < primal.nBoundaryFaces(); ++b)
+        if (facePatch[b] == NO_INDEX)
+            throw InputError("primal mesh", 0,
+                             "boundary face " + std::to_string(primal.nInternalFaces() + b) +
+                                 " is in no patch");
+    return facePatch;
 }
 
-[[noreturn]] void nonManifold(const std::string& what, label e, label a, label b)
-{
-    throw InputError("primal mesh", 0,
-                     what + " around edge " + std::to_string(e) + " (points " + std::to_string(a) +
-                         ", " + std::to_string(b) +
-                         "): the mesh is not a valid manifold volume mesh");
-}
-
-// The primal data every assembly round shares.
-struct DualInputs
-{
-    Classification cls;
-    bool recordOrigins = false;
-    const std::vector<std::uint8_t>* cutFaces =
-        nullptr;                       // internal surfaces (DualOptions::cutFaces)
-    std::vector<Vec3> cellCentres;     // (nCells) central points
-    std::vector<Vec3> boundaryCentres; // (nBoundaryFaces) central points
-    std::optional<EdgeLinks>
-        links; // made with the edges, for the first assembly's rings (which drops them)
-};
-
-// Which dual cell each (primal point, primal cell around it) pair belongs to: one per point,
-// or several for points whose dual cell is split (multi-cell points).
-struct CellSplit
-{
-    std::vector<label> cellStart; // (nPoints+1) first dual cell of each point
-    labelCompactList sector;      // (nPoints) row aligned with pointCells[p]; empty = one cell
-};
-
-CellSplit unsplit(label nPoints)
-{
-    CellSplit split;
-    split.cellStart.resize(nPoints + 1);
-    std::iota(split.cellStart.begin(), split.cellStart.end(), 0);
-    split.sector.offsets.assign(nPoints + 1, 0);
-    return split;
-}
-
-constexpr int nChunks = 64;
-
-// First item of chunk k of n items.
-label chunkBegin(label n, int k)
-{
-    return static_cast<label>(static_cast<long>(n) * k / nChunks);
-}
-
-// About one face of ~6 vertices per edge: the chunk's set grows once, not per face.
-void reserveForEdgeRings(FaceSet& out, label nEdgesHere)
-{
-    const std::size_t n = static_cast<std::size_t>(nEdgesHere) + 16;
-    out.faces.reserve(static_cast<label>(n), 7 * n);
-    out.backCell.reserve(n);
-    out.frontCell.reserve(n);
-    out.patch.reserve(n);
-}
-
-void appendFace(FaceSet& out, const std::vector<label>& loop, label back, label front, label patch)
-{
-    out.faces.appendRow(loop.begin(), loop.end());
-    out.backCell.push_back(back);
-    out.frontCell.push_back(front);
-    out.patch.push_back(patch);
-}
-
-// Runs body(chunk) for chunks 0..n-1 in parallel. Exceptions are rethrown after the loop, the
-// first chunk's first, so errors do not depend on the thread count either.
-template <class Body> void forEachChunk(int n, Body&& body)
-{
-    std::vector<std::exception_ptr> errors(n);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int chunk = 0; chunk < n; ++chunk)
-    {
-        try
-        {
-            body(chunk);
-        }
-        catch (...)
-        {
-            errors[chunk] = std::current_exception();
-        }
-    }
-    for (auto& error : errors)
-        if (error) std::rethrow_exception(error);
-}
-
-// Runs body(chunk, loop, emit) for every chunk in parallel; emit(back, front, patch) appends
-// `loop` as a face to the chunk's own set.
-template <class Body> void assembleInChunks(std::vector<FaceSet>& sets, Body&& body)
-{
-    forEachChunk(static_cast<int>(sets.size()),
-                 [&](int chunk)
-                 {
-                     std::vector<label> loop;
-                     loop.reserve(64);
-                     auto emit = [&](label back, label front, label patch)
-                     { appendFace(sets[chunk], loop, back, front, patch); };
-                     body(chunk, loop, emit);
-                 });
-}
-
-// Assembles the dual mesh. Internal primal faces flagged in `insertFaceCentre` contribute their
-// centre as a dual point between the two cell centres in every dual face that crosses them
-// (the barycentric refinement); multi-cell points give one dual cell per sector, separated by
-// the kites [p, mid(e1), centre(f), mid(e2)] of the primal faces between sectors.
-// The cell centres move into the dual's points (they are its first nCells points), so
-// in.cellCentres is empty afterwards.
+// Assembles the dual mesh, stage by stage (DualAssembly.hpp). Internal primal faces flagged in
+// `insertFaceCentre` contribute their centre as a dual point between the two cell centres in
+// every dual face that crosses them (the barycentric refinement); multi-cell points give one
+// dual cell per sector, separated by the kites [p, mid(e1), centre(f), mid(e2)] of the primal
+// faces between sectors. The cell centres move into the dual's points (they are its first
+// nCells points), so in.cellCentres is empty afterwards.
 PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
                       const std::vector<bool>& insertFaceCentre, const CellSplit& split,
                       DualReport& report)
 {
+    using namespace assembly;
     PD_PROFILE("assemble dual");
-    std::optional<ProfileScope> setupScope(std::in_place, "dual points");
-    const label nCells = primal.nCells();
     const label nPoints = primal.nPoints();
-    const label nInternal = primal.nInternalFaces();
-    const label nBoundary = primal.nBoundaryFaces();
-    const auto& faces = primal.faces;
-    const auto& owner = primal.owner;
-    const auto& neighbour = primal.neighbour;
     const auto& edges = primal.edges();
     const label nEdges = static_cast<label>(edges.size());
     // Point-cell addressing only when some dual cell is split (it is costly to build).
@@ -166,694 +57,68 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
     // edge's ring is one face between the dual cells of its two points, walked from the edge
     // links alone. Otherwise the general walk, which needs the faces themselves.
     const bool simpleRings = !anySplit && insertFaceCentre.empty();
-    const labelCompactList* pointCells = anySplit ? &primal.pointCells() : nullptr;
-    const std::vector<label> facePatch = primal.boundaryFacePatch();
-    for (label b = 0; b < nBoundary; ++b)
-        if (facePatch[b] == NO_INDEX)
-            throw InputError("primal mesh", 0,
-                             "boundary face " + std::to_string(nInternal + b) + " is in no patch");
-
-    const Classification& cls = in.cls;
-    auto dualCell = [&](label p, label c)
+    std::vector<label> facePatch;
+    DualPoints points;
     {
-        const auto row = split.sector[p];
-        if (row.empty()) return split.cellStart[p];
-        const auto cells = (*pointCells)[p];
-        const auto it = std::lower_bound(cells.begin(), cells.end(), c);
-        PD_DEBUG_ASSERT(it != cells.end() && *it == c);
-        return split.cellStart[p] + row[it - cells.begin()];
-    };
+        PD_PROFILE("dual points");
+        if (anySplit) primal.pointCells();
+        facePatch = patchOfEachBoundaryFace(primal);
+        points = numberDualPoints(primal, in, insertFaceCentre, report);
+    }
+    const DualCellOf dualCell{split, anySplit ? &primal.pointCells() : nullptr};
 
-    // Dual points: cell centres, boundary face centres, split-edge midpoints, kept points,
-    // inserted face centres, then midpoints of internal edges whose dual face is cut.
-    const label boundaryFaceBase = nCells;
-    const label midpointBase = boundaryFaceBase + nBoundary;
-    std::vector<label> edgeMidpoint(nEdges, NO_INDEX);
-    label nDualPoints = midpointBase;
-    for (label e = 0; e < nEdges; ++e)
-        if (cls.edgeFlags[e] & splitEdge) edgeMidpoint[e] = nDualPoints++;
-    std::vector<label> keptPoint(nPoints, NO_INDEX);
-    for (label p = 0; p < nPoints; ++p)
-        if (cls.keepPoint[p]) keptPoint[p] = nDualPoints++;
-    report.keptPoints = nDualPoints - midpointBase - cls.nSplitEdges;
-    std::vector<label> faceCentrePoint(insertFaceCentre.empty() ? 0 : nInternal, NO_INDEX);
-    for (label f = 0; f < static_cast<label>(faceCentrePoint.size()); ++f)
-        if (insertFaceCentre[f]) faceCentrePoint[f] = nDualPoints++;
-
-    PD_ASSERT(static_cast<label>(in.cellCentres.size()) == nCells);
-    std::vector<Vec3> dualPoints = std::move(in.cellCentres);
-    in.cellCentres.clear();
-    dualPoints.resize(nDualPoints);
-    std::copy(in.boundaryCentres.begin(), in.boundaryCentres.end(),
-              dualPoints.begin() + boundaryFaceBase);
-    for (label e = 0; e < nEdges; ++e)
-        if (edgeMidpoint[e] != NO_INDEX)
-            dualPoints[edgeMidpoint[e]] =
-                0.5 * (primal.points[edges[e].start] + primal.points[edges[e].end]);
-    for (label p = 0; p < nPoints; ++p)
-        if (keptPoint[p] != NO_INDEX) dualPoints[keptPoint[p]] = primal.points[p];
-    for (label f = 0; f < static_cast<label>(faceCentrePoint.size()); ++f)
-        if (faceCentrePoint[f] != NO_INDEX)
-        {
-            Vec3 area;
-            faceCentreAndArea(faces[f], primal.points, dualPoints[faceCentrePoint[f]], area);
-        }
-    // Midpoints of the internal edges whose dual face is cut are allocated after the parallel
-    // assembly (in edge order): meanwhile faces hold the placeholder -2 - e.
-    auto midpointOf = [&](label e)
-    {
-        if (edgeMidpoint[e] == NO_INDEX)
-        {
-            edgeMidpoint[e] = static_cast<label>(dualPoints.size());
-            dualPoints.push_back(0.5 *
-                                 (primal.points[edges[e].start] + primal.points[edges[e].end]));
-        }
-        return edgeMidpoint[e];
-    };
-    std::vector<char> needsMidpoint(nEdges, 0);
-
-    // Edges (and, below, points) are assembled in a fixed number of chunks, in parallel, each
-    // into its own face set (the simple rings: into its own range of one set); the sets are
-    // joined in chunk order, so the result does not depend on the number of threads. Errors
-    // are rethrown after the loop, the first chunk's first.
-    setupScope.reset();
-    std::vector<FaceSet> chunkSets(nChunks);
-    std::optional<ProfileScope> ringsScope(std::in_place, "edge rings");
-    std::vector<label> chunkNonManifold(nChunks, 0);
-
-    // Internal dual faces: the ring of cells around each primal edge a -> b, walked through
-    // face/cell adjacency in the right-hand sense about the edge, so the normal runs a -> b.
-    // ringFaces[i] is crossed before ringCells[i]; a boundary chain ends with one more face.
-    // The simple rings go straight to their place in one set (faces counted from the links
-    // first), with room reserved for the boundary faces appended at the join: no chunk sets to
-    // copy. Unused capacity is address space only: the pages are touched when written.
+    // Internal dual faces, one ring per edge: the simple rings straight into their place in
+    // one set (ringSet), the general ones into a set per chunk, with the cut midpoints they
+    // need numbered after the walk, in edge order.
     FaceSet ringSet;
-    if (simpleRings)
+    std::vector<FaceSet> chunkSets(nChunks);
+    std::vector<label> chunkNonManifold(nChunks, 0);
+    std::vector<char> needsMidpoint(nEdges, 0);
     {
-        if (!in.links) in.links = buildEdgeLinks(primal);
-        const EdgeLinks& links = *in.links;
-        // A ring of m links has m cells; a boundary edge's c chains have m - c cells and, each,
-        // two boundary face centres and the edge's midpoint when it has one.
-        std::vector<std::size_t> chunkFace(nChunks + 1, 0), chunkValue(nChunks + 1, 0);
-#pragma omp parallel for schedule(static, 1)
-        for (int chunk = 0; chunk < nChunks; ++chunk)
+        PD_PROFILE("edge rings");
+        if (simpleRings)
         {
-            std::size_t nf = 0, nv = 0;
-            for (label e = chunkBegin(nEdges, chunk); e < chunkBegin(nEdges, chunk + 1); ++e)
-            {
-                const label m = links.offsets[e + 1] - links.offsets[e];
-                if (!(cls.edgeFlags[e] & boundaryEdge))
-                {
-                    nf += 1;
-                    nv += static_cast<std::size_t>(m);
-                    continue;
-                }
-                std::size_t chains = 0;
-                for (label j = links.offsets[e]; j < links.offsets[e + 1]; ++j)
-                    chains += isOutside(links.links[j].before) ? 1 : 0;
-                nf += chains;
-                nv += static_cast<std::size_t>(m) + chains * (edgeMidpoint[e] != NO_INDEX ? 2 : 1);
-            }
-            chunkFace[chunk + 1] = nf;
-            chunkValue[chunk + 1] = nv;
+            if (!in.links) in.links = buildEdgeLinks(primal);
+            ringSet = walkSimpleRings(primal, in.cls, *in.links, points, chunkNonManifold);
+            in.links.reset(); // their only use: gone before the boundary faces and the join
         }
-        for (int chunk = 0; chunk < nChunks; ++chunk)
-        {
-            chunkFace[chunk + 1] += chunkFace[chunk];
-            chunkValue[chunk + 1] += chunkValue[chunk];
-        }
-        // Boundary faces: at most one per boundary face corner, each corner adding at most its
-        // face centre, two midpoints and the point.
-        const std::size_t corners = cls.pointBoundaryFaces.values.size();
-        ringSet.faces.offsets.reserve(chunkFace.back() + corners + 1);
-        ringSet.faces.offsets.resize(chunkFace.back() + 1);
-        ringSet.faces.offsets[0] = 0;
-        ringSet.faces.values.reserve(chunkValue.back() + 4 * corners);
-        ringSet.faces.values.resize(chunkValue.back());
-        for (auto* cells : {&ringSet.backCell, &ringSet.frontCell, &ringSet.patch})
-        {
-            cells->reserve(chunkFace.back() + corners);
-            cells->resize(chunkFace.back(), NO_INDEX);
-        }
-        forEachChunk(
-            nChunks,
-            [&](int chunk)
-            {
-                label& nonManifoldHere = chunkNonManifold[chunk];
-                const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
-                std::size_t face = chunkFace[chunk], value = chunkValue[chunk];
-                std::vector<label> loop;
-                loop.reserve(64);
-                std::vector<std::size_t> starts;
-                for (label e = first; e < last; ++e)
-                {
-                    const label a = edges[e].start, b = edges[e].end;
-                    // The counts came from the links; a walk that disagrees is caught at the edge's
-                    // end at the latest, but must not write past the chunk meanwhile.
-                    auto emit = [&](label back, label front)
-                    {
-                        if (face == chunkFace[chunk + 1] ||
-                            value + loop.size() > chunkValue[chunk + 1])
-                            nonManifold("several cell fans", e, a, b);
-                        std::copy(loop.begin(), loop.end(),
-                                  ringSet.faces.values.begin() +
-                                      static_cast<std::ptrdiff_t>(value));
-                        value += loop.size();
-                        ringSet.faces.offsets[face + 1] = static_cast<label>(value);
-                        ringSet.backCell[face] = back;
-                        ringSet.frontCell[face] = front;
-                        ++face;
-                    };
-                    const EdgeLink* row = links.links.data() + links.offsets[e];
-                    const int m = static_cast<int>(links.offsets[e + 1] - links.offsets[e]);
-                    // The link that leaves `cell`, or -1.
-                    auto leaving = [&](label cell)
-                    {
-                        for (int j = 0; j < m; ++j)
-                            if (row[j].before == cell) return j;
-                        return -1;
-                    };
-                    if (!(cls.edgeFlags[e] & boundaryEdge))
-                    {
-                        // Cyclic ring, started at its lowest cell so the face does not depend on
-                        // the order the links were filled in.
-                        int start = 0;
-                        for (int j = 1; j < m; ++j)
-                            if (row[j].after < row[start].after) start = j;
-                        if (m < 3 || isOutside(row[start].after))
-                            nonManifold("fewer than 3 cells", e, a, b);
-                        loop.clear();
-                        int j = start;
-                        for (int step = 0; step < m; ++step)
-                        {
-                            const label cell = row[j].after;
-                            loop.push_back(cell);
-                            j = leaving(cell);
-                            if (j < 0) nonManifold("open cell fan", e, a, b);
-                            if (j == start) break;
-                        }
-                        if (j != start || static_cast<int>(loop.size()) != m)
-                            nonManifold("several cell fans", e, a, b);
-                        emit(a, b);
-                        continue;
-                    }
-                    // Boundary edge: one chain per boundary face the walk enters the mesh through,
-                    // in the order of those faces.
-                    starts.clear();
-                    for (int j = 0; j < m; ++j)
-                        if (isOutside(row[j].before)) starts.push_back(static_cast<std::size_t>(j));
-                    std::sort(starts.begin(), starts.end(),
-                              [&](std::size_t x, std::size_t y)
-                              { return row[x].before > row[y].before; });
-                    int visited = 0;
-                    for (std::size_t s : starts)
-                    {
-                        loop.assign({boundaryFaceBase + outsideFace(row[s].before)});
-                        int j = static_cast<int>(s);
-                        ++visited;
-                        for (int step = 0;; ++step)
-                        {
-                            const label cell = row[j].after;
-                            if (isOutside(cell) || step == m) nonManifold("open cell fan", e, a, b);
-                            loop.push_back(cell);
-                            j = leaving(cell);
-                            if (j < 0) nonManifold("open cell fan", e, a, b);
-                            ++visited;
-                            if (isOutside(row[j].after))
-                            {
-                                loop.push_back(boundaryFaceBase + outsideFace(row[j].after));
-                                break;
-                            }
-                        }
-                        if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
-                        emit(a, b);
-                    }
-                    if (starts.empty()) nonManifold("no boundary face starts a fan", e, a, b);
-                    if (visited != m) nonManifold("several cell fans", e, a, b);
-                    if (starts.size() > 1) ++nonManifoldHere;
-                }
-                PD_ASSERT(face == chunkFace[chunk + 1] && value == chunkValue[chunk + 1]);
-            });
-        in.links.reset(); // their only use: gone before the boundary faces and the join
+        else
+            walkGeneralRings(primal, in.cls, dualCell, points, chunkSets, needsMidpoint,
+                             chunkNonManifold);
     }
-    else
-    {
-        const auto& edgeFaces = primal.edgeFaces();
-        assembleInChunks(
-            chunkSets,
-            [&](int chunk, std::vector<label>& loop, auto& emit)
-            {
-                auto midpointOrPlaceholder = [&](label e)
-                {
-                    if (edgeMidpoint[e] != NO_INDEX) return edgeMidpoint[e];
-                    needsMidpoint[e] = 1;
-                    return -2 - e;
-                };
-                label& nonManifoldHere = chunkNonManifold[chunk];
-                std::vector<signed char> direction;
-                std::vector<char> used;
-                std::vector<label> ringFaces, ringCells;
-                const label first = chunkBegin(nEdges, chunk), last = chunkBegin(nEdges, chunk + 1);
-                reserveForEdgeRings(chunkSets[chunk], last - first);
-                for (label e = first; e < last; ++e)
-                {
-                    const label a = edges[e].start, b = edges[e].end;
-                    const auto ef = edgeFaces[e];
-                    const int m = static_cast<int>(ef.size());
-                    direction.resize(m);
-                    used.assign(m, 0);
-                    for (int i = 0; i < m; ++i)
-                    {
-                        direction[i] = static_cast<signed char>(edgeDirection(faces[ef[i]], a, b));
-                        if (direction[i] == 0)
-                            nonManifold("inconsistent face/edge addressing", e, a, b);
-                    }
-                    // Cell entered when crossing face i in the walking direction, and the cell
-                    // left.
-                    auto cellAfter = [&](int i) {
-                        return direction[i] > 0 ? (ef[i] < nInternal ? neighbour[ef[i]] : NO_INDEX)
-                                                : owner[ef[i]];
-                    };
-                    auto cellBefore = [&](int i) {
-                        return direction[i] > 0 ? owner[ef[i]]
-                                                : (ef[i] < nInternal ? neighbour[ef[i]] : NO_INDEX);
-                    };
-                    auto nextFace = [&](int i, label cell)
-                    {
-                        for (int j = 0; j < m; ++j)
-                            if (j != i && !used[j] && cellBefore(j) == cell) return j;
-                        return -1;
-                    };
-                    // Emits the faces of one ring: split into pieces between dual-cell changes
-                    // (cuts).
-                    auto emitRing = [&](bool cyclic)
-                    {
-                        const int k = static_cast<int>(ringCells.size());
-                        auto keyOf = [&](int i) {
-                            return std::pair{dualCell(a, ringCells[i]), dualCell(b, ringCells[i])};
-                        };
-                        auto facePoint = [&](label f)
-                        {
-                            return f >= nInternal
-                                       ? boundaryFaceBase + f - nInternal
-                                       : (faceCentrePoint.empty() ? NO_INDEX : faceCentrePoint[f]);
-                        };
-                        // cut[i]: the face between ringCells[i-1] and ringCells[i] separates dual
-                        // cells.
-                        int firstCut = -1, nCuts = 0;
-                        for (int i = cyclic ? 0 : 1; anySplit && i < k; ++i)
-                        {
-                            const int prev = i == 0 ? k - 1 : i - 1;
-                            if (keyOf(prev) != keyOf(i))
-                            {
-                                if (firstCut < 0) firstCut = i;
-                                ++nCuts;
-                            }
-                        }
-                        if (nCuts == 0)
-                        {
-                            loop.clear();
-                            if (!cyclic) loop.push_back(facePoint(ringFaces[0]));
-                            for (int i = 0; i < k; ++i)
-                            {
-                                if (cyclic || i > 0)
-                                    if (const label x = facePoint(ringFaces[i]); x != NO_INDEX)
-                                        loop.push_back(x);
-                                loop.push_back(ringCells[i]);
-                            }
-                            if (!cyclic)
-                            {
-                                loop.push_back(facePoint(ringFaces[k]));
-                                if (edgeMidpoint[e] != NO_INDEX) loop.push_back(edgeMidpoint[e]);
-                            }
-                            if (loop.size() < 3) nonManifold("degenerate dual face", e, a, b);
-                            const auto key = keyOf(0);
-                            emit(key.first, key.second, NO_INDEX);
-                            return;
-                        }
-                        const label mid = midpointOrPlaceholder(e);
-                        auto cutPoint = [&](int i)
-                        {
-                            const label x = facePoint(ringFaces[i]);
-                            PD_ASSERT(x !=
-                                      NO_INDEX); // the driver inserts the centres of all cut faces
-                            return x;
-                        };
-                        if (!cyclic)
-                        {
-                            PD_ASSERT(cls.edgeFlags[e] & splitEdge);
-                            // First piece from the entry boundary face to the first cut.
-                            loop.assign({facePoint(ringFaces[0])});
-                            int i = 0;
-                            for (;;)
-                            {
-                                loop.push_back(ringCells[i]);
-                                const auto key = keyOf(i);
-                                ++i;
-                                if (i == k)
-                                {
-                                    // The last piece started at a cut, so it already begins with
-                                    // mid.
-                                    loop.push_back(facePoint(ringFaces[k]));
-                                    emit(key.first, key.second, NO_INDEX);
-                                    break;
-                                }
-                                if (keyOf(i) != key)
-                                {
-                                    // A piece between two cuts (a cell split into more than two
-                                    // pieces along the ring) already begins with mid.
-                                    loop.push_back(cutPoint(i));
-                                    if (loop.front() != mid) loop.push_back(mid);
-                                    emit(key.first, key.second, NO_INDEX);
-                                    loop.assign({mid, cutPoint(i)});
-                                }
-                                else if (const label x = facePoint(ringFaces[i]); x != NO_INDEX)
-                                    loop.push_back(x);
-                            }
-                            return;
-                        }
-                        // Cyclic: pieces from cut to cut, starting at the first.
-                        loop.assign({mid, cutPoint(firstCut)});
-                        for (int step = 0; step < k; ++step)
-                        {
-                            const int i = (firstCut + step) % k;
-                            loop.push_back(ringCells[i]);
-                            const auto key = keyOf(i);
-                            const int next = (i + 1) % k;
-                            if (keyOf(next) != key)
-                            {
-                                loop.push_back(cutPoint(next));
-                                emit(key.first, key.second, NO_INDEX);
-                                loop.assign({mid, cutPoint(next)});
-                            }
-                            else if (const label x = facePoint(ringFaces[next]); x != NO_INDEX)
-                                loop.push_back(x);
-                        }
-                    };
-                    const bool onBoundary = cls.edgeFlags[e] & boundaryEdge;
-                    if (!onBoundary)
-                    {
-                        ringFaces.clear();
-                        ringCells.clear();
-                        int i = 0;
-                        used[0] = true;
-                        for (;;)
-                        {
-                            const label cell = cellAfter(i);
-                            ringFaces.push_back(ef[i]);
-                            ringCells.push_back(cell);
-                            const int j = nextFace(i, cell);
-                            if (j < 0)
-                            {
-                                // Closed when the next face is the first one.
-                                if (cellBefore(0) == cell) break;
-                                nonManifold("open cell fan", e, a, b);
-                            }
-                            used[j] = true;
-                            i = j;
-                        }
-                        if (ringCells.size() < 3) nonManifold("fewer than 3 cells", e, a, b);
-                        emitRing(true);
-                        continue;
-                    }
-                    // Boundary edge: one chain per boundary face the walk enters the mesh through.
-                    int chains = 0;
-                    for (int s = 0; s < m; ++s)
-                    {
-                        if (ef[s] < nInternal || direction[s] > 0 || used[s]) continue;
-                        ringFaces.assign({ef[s]});
-                        ringCells.clear();
-                        used[s] = true;
-                        int i = s;
-                        for (;;)
-                        {
-                            const label cell = cellAfter(i);
-                            ringCells.push_back(cell);
-                            const int j = nextFace(i, cell);
-                            if (j < 0) nonManifold("open cell fan", e, a, b);
-                            used[j] = true;
-                            i = j;
-                            ringFaces.push_back(ef[j]);
-                            if (ef[j] >= nInternal) break;
-                        }
-                        emitRing(false);
-                        ++chains;
-                    }
-                    if (chains == 0) nonManifold("no boundary face starts a fan", e, a, b);
-                    if (chains > 1) ++nonManifoldHere;
-                }
-            });
-    }
-    ringsScope.reset();
     for (label nm : chunkNonManifold) report.nonManifoldEdges += nm;
     for (label e = 0; e < nEdges; ++e)
-        if (needsMidpoint[e]) midpointOf(e);
+        if (needsMidpoint[e]) points.midpointOf(primal, e);
 
     // Kites and boundary faces go to their own sets; all are joined at the end, once the
     // primal's addressing is dropped.
-    std::optional<ProfileScope> boundaryScope(std::in_place, "kites and boundary faces");
     std::vector<FaceSet> kiteSets(1), boundarySets(nChunks);
-    std::vector<label> kiteLoop;
-    kiteLoop.reserve(64);
-    auto emitKite = [&](label back, label front, label patch)
-    { appendFace(kiteSets[0], kiteLoop, back, front, patch); };
-
-    // Faces between the dual cells of one multi-cell point: the kites [p, mid(e1), centre(f),
-    // mid(e2)] of the primal faces whose two cells are in different sectors, chained through
-    // their shared midpoints into one face per sector pair (a single kite can lean far from
-    // the line between the two cell centres; their union follows the cut surface).
-    struct Kite
     {
-        label back, front, start, centre, end; // loop p -> start -> centre -> end
-        bool surface;                          // on an internal surface (not chained with others)
-    };
-    std::vector<Kite> kites;
-    for (label p = 0; p < nPoints && !split.sector.values.empty(); ++p)
-    {
-        if (split.sector[p].empty()) continue;
-        const auto& pointFaces = primal.pointFaces();
-        kites.clear();
-        for (label f : pointFaces[p])
-        {
-            if (f >= nInternal) continue;
-            label back = dualCell(p, owner[f]), front = dualCell(p, neighbour[f]);
-            if (back == front) continue;
-            const auto face = faces[f];
-            const label k = static_cast<label>(face.size());
-            const label i =
-                static_cast<label>(std::find(face.begin(), face.end(), p) - face.begin());
-            const auto fe = primal.faceEdges()[f];
-            PD_ASSERT(!faceCentrePoint.empty() && faceCentrePoint[f] != NO_INDEX);
-            label start = midpointOf(fe[i]), end = midpointOf(fe[(i + k - 1) % k]);
-            if (back > front) std::swap(back, front), std::swap(start, end);
-            const bool surface = in.cutFaces && !in.cutFaces->empty() && (*in.cutFaces)[f];
-            kites.push_back({back, front, start, faceCentrePoint[f], end, surface});
-        }
-        // Kites on an internal surface make faces of their own (the surface's faceZone or
-        // baffles), apart from the kites of the faces that continue it beyond a free edge.
-        std::sort(kites.begin(), kites.end(),
-                  [](const Kite& x, const Kite& y)
-                  {
-                      return std::tie(x.back, x.front, x.surface, x.start) <
-                             std::tie(y.back, y.front, y.surface, y.start);
-                  });
-        for (std::size_t g = 0; g < kites.size();)
-        {
-            std::size_t h = g;
-            while (h < kites.size() && kites[h].back == kites[g].back &&
-                   kites[h].front == kites[g].front && kites[h].surface == kites[g].surface)
-                ++h;
-            // Chain the group's kites: each starts where another ends, except a chain's first.
-            std::vector<bool> done(h - g, false);
-            auto isEnd = [&](label point)
-            {
-                for (std::size_t x = g; x < h; ++x)
-                    if (kites[x].end == point) return true;
-                return false;
-            };
-            auto emitChain = [&](std::size_t first)
-            {
-                kiteLoop.assign({keptPoint[p], kites[first].start});
-                std::size_t x = first;
-                for (;;)
-                {
-                    done[x - g] = true;
-                    kiteLoop.push_back(kites[x].centre);
-                    kiteLoop.push_back(kites[x].end);
-                    std::size_t next = h;
-                    for (std::size_t y = g; y < h; ++y)
-                        if (!done[y - g] && kites[y].start == kites[x].end) next = y;
-                    if (next == h) break;
-                    x = next;
-                }
-                if (kiteLoop.back() == kiteLoop[1])
-                {
-                    // A closed ring around p (an internal point on a surface): p is inside it.
-                    kiteLoop.pop_back();
-                    kiteLoop.erase(kiteLoop.begin());
-                }
-                PD_ASSERT(kiteLoop.front() !=
-                          NO_INDEX); // an open fan of kites starts at p, a dual point
-                emitKite(kites[first].back, kites[first].front, NO_INDEX);
-            };
-            for (std::size_t x = g; x < h; ++x)
-                if (!isEnd(kites[x].start)) emitChain(x);
-            for (std::size_t x = g; x < h; ++x)
-                if (!done[x - g]) emitChain(x);
-            g = h;
-        }
+        PD_PROFILE("kites and boundary faces");
+        kiteSets[0] = kiteFaces(primal, dualCell, points, in.cutFaces);
+        boundaryDualFaces(primal, in.cls, dualCell, points, facePatch, boundarySets);
     }
 
-    // Boundary dual faces: per boundary point, the boundary faces around it in the right-hand
-    // sense about the outward normal, split into wedges at split edges.
-    struct Corner
-    {
-        label face;     // boundary face id
-        label nextEdge; // edge from p to the face's next vertex (the wedge side it starts at)
-        label prevEdge; // edge from the previous vertex to p (the side it ends at)
-    };
-    // Only the boundary faces around each point and their edges (the classification made them).
-    const labelCompactList& pointBoundaryFaces = cls.pointBoundaryFaces;
-    assembleInChunks(
-        boundarySets,
-        [&](int chunk, std::vector<label>& loop, auto& emit)
-        {
-            std::vector<Corner> corners;
-            std::vector<bool> visited;
-            const label first = chunkBegin(nPoints, chunk), last = chunkBegin(nPoints, chunk + 1);
-            for (label p = first; p < last; ++p)
-            {
-                corners.clear();
-                for (label f : pointBoundaryFaces[p])
-                {
-                    const SidesAtPoint sides = boundarySidesAt(cls, primal, f, p);
-                    corners.push_back({f, sides.leaving, sides.arriving});
-                }
-                if (corners.empty()) continue;
-                visited.assign(corners.size(), false);
-                // A point with a single split edge has one dual face around it; the edge's midpoint
-                // is a vertex of it (a fan cannot be cut open along one slit).
-                int nSplitHere = 0;
-                for (const Corner& c : corners)
-                    nSplitHere += (cls.edgeFlags[c.nextEdge] & splitEdge) ? 1 : 0;
-                const bool cutsFan = nSplitHere > 1;
-                auto following = [&](std::size_t c) -> std::size_t
-                {
-                    // The corner across c's end side, if that side is not a split edge.
-                    const label e = corners[c].prevEdge;
-                    if (cutsFan && (cls.edgeFlags[e] & splitEdge)) return corners.size();
-                    for (std::size_t d = 0; d < corners.size(); ++d)
-                        if (d != c && corners[d].nextEdge == e) return d;
-                    return corners.size();
-                };
-                auto walk = [&](std::size_t start, bool wedge)
-                {
-                    loop.clear();
-                    if (wedge)
-                    {
-                        if (keptPoint[p] != NO_INDEX) loop.push_back(keptPoint[p]);
-                        loop.push_back(edgeMidpoint[corners[start].nextEdge]);
-                    }
-                    std::size_t c = start;
-                    for (;;)
-                    {
-                        visited[c] = true;
-                        loop.push_back(boundaryFaceBase + corners[c].face - nInternal);
-                        const std::size_t d = following(c);
-                        if (d == corners.size())
-                        {
-                            if (!wedge)
-                                nonManifold("open boundary fan at a point", corners[c].prevEdge, p,
-                                            p);
-                            loop.push_back(edgeMidpoint[corners[c].prevEdge]);
-                            break;
-                        }
-                        if (!cutsFan && (cls.edgeFlags[corners[c].prevEdge] & splitEdge))
-                            loop.push_back(edgeMidpoint[corners[c].prevEdge]);
-                        if (d == start || visited[d]) break;
-                        c = d;
-                    }
-                    if (loop.size() < 3)
-                        throw InputError("primal mesh", 0,
-                                         "degenerate dual boundary face at point " +
-                                             std::to_string(p));
-                    emit(dualCell(p, owner[corners[start].face]), NO_INDEX,
-                         facePatch[corners[start].face - nInternal]);
-                };
-                for (std::size_t c = 0; c < corners.size(); ++c)
-                    if (!visited[c] && cutsFan && (cls.edgeFlags[corners[c].nextEdge] & splitEdge))
-                        walk(c, true);
-                for (std::size_t c = 0; c < corners.size(); ++c)
-                    if (!visited[c]) walk(c, false);
-            }
-        });
-
-    boundaryScope.reset();
-    std::optional<ProfileScope> joinScope(std::in_place, "join face sets");
+    FaceSet set;
     std::vector<Patch> patches = emptyPatches(primal.patches);
-    // Joining and ordering copy the faces: the primal's addressing goes first so they do not
-    // add up (nothing above is used past this point; a repair round rebuilds what it needs).
-    std::vector<Edge> edgeList; // the edges, for the origins (the primal's go now)
-    if (in.recordOrigins) edgeList = edges;
-    primal.releaseDerived();
-    // Every set's place in the joined one is known up front: copied in parallel, in order,
-    // after the simple rings (already in place).
-    std::vector<FaceSet*> parts;
-    for (auto* sets : {&chunkSets, &kiteSets, &boundarySets})
-        for (FaceSet& c : *sets) parts.push_back(&c);
-    FaceSet set = std::move(ringSet);
-    std::vector<std::size_t> faceStart(parts.size() + 1, set.backCell.size()),
-        valueStart(parts.size() + 1, set.faces.values.size());
-    for (std::size_t i = 0; i < parts.size(); ++i)
     {
-        faceStart[i + 1] = faceStart[i] + parts[i]->backCell.size();
-        valueStart[i + 1] = valueStart[i] + parts[i]->faces.values.size();
+        PD_PROFILE("join face sets");
+        // Joining and ordering copy the faces: the primal's addressing goes first so they do
+        // not add up (nothing above is used past this point; a repair round rebuilds what it
+        // needs).
+        std::vector<Edge> edgeList; // the edges, for the origins (the primal's go now)
+        if (in.recordOrigins) edgeList = edges;
+        primal.releaseDerived();
+        std::vector<FaceSet*> parts;
+        for (auto* sets : {&chunkSets, &kiteSets, &boundarySets})
+            for (FaceSet& c : *sets) parts.push_back(&c);
+        set = joinFaceSets(std::move(ringSet), parts, points.edgeMidpoint);
+        if (in.recordOrigins)
+            recordPointOrigins(points, edgeList, primal.nCells(), primal.nInternalFaces(),
+                               primal.nBoundaryFaces(), report);
     }
-    set.faces.offsets.resize(faceStart.back() + 1);
-    set.faces.values.resize(valueStart.back());
-    set.backCell.resize(faceStart.back());
-    set.frontCell.resize(faceStart.back());
-    set.patch.resize(faceStart.back());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t i = 0; i < parts.size(); ++i)
-    {
-        FaceSet& c = *parts[i];
-        const std::size_t f0 = faceStart[i], v0 = valueStart[i];
-        for (std::size_t k = 1; k < c.faces.offsets.size(); ++k)
-            set.faces.offsets[f0 + k] = static_cast<label>(v0) + c.faces.offsets[k];
-        // Placeholders -2 - e of the edge rings become the midpoints allocated since.
-        for (std::size_t k = 0; k < c.faces.values.size(); ++k)
-        {
-            const label v = c.faces.values[k];
-            set.faces.values[v0 + k] = v < NO_INDEX ? edgeMidpoint[-2 - v] : v;
-        }
-        std::copy(c.backCell.begin(), c.backCell.end(), set.backCell.begin() + f0);
-        std::copy(c.frontCell.begin(), c.frontCell.end(), set.frontCell.begin() + f0);
-        std::copy(c.patch.begin(), c.patch.end(), set.patch.begin() + f0);
-        c = FaceSet{};
-    }
-    if (in.recordOrigins)
-    {
-        std::vector<DualPointOrigin>& origins = report.pointOrigins;
-        origins.assign(dualPoints.size(),
-                       DualPointOrigin{DualPointKind::cellCentre, NO_INDEX, NO_INDEX});
-        for (label c = 0; c < nCells; ++c) origins[c] = {DualPointKind::cellCentre, c, NO_INDEX};
-        for (label b = 0; b < nBoundary; ++b)
-            origins[boundaryFaceBase + b] = {DualPointKind::faceCentre, nInternal + b, NO_INDEX};
-        for (label e = 0; e < nEdges; ++e)
-            if (edgeMidpoint[e] != NO_INDEX)
-                origins[edgeMidpoint[e]] = {DualPointKind::edgeMidpoint, edgeList[e].start,
-                                            edgeList[e].end};
-        for (label p = 0; p < nPoints; ++p)
-            if (keptPoint[p] != NO_INDEX)
-                origins[keptPoint[p]] = {DualPointKind::primalPoint, p, NO_INDEX};
-        for (label f = 0; f < static_cast<label>(faceCentrePoint.size()); ++f)
-            if (faceCentrePoint[f] != NO_INDEX)
-                origins[faceCentrePoint[f]] = {DualPointKind::faceCentre, f, NO_INDEX};
-    }
-    joinScope.reset();
     PD_PROFILE("order faces");
-    return orderFaces(std::move(dualPoints), std::move(set), std::move(patches));
+    return orderFaces(std::move(points.points), std::move(set), std::move(patches));
 }
 
 // The sectors of a multi-cell point p: its boundary faces grouped between feature edges; the
