@@ -289,49 +289,291 @@ void placeCentralPoints(const PolyMesh& primal, const DualOptions& options, Dual
                 boundaryFaceCentre(primal, nInternalFaces + b, CentreRule::centroid);
 }
 
+// The repair's state across its rounds: what the next assembly uses (inputs, split, face
+// centres to insert, kept points) and what each point has been through.
+struct RepairState
+{
+    const PolyMesh& primal;
+    const DualOptions& options;
+    DualInputs in;
+    CellSplit split;
+    std::vector<bool> insert;                       // (nInternalFaces) face centres to insert
+    std::vector<bool> multiCell;                    // (nPoints) dual cell split into pieces
+    std::vector<std::vector<label>> surfaceSectors; // (nPoints or empty) sides of a surface
+    std::vector<std::uint8_t> keepPoints;           // (nPoints or empty) kept as dual points
+    // The repair's last resort: the dual cell of p as one piece per primal cell around p, each
+    // piece {x in cell c : x nearer p than the cell's other vertices, in barycentric terms}.
+    // With centroids for c's centre and its faces' centres, each piece of a tet is the affine
+    // image of a cube's corner: convex, planar faces, valid whatever the shape of the cell it
+    // replaces.
+    std::vector<bool> cornerSplit;  // (nPoints)
+    std::vector<bool> trueCentroid; // (nCells) cells around corner-split points
+    std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made when first needed
+    std::vector<bool> pointHasConcaveEdge;                      // (nPoints)
+    // (nPoints) repaired at all, split tried, refined, reported as unsplit.
+    std::vector<bool> repaired, triedSplit, refined, reportedUnsplit;
+
+    RepairState(const PolyMesh& mesh, const DualOptions& dualOptions)
+        : primal(mesh), options(dualOptions), split(unsplit(mesh.nPoints())),
+          insert(mesh.nInternalFaces(), false), multiCell(mesh.nPoints(), false),
+          keepPoints(dualOptions.keepPoints), cornerSplit(mesh.nPoints(), false),
+          trueCentroid(mesh.nCells(), false), repaired(mesh.nPoints(), false),
+          triedSplit(mesh.nPoints(), false), refined(mesh.nPoints(), false),
+          reportedUnsplit(mesh.nPoints(), false)
+    {
+    }
+
+    void useCentroidsAt(label p, bool& changed);
+    bool refinementChanges(label p) const;
+    bool splitIntoCorners(label p, bool& changed);
+    std::vector<label> sectorsFor(label p) const;
+    void reclassify();
+    void splitFromTheStart(DualReport& report);
+    void markConcavePoints();
+    void repairPoint(label p, int round, bool refinementIsIdle, bool& changed, bool& newSplits,
+                     DualReport& report);
+    bool repairRound(const PolyMesh& dual, const CellQuality& quality, int round,
+                     DualReport& report);
+};
+
+// The central points around p on centroids (hybrid and circumcentre points fall back).
+void RepairState::useCentroidsAt(label p, bool& changed)
+{
+    const label nInternal = primal.nInternalFaces();
+    if (options.centre != CentreRule::centroid && centroidCentres.empty())
+        computeCentralPoints(primal, CentreRule::centroid, centroidCentres,
+                             centroidBoundaryCentres);
+    if (centroidCentres.empty()) return; // already centroids
+    for (label f : primal.pointFaces()[p])
+        if (f >= nInternal)
+        {
+            Vec3& x = in.boundaryCentres[f - nInternal];
+            const Vec3& safe = centroidBoundaryCentres[f - nInternal];
+            if (!(x == safe)) x = safe, changed = true;
+        }
+    for (label c : primal.pointCells()[p])
+        if (!trueCentroid[c] && !(in.cellCentres[c] == centroidCentres[c]))
+            in.cellCentres[c] = centroidCentres[c], changed = true;
+}
+
+// Whether the barycentric refinement of p would change the dual: a face centre to insert, or a
+// central point not yet on its centroid.
+bool RepairState::refinementChanges(label p) const
+{
+    const label nInternal = primal.nInternalFaces();
+    for (label f : primal.pointFaces()[p])
+        if (f < nInternal && !insert[f]) return true;
+    if (centroidCentres.empty()) return options.centre != CentreRule::centroid;
+    for (label f : primal.pointFaces()[p])
+        if (f >= nInternal &&
+            !(in.boundaryCentres[f - nInternal] == centroidBoundaryCentres[f - nInternal]))
+            return true;
+    for (label c : primal.pointCells()[p])
+        if (!trueCentroid[c] && !(in.cellCentres[c] == centroidCentres[c])) return true;
+    return false;
+}
+
+// p's dual cell as one piece per primal cell around it (false when it has a single cell).
+bool RepairState::splitIntoCorners(label p, bool& changed)
+{
+    if (primal.pointCells()[p].size() < 2) return false;
+    cornerSplit[p] = multiCell[p] = true;
+    keepPoints.resize(primal.nPoints(), 0);
+    keepPoints[p] = 1; // the kites between the pieces meet at p
+    useCentroidsAt(p, changed);
+    // The cells' true centroids: a cap tet's lifted centre (computeCentralPoints) would leave
+    // the pieces' affine frame.
+    for (label c : primal.pointCells()[p])
+    {
+        const auto v = primal.cellPoints()[c];
+        const Vec3 centroid =
+            v.size() == 4 ? tetCentre(primal.points[v[0]], primal.points[v[1]], primal.points[v[2]],
+                                      primal.points[v[3]], CentreRule::centroid)
+                          : primal.cellCentres()[c];
+        trueCentroid[c] = true;
+        if (!(in.cellCentres[c] == centroid)) in.cellCentres[c] = centroid, changed = true;
+    }
+    return true;
+}
+
+// The sector of each cell of pointCells[p]: its own for a corner split, the surface's sides,
+// or the re-entrant sectors (empty when p cannot be split).
+std::vector<label> RepairState::sectorsFor(label p) const
+{
+    if (cornerSplit[p])
+    {
+        std::vector<label> own(primal.pointCells()[p].size());
+        std::iota(own.begin(), own.end(), 0);
+        return own;
+    }
+    if (!surfaceSectors.empty() && !surfaceSectors[p].empty()) return surfaceSectors[p];
+    return sectorsOfPoint(primal, in.cls, p);
+}
+
+// The classification again, with the multi-cell points' boundary edges split.
+void RepairState::reclassify()
+{
+    in.cls = classifyBoundary(
+        primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
+}
+
+// The splits before any assembly: the points on internal surfaces (their cells split into the
+// surface's sides) and the forced points (their corner pieces, on centroids).
+void RepairState::splitFromTheStart(DualReport& report)
+{
+    const label nPoints = primal.nPoints();
+    const bool anyForced =
+        std::find(options.forceSplitPoints.begin(), options.forceSplitPoints.end(), 1) !=
+        options.forceSplitPoints.end();
+    if (options.cutFaces.empty() && !anyForced) return;
+    if (!options.cutFaces.empty())
+    {
+        std::vector<std::uint8_t> extension, onFreeEdge;
+        surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge,
+                                          report.unsplitCutPoints);
+        for (label p = 0; p < nPoints; ++p) multiCell[p] = !surfaceSectors[p].empty();
+        // Points on a free edge are vertices of their sides' faces; inside the surface they are
+        // not.
+        keepPoints.resize(nPoints, 0);
+        for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
+    }
+    bool unused = false;
+    for (label p = 0; anyForced && p < nPoints; ++p)
+        if (options.forceSplitPoints[p]) splitIntoCorners(p, unused);
+    applySectors(
+        primal, multiCell, [&](label p) { return sectorsFor(p); }, split, insert);
+    reclassify();
+}
+
+// Made while the primal's edges are still built (the first assembly drops them).
+void RepairState::markConcavePoints()
+{
+    pointHasConcaveEdge.assign(primal.nPoints(), false);
+    const auto& edges = primal.edges();
+    for (label e = 0; e < static_cast<label>(edges.size()); ++e)
+        if (in.cls.concaveEdge[e])
+            pointHasConcaveEdge[edges[e].start] = pointHasConcaveEdge[edges[e].end] = true;
+}
+
+// One failing point's repair this round: a sector split at a re-entrant point, else the
+// barycentric refinement, else (or from the third round on) the corner pieces.
+void RepairState::repairPoint(label p, int round, bool refinementIsIdle, bool& changed,
+                              bool& newSplits, DualReport& report)
+{
+    repaired[p] = true;
+    const bool maySplit = options.noSplitPoints.empty() || !options.noSplitPoints[p];
+    if (pointHasConcaveEdge[p] && !triedSplit[p] && maySplit)
+    {
+        triedSplit[p] = true;
+        multiCell[p] = newSplits = changed = true;
+        return;
+    }
+    // The barycentric refinement first. From the third round on, a failing cell goes straight
+    // to the last resort: the cells that fail so late are the neighbours of earlier repairs, and
+    // each split is final (its pieces stay valid whatever is split next to them), so the rounds
+    // end. So does a refinement that would change nothing (its faces' centres inserted and its
+    // centres on centroids by its neighbours' repairs): the rounds would otherwise stop with p
+    // still failing.
+    if (!refined[p] && round < 2 && !refinementIsIdle)
+    {
+        refined[p] = changed = true;
+        for (label f : primal.pointFaces()[p])
+            if (f < primal.nInternalFaces()) insert[f] = true;
+        useCentroidsAt(p, changed);
+        return;
+    }
+    // Split into corner pieces, or, where this side alone may not, ask the caller to split it
+    // on every side.
+    if (maySplit && splitIntoCorners(p, changed))
+        newSplits = changed = true;
+    else if (!maySplit && !reportedUnsplit[p])
+    {
+        reportedUnsplit[p] = true;
+        report.unsplitBadPoints.push_back(p);
+    }
+}
+
+// One repair round on the failing cells of `dual` (the last assembly): false when it would
+// change nothing.
+bool RepairState::repairRound(const PolyMesh& dual, const CellQuality& quality, int round,
+                              DualReport& report)
+{
+    const label nPoints = primal.nPoints();
+    // The central points as the last assembly used them (its first nCells points).
+    in.cellCentres.assign(dual.points.begin(), dual.points.begin() + primal.nCells());
+    bool changed = false, newSplits = false;
+    std::vector<bool> badPoint(nPoints, false);
+    for (label d = 0; d < static_cast<label>(quality.bad.size()); ++d)
+        if (quality.bad[d]) badPoint[pointOfDualCell(split, d)] = true;
+    // Judged on the state the last assembly used, before this round's repairs change it: the
+    // points whose refinement would add nothing.
+    std::vector<bool> refinementIsIdle(nPoints, false);
+    for (label p = 0; p < nPoints; ++p)
+        if (badPoint[p] && !cornerSplit[p] && !refined[p])
+            refinementIsIdle[p] = !refinementChanges(p);
+    for (label p = 0; p < nPoints; ++p)
+        if (badPoint[p] && !cornerSplit[p])
+            repairPoint(p, round, refinementIsIdle[p], changed, newSplits, report);
+    if (!changed) return false;
+    if (newSplits)
+    {
+        // Sectors first (points that cannot be split fall back to refinement next round), then
+        // the classification that makes their boundary edges split.
+        std::vector<std::vector<label>> sectors(nPoints);
+        for (label p = 0; p < nPoints; ++p)
+            if (multiCell[p])
+            {
+                sectors[p] = sectorsFor(p);
+                if (sectors[p].empty()) multiCell[p] = false;
+            }
+        applySectors(
+            primal, multiCell, [&](label p) { return sectors[p]; }, split, insert);
+        reclassify();
+    }
+    return true;
+}
+
 // What the repair did, into the report: the cells repaired (sites), the re-entrant splits,
 // the internal surfaces' sides and the corner pieces apart, the face centres inserted, and the
 // final figures.
-void reportRepairs(const PolyMesh& primal, const DualOptions& options, const CellSplit& split,
-                   const std::vector<bool>& repaired, const std::vector<bool>& multiCell,
-                   const std::vector<bool>& cornerSplit,
-                   const std::vector<std::vector<label>>& surfaceSectors,
-                   const std::vector<bool>& insert, const CellQuality& quality, DualReport& report)
+void reportRepairs(const RepairState& state, const CellQuality& quality, DualReport& report)
 {
+    const PolyMesh& primal = state.primal;
+    const CellSplit& split = state.split;
     const label nPoints = primal.nPoints();
-    if (options.recordPointOrigins) report.cellStart = split.cellStart;
-    report.repairedCells = static_cast<label>(std::count(repaired.begin(), repaired.end(), true));
+    if (state.options.recordPointOrigins) report.cellStart = split.cellStart;
+    report.repairedCells =
+        static_cast<label>(std::count(state.repaired.begin(), state.repaired.end(), true));
     for (label p = 0; p < nPoints; ++p)
-        if (repaired[p]) report.repairSites.push_back({p, primal.points[p], multiCell[p]});
+        if (state.repaired[p])
+            report.repairSites.push_back({p, primal.points[p], state.multiCell[p]});
     // Re-entrant repairs and internal-surface sides are reported apart.
     report.splitCells = report.splitPieces = report.surfacePoints = 0;
     for (label p = 0; p < nPoints; ++p)
     {
-        if (!multiCell[p]) continue;
-        if (cornerSplit[p])
+        if (!state.multiCell[p]) continue;
+        if (state.cornerSplit[p])
         {
             ++report.cornerSplitCells;
             report.cornerPieces += split.cellStart[p + 1] - split.cellStart[p];
             continue;
         }
-        const bool surface = !surfaceSectors.empty() && !surfaceSectors[p].empty();
+        const bool surface = !state.surfaceSectors.empty() && !state.surfaceSectors[p].empty();
         (surface ? report.surfacePoints : report.splitCells) += 1;
         if (!surface) report.splitPieces += split.cellStart[p + 1] - split.cellStart[p];
     }
-    report.insertedFaceCentres = static_cast<label>(std::count(insert.begin(), insert.end(), true));
+    report.insertedFaceCentres =
+        static_cast<label>(std::count(state.insert.begin(), state.insert.end(), true));
     report.badCellsAfterRepair = quality.nBad;
     report.maxNonOrthogonality = quality.maxNonOrthogonality;
     report.maxSkewness = quality.maxSkewness;
 }
 
-} // namespace
-
-PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualReport& report)
+// The first assembly's inputs: the edge links (made first, they come with the edges: one sort
+// of the face sides for both), the classification and the central points.
+void prepareInputs(const PolyMesh& primal, const DualOptions& options, DualInputs& in,
+                   DualReport& report)
 {
-    const label nPoints = primal.nPoints();
-    DualInputs in;
-    // The first assembly's rings need the edge links; made first, they come with the edges
-    // (one sort of the face sides for both).
     if (options.cutFaces.empty()) in.links = buildEdgeLinks(primal);
     report.primalEdges = static_cast<label>(primal.edges().size());
     {
@@ -344,138 +586,37 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     report.featurePoints = in.cls.nFeaturePoints;
     report.splitEdges = in.cls.nSplitEdges;
     placeCentralPoints(primal, options, in, report);
-
     in.cutFaces = &options.cutFaces;
-    CellSplit split = unsplit(nPoints);
-    const label nInternal = primal.nInternalFaces();
-    std::vector<bool> insert(nInternal, false);
-    std::vector<bool> multiCell(nPoints, false);
-    // Points on internal surfaces: their cells split into the surface's sides from the start.
-    std::vector<std::vector<label>> surfaceSectors;
-    std::vector<std::uint8_t> keepPoints = options.keepPoints;
-    // The repair's last resort: the dual cell of p as one piece per primal cell around p, each
-    // piece {x in cell c : x nearer p than the cell's other vertices, in barycentric terms}. With
-    // centroids for c's centre and its faces' centres, each piece of a tet is the affine image of
-    // a cube's corner: convex, planar faces, valid whatever the shape of the cell it replaces.
-    std::vector<bool> cornerSplit(nPoints, false);
-    std::vector<bool> trueCentroid(primal.nCells(), false);     // cells around corner-split points
-    std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made when first needed
-    auto useCentroidsAt = [&](label p, bool& changed)
-    {
-        if (options.centre != CentreRule::centroid && centroidCentres.empty())
-            computeCentralPoints(primal, CentreRule::centroid, centroidCentres,
-                                 centroidBoundaryCentres);
-        if (centroidCentres.empty()) return; // already centroids
-        for (label f : primal.pointFaces()[p])
-            if (f >= nInternal)
-            {
-                Vec3& x = in.boundaryCentres[f - nInternal];
-                const Vec3& safe = centroidBoundaryCentres[f - nInternal];
-                if (!(x == safe)) x = safe, changed = true;
-            }
-        for (label c : primal.pointCells()[p])
-            if (!trueCentroid[c] && !(in.cellCentres[c] == centroidCentres[c]))
-                in.cellCentres[c] = centroidCentres[c], changed = true;
-    };
-    // Whether the barycentric refinement of p would change the dual: a face centre to insert,
-    // or a central point not yet on its centroid.
-    auto refinementChanges = [&](label p)
-    {
-        for (label f : primal.pointFaces()[p])
-            if (f < nInternal && !insert[f]) return true;
-        if (centroidCentres.empty()) return options.centre != CentreRule::centroid;
-        for (label f : primal.pointFaces()[p])
-            if (f >= nInternal &&
-                !(in.boundaryCentres[f - nInternal] == centroidBoundaryCentres[f - nInternal]))
-                return true;
-        for (label c : primal.pointCells()[p])
-            if (!trueCentroid[c] && !(in.cellCentres[c] == centroidCentres[c])) return true;
-        return false;
-    };
-    auto splitIntoCorners = [&](label p, bool& changed)
-    {
-        if (primal.pointCells()[p].size() < 2) return false;
-        cornerSplit[p] = multiCell[p] = true;
-        keepPoints.resize(nPoints, 0);
-        keepPoints[p] = 1; // the kites between the pieces meet at p
-        useCentroidsAt(p, changed);
-        // The cells' true centroids: a cap tet's lifted centre (computeCentralPoints) would
-        // leave the pieces' affine frame.
-        for (label c : primal.pointCells()[p])
-        {
-            const auto v = primal.cellPoints()[c];
-            const Vec3 centroid =
-                v.size() == 4
-                    ? tetCentre(primal.points[v[0]], primal.points[v[1]], primal.points[v[2]],
-                                primal.points[v[3]], CentreRule::centroid)
-                    : primal.cellCentres()[c];
-            trueCentroid[c] = true;
-            if (!(in.cellCentres[c] == centroid)) in.cellCentres[c] = centroid, changed = true;
-        }
-        return true;
-    };
-    auto sectorsFor = [&](label p) -> std::vector<label>
-    {
-        if (cornerSplit[p])
-        {
-            std::vector<label> own(primal.pointCells()[p].size());
-            std::iota(own.begin(), own.end(), 0);
-            return own;
-        }
-        if (!surfaceSectors.empty() && !surfaceSectors[p].empty()) return surfaceSectors[p];
-        return sectorsOfPoint(primal, in.cls, p);
-    };
-    const bool anyForced =
-        std::find(options.forceSplitPoints.begin(), options.forceSplitPoints.end(), 1) !=
-        options.forceSplitPoints.end();
-    if (!options.cutFaces.empty() || anyForced)
-    {
-        if (!options.cutFaces.empty())
-        {
-            std::vector<std::uint8_t> extension, onFreeEdge;
-            surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge,
-                                              report.unsplitCutPoints);
-            for (label p = 0; p < nPoints; ++p) multiCell[p] = !surfaceSectors[p].empty();
-            // Points on a free edge are vertices of their sides' faces; inside the surface they
-            // are not.
-            keepPoints.resize(nPoints, 0);
-            for (label p = 0; p < nPoints; ++p) keepPoints[p] = keepPoints[p] || onFreeEdge[p];
-        }
-        // The forced points: their pieces from the start, on centroids.
-        bool unused = false;
-        for (label p = 0; anyForced && p < nPoints; ++p)
-            if (options.forceSplitPoints[p]) splitIntoCorners(p, unused);
-        applySectors(primal, multiCell, sectorsFor, split, insert);
-        in.cls = classifyBoundary(
-            primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
-    }
-    // Made while the primal's edges are still built (the first assembly drops them).
-    std::vector<bool> pointHasConcaveEdge(nPoints, false);
-    {
-        const auto& edges = primal.edges();
-        for (label e = 0; e < static_cast<label>(edges.size()); ++e)
-            if (in.cls.concaveEdge[e])
-                pointHasConcaveEdge[edges[e].start] = pointHasConcaveEdge[edges[e].end] = true;
-    }
+}
+
+} // namespace
+
+// The first assembly, then the repair, in rounds, of the dual cells that fail the quality
+// limits:
+//  - at re-entrant feature points, the dual cell is split into sectors (its centre cannot lie
+//    in the kernel of an L-shaped cell when the tets are unevenly spread);
+//  - elsewhere, the barycentric refinement: the centres of the primal faces around the point
+//    become dual points, and hybrid/circumcentre points fall back to centroids;
+//  - the last resort, the corner pieces (RepairState).
+PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualReport& report)
+{
+    RepairState state(primal, options);
+    prepareInputs(primal, options, state.in, report);
+    state.splitFromTheStart(report);
+    state.markConcavePoints();
     // No face centres to insert (the usual first round): an empty list spares assembleDual a
     // per-face table.
-    const bool anyInsert = std::find(insert.begin(), insert.end(), true) != insert.end();
-    PolyMesh dual =
-        assembleDual(primal, in, anyInsert ? insert : std::vector<bool>{}, split, report);
-    if (options.recordPointOrigins) report.cellStart = split.cellStart;
-    report.surfacePoints = static_cast<label>(std::count(multiCell.begin(), multiCell.end(), true));
+    const bool anyInsert =
+        std::find(state.insert.begin(), state.insert.end(), true) != state.insert.end();
+    PolyMesh dual = assembleDual(primal, state.in, anyInsert ? state.insert : std::vector<bool>{},
+                                 state.split, report);
+    if (options.recordPointOrigins) report.cellStart = state.split.cellStart;
+    report.surfacePoints =
+        static_cast<label>(std::count(state.multiCell.begin(), state.multiCell.end(), true));
     if (!options.repair) return dual;
 
-    // Repair, in rounds, of the dual cells that fail the quality limits:
-    //  - at re-entrant feature points, the dual cell is split into sectors (its centre cannot
-    //    lie in the kernel of an L-shaped cell when the tets are unevenly spread);
-    //  - elsewhere, the barycentric refinement: the centres of the primal faces around the
-    //    point become dual points, and hybrid/circumcentre points fall back to centroids.
-    std::vector<bool> repaired(nPoints, false), triedSplit(nPoints, false);
-    std::vector<bool> refined(nPoints, false);
-
     // The primal's addressing is not needed to assess the dual: dropped here, it does not add
-    // to the peak; a repair rebuilds what it uses.
+    // to the peak; a repair round rebuilds what it uses.
     primal.releaseDerived();
     CellQuality quality = [&]
     {
@@ -483,80 +624,14 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         return assessCells(dual, options.limits);
     }();
     report.badCellsBeforeRepair = quality.nBad;
-    std::vector<bool> reportedUnsplit(nPoints, false);
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {
-        const auto& pointFaces = primal.pointFaces();
-        // The central points as the last assembly used them (its first nCells points).
-        in.cellCentres.assign(dual.points.begin(), dual.points.begin() + primal.nCells());
-        bool changed = false, newSplits = false;
-        std::vector<bool> badPoint(nPoints, false);
-        for (label d = 0; d < static_cast<label>(quality.bad.size()); ++d)
-            if (quality.bad[d]) badPoint[pointOfDualCell(split, d)] = true;
-        // Judged on the state the last assembly used, before this round's repairs change it:
-        // the points whose refinement would add nothing.
-        std::vector<bool> refinementIsIdle(nPoints, false);
-        for (label p = 0; p < nPoints; ++p)
-            if (badPoint[p] && !cornerSplit[p] && !refined[p])
-                refinementIsIdle[p] = !refinementChanges(p);
-        for (label p = 0; p < nPoints; ++p)
-        {
-            if (!badPoint[p] || cornerSplit[p]) continue;
-            repaired[p] = true;
-            const bool maySplit = options.noSplitPoints.empty() || !options.noSplitPoints[p];
-            if (pointHasConcaveEdge[p] && !triedSplit[p] && maySplit)
-            {
-                triedSplit[p] = true;
-                multiCell[p] = newSplits = changed = true;
-                continue;
-            }
-            // The barycentric refinement first. From the third round on, a failing cell goes
-            // straight to the last resort: the cells that fail so late are the neighbours of
-            // earlier repairs, and each split is final (its pieces stay valid whatever is split
-            // next to them), so the rounds end. So does a refinement that would change nothing
-            // (its faces' centres inserted and its centres on centroids by its neighbours'
-            // repairs): the rounds would otherwise stop with p still failing.
-            if (!refined[p] && round < 2 && !refinementIsIdle[p])
-            {
-                refined[p] = changed = true;
-                for (label f : pointFaces[p])
-                    if (f < nInternal) insert[f] = true;
-                useCentroidsAt(p, changed);
-                continue;
-            }
-            // Split into corner pieces, or, where this side alone may not, ask the caller to
-            // split it on every side.
-            if (maySplit && splitIntoCorners(p, changed))
-                newSplits = changed = true;
-            else if (!maySplit && !reportedUnsplit[p])
-            {
-                reportedUnsplit[p] = true;
-                report.unsplitBadPoints.push_back(p);
-            }
-        }
-        if (!changed) break;
-        if (newSplits)
-        {
-            // Sectors first (points that cannot be split fall back to refinement next round),
-            // then the classification that makes their boundary edges split.
-            std::vector<std::vector<label>> sectors(nPoints);
-            for (label p = 0; p < nPoints; ++p)
-                if (multiCell[p])
-                {
-                    sectors[p] = sectorsFor(p);
-                    if (sectors[p].empty()) multiCell[p] = false;
-                }
-            applySectors(
-                primal, multiCell, [&](label p) { return sectors[p]; }, split, insert);
-            in.cls = classifyBoundary(
-                primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
-        }
-        dual = assembleDual(primal, in, insert, split, report);
+        if (!state.repairRound(dual, quality, round, report)) break;
+        dual = assembleDual(primal, state.in, state.insert, state.split, report);
         quality = assessCells(dual, options.limits);
         ++report.repairRounds;
     }
-    reportRepairs(primal, options, split, repaired, multiCell, cornerSplit, surfaceSectors, insert,
-                  quality, report);
+    reportRepairs(state, quality, report);
     return dual;
 }
 
