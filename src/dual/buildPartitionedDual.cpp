@@ -134,49 +134,39 @@ class ThreadsForCells
 namespace
 {
 
-// The dual of the mesh or of its parts, joined, as the repair leaves it.
-PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, DualReport& report,
-                            const PartitionOptions& partition)
+// How the primal's cells fall into parts: the regions, further cut by the internal surfaces
+// that separate their region.
+struct Parts
 {
-    const ThreadsForCells threads(primal.nCells());
-    PartitionedDual out;
-    // The usual case, one region and no internal surfaces: no per-cell or per-face work (and
-    // memory) beyond the dual's own.
-    const bool oneRegion =
-        !partition.regions || primal.cellZones.empty() ||
-        (primal.cellZones.size() == 1 &&
-         static_cast<label>(primal.cellZones[0].labels.size()) == primal.nCells());
-    if (primal.faceZones.empty() && oneRegion)
-    {
-        out.mesh = buildDualMesh(primal, options, report);
-        if (partition.regions && primal.cellZones.size() == 1)
-        {
-            out.mesh.cellZones.push_back(
-                zoneOfAllCells(primal.cellZones[0].name, out.mesh.nCells()));
-        }
-        return out;
-    }
-    const label nCells = primal.nCells();
-    const label nInternal = primal.nInternalFaces();
-    std::vector<std::string> regionNames;
-    std::vector<label> region =
-        partition.regions ? cellRegions(primal, regionNames) : std::vector<label>(nCells, 0);
-    if (regionNames.empty()) regionNames = {""}; // one region without a name
-    const label nRegions = static_cast<label>(regionNames.size());
+    std::vector<std::string> regionNames; // (nRegions) "" for one region without a name
+    std::vector<label> region;            // (nCells) region of each cell
+    // (nInternalFaces) the faceZone of a surface that cuts its region at the face, or NO_INDEX
+    std::vector<label> cutZone;
+    // (nInternalFaces) the faceZone of a surface with a free edge (left uncut), or NO_INDEX
+    std::vector<label> leakyZoneOfFace;
+    std::vector<label> cellPart;   // (nCells) part of each cell
+    std::vector<label> partRegion; // (nParts) region of each part
+    bool anyCut = false, anyLeaky = false;
+};
 
-    // Internal surfaces that cut their region: faces of the primal's faceZones between cells
-    // of one region. A surface that does not separate the cells on its two sides (it has a
-    // free edge inside the volume) is dropped, and the parts found again without it.
-    std::vector<label> cutZone(nInternal, NO_INDEX);
-    if (!partition.split)
+// Internal surfaces that cut their region: faces of the primal's faceZones between cells of
+// one region. A surface that does not separate the cells on its two sides (it has a free edge
+// inside the volume) is dropped, and the parts found again without it. Leaves in `sets` the
+// cells connected without crossing a region interface or a cut.
+void findCuttingSurfaces(const PolyMesh& primal, bool splitRegions, Parts& parts, UnionFind& sets)
+{
+    const label nInternal = primal.nInternalFaces();
+    const std::vector<label>& region = parts.region;
+    std::vector<label>& cutZone = parts.cutZone;
+    cutZone.assign(nInternal, NO_INDEX);
+    if (!splitRegions)
         for (std::size_t z = 0; z < primal.faceZones.size(); ++z)
             for (label f : primal.faceZones[z].labels)
                 if (f >= 0 && f < nInternal &&
                     region[primal.owner[f]] == region[primal.neighbour[f]] &&
                     cutZone[f] == NO_INDEX)
                     cutZone[f] = static_cast<label>(z);
-    UnionFind sets(nCells);
-    std::vector<label> leakyZoneOfFace(nInternal, NO_INDEX); // surfaces with a free edge
+    parts.leakyZoneOfFace.assign(nInternal, NO_INDEX);
     for (;;)
     {
         sets.reset();
@@ -194,143 +184,187 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
         for (label f = 0; f < nInternal; ++f)
             if (cutZone[f] != NO_INDEX && leaky[cutZone[f]])
             {
-                leakyZoneOfFace[f] = cutZone[f];
+                parts.leakyZoneOfFace[f] = cutZone[f];
                 cutZone[f] = NO_INDEX;
             }
     }
-    const bool anyCut = std::find_if(cutZone.begin(), cutZone.end(),
-                                     [](label z) { return z != NO_INDEX; }) != cutZone.end();
+    auto any = [](const std::vector<label>& zoneOfFace)
+    {
+        return std::find_if(zoneOfFace.begin(), zoneOfFace.end(),
+                            [](label z) { return z != NO_INDEX; }) != zoneOfFace.end();
+    };
+    parts.anyCut = any(cutZone);
+    parts.anyLeaky = any(parts.leakyZoneOfFace);
+}
 
-    // Parts: the regions, or (with cuts) the pieces the cuts leave of them.
-    std::vector<label> cellPart(nCells);
-    std::vector<label> partRegion;
-    if (!anyCut)
+// The parts: the regions, or (with cuts) the pieces the cuts leave of them (sets' components,
+// numbered in cell order).
+void numberParts(UnionFind& sets, Parts& parts)
+{
+    const label nCells = static_cast<label>(parts.region.size());
+    parts.cellPart.resize(nCells);
+    if (!parts.anyCut)
     {
-        cellPart = region;
-        for (label r = 0; r < nRegions; ++r) partRegion.push_back(r);
+        parts.cellPart = parts.region;
+        for (label r = 0; r < static_cast<label>(parts.regionNames.size()); ++r)
+            parts.partRegion.push_back(r);
+        return;
     }
-    else
+    std::vector<label> partOfRoot(nCells, NO_INDEX);
+    for (label c = 0; c < nCells; ++c)
     {
-        std::vector<label> partOfRoot(nCells, NO_INDEX);
-        for (label c = 0; c < nCells; ++c)
+        const label root = sets.find(c);
+        if (partOfRoot[root] == NO_INDEX)
         {
-            const label root = sets.find(c);
-            if (partOfRoot[root] == NO_INDEX)
-            {
-                partOfRoot[root] = static_cast<label>(partRegion.size());
-                partRegion.push_back(region[c]);
-            }
-            cellPart[c] = partOfRoot[root];
+            partOfRoot[root] = static_cast<label>(parts.partRegion.size());
+            parts.partRegion.push_back(parts.region[c]);
         }
+        parts.cellPart[c] = partOfRoot[root];
     }
-    const label nParts = static_cast<label>(partRegion.size());
-    const bool anyLeaky =
-        std::find_if(leakyZoneOfFace.begin(), leakyZoneOfFace.end(),
-                     [](label z) { return z != NO_INDEX; }) != leakyZoneOfFace.end();
-    if (nParts < 2)
+}
+
+Parts partsOf(const PolyMesh& primal, const PartitionOptions& partition)
+{
+    Parts parts;
+    parts.region = partition.regions ? cellRegions(primal, parts.regionNames)
+                                     : std::vector<label>(primal.nCells(), 0);
+    if (parts.regionNames.empty()) parts.regionNames = {""}; // one region without a name
+    UnionFind sets(primal.nCells());
+    findCuttingSurfaces(primal, partition.split, parts, sets);
+    numberParts(sets, parts);
+    return parts;
+}
+
+// The dual of a mesh that is one piece: surfaces with free edges are followed by splitting
+// the dual cells of their points into the two sides (DualOptions::cutFaces). A surface face is
+// a face between two cells of one primal point (its sides) through the centre of a surface
+// face; its sense against the primal surface's gives flipMap.
+PartitionedDual dualOfOnePiece(const PolyMesh& primal, const DualOptions& options,
+                               DualReport& report, const PartitionOptions& partition,
+                               const Parts& parts)
+{
+    const label nInternal = primal.nInternalFaces();
+    const std::vector<label>& leakyZoneOfFace = parts.leakyZoneOfFace;
+    PartitionedDual out;
+    DualOptions cutOptions = options;
+    if (parts.anyLeaky)
     {
-        // One piece: surfaces with free edges are followed by splitting the dual cells of their
-        // points into the two sides (DualOptions::cutFaces).
-        DualOptions cutOptions = options;
-        if (anyLeaky)
-        {
-            cutOptions.cutFaces.assign(primal.nFaces(), 0);
-            for (label f = 0; f < nInternal; ++f)
-                cutOptions.cutFaces[f] = leakyZoneOfFace[f] != NO_INDEX;
-            cutOptions.recordPointOrigins = true;
-        }
-        PolyMesh dual = buildDualMesh(primal, cutOptions, report);
-        if (report.unsplitCutPoints > 0)
-            out.notes.push_back(
-                std::to_string(report.unsplitCutPoints) +
-                " points of internal surfaces (where the surface branches, or a free "
-                "edge meets the wall but not along the surface's edge in it) "
-                "keep one dual cell: the surface is open there");
-        std::vector<Zone> cellZones;
-        if (!regionNames[0].empty())
-        {
-            cellZones.push_back(zoneOfAllCells(regionNames[0], dual.nCells()));
-        }
-        if (!anyLeaky)
-        {
-            dual.cellZones = std::move(cellZones);
-            out.mesh = std::move(dual);
-            return out;
-        }
-        // A surface face is a face between two cells of one primal point (its sides) through
-        // the centre of a surface face; its sense against the primal surface's gives flipMap.
-        std::vector<label> pointOfCell(dual.nCells());
-        for (label p = 0; p + 1 < static_cast<label>(report.cellStart.size()); ++p)
-            for (label c = report.cellStart[p]; c < report.cellStart[p + 1]; ++c)
-                pointOfCell[c] = p;
-        const std::vector<DualPointOrigin> origins = std::move(report.pointOrigins);
-        std::vector<Vec3> zoneNormal(nInternal);
+        cutOptions.cutFaces.assign(primal.nFaces(), 0);
         for (label f = 0; f < nInternal; ++f)
-            if (leakyZoneOfFace[f] != NO_INDEX)
-            {
-                Vec3 c;
-                faceCentreAndArea(primal.faces[f], primal.points, c, zoneNormal[f]);
-                const Zone& z = primal.faceZones[leakyZoneOfFace[f]];
-                const std::size_t i = static_cast<std::size_t>(
-                    std::find(z.labels.begin(), z.labels.end(), f) - z.labels.begin());
-                if (i < z.flipMap.size() && z.flipMap[i]) zoneNormal[f] = -1.0 * zoneNormal[f];
-            }
-        auto kindOf = [&](const PolyMesh& m, label f)
-        {
-            FaceKind k;
-            if (pointOfCell[m.owner[f]] != pointOfCell[m.neighbour[f]]) return k;
-            for (label v : m.faces[f])
-            {
-                const DualPointOrigin& o = origins[v];
-                if (o.kind != DualPointKind::faceCentre || o.a >= nInternal ||
-                    leakyZoneOfFace[o.a] == NO_INDEX)
-                    continue;
-                Vec3 c, area;
-                faceCentreAndArea(m.faces[f], m.points, c, area);
-                k.kind = FaceKind::surface;
-                k.zone = primal.faceZones[leakyZoneOfFace[o.a]].name;
-                k.masterSideIsOwner = dot(area, zoneNormal[o.a]) >= 0;
-                k.flip = !k.masterSideIsOwner;
-                return k;
-            }
-            return k;
-        };
-        out.mesh = finishZones(std::move(dual), kindOf, std::move(cellZones), partition.baffles);
+            cutOptions.cutFaces[f] = leakyZoneOfFace[f] != NO_INDEX;
+        cutOptions.recordPointOrigins = true;
+    }
+    PolyMesh dual = buildDualMesh(primal, cutOptions, report);
+    if (report.unsplitCutPoints > 0)
+        out.notes.push_back(std::to_string(report.unsplitCutPoints) +
+                            " points of internal surfaces (where the surface branches, or a free "
+                            "edge meets the wall but not along the surface's edge in it) "
+                            "keep one dual cell: the surface is open there");
+    std::vector<Zone> cellZones;
+    if (!parts.regionNames[0].empty())
+    {
+        cellZones.push_back(zoneOfAllCells(parts.regionNames[0], dual.nCells()));
+    }
+    if (!parts.anyLeaky)
+    {
+        dual.cellZones = std::move(cellZones);
+        out.mesh = std::move(dual);
         return out;
     }
+    std::vector<label> pointOfCell(dual.nCells());
+    for (label p = 0; p + 1 < static_cast<label>(report.cellStart.size()); ++p)
+        for (label c = report.cellStart[p]; c < report.cellStart[p + 1]; ++c) pointOfCell[c] = p;
+    const std::vector<DualPointOrigin> origins = std::move(report.pointOrigins);
+    std::vector<Vec3> zoneNormal(nInternal);
+    for (label f = 0; f < nInternal; ++f)
+        if (leakyZoneOfFace[f] != NO_INDEX)
+        {
+            Vec3 c;
+            faceCentreAndArea(primal.faces[f], primal.points, c, zoneNormal[f]);
+            const Zone& z = primal.faceZones[leakyZoneOfFace[f]];
+            const std::size_t i = static_cast<std::size_t>(
+                std::find(z.labels.begin(), z.labels.end(), f) - z.labels.begin());
+            if (i < z.flipMap.size() && z.flipMap[i]) zoneNormal[f] = -1.0 * zoneNormal[f];
+        }
+    auto kindOf = [&](const PolyMesh& m, label f)
+    {
+        FaceKind k;
+        if (pointOfCell[m.owner[f]] != pointOfCell[m.neighbour[f]]) return k;
+        for (label v : m.faces[f])
+        {
+            const DualPointOrigin& o = origins[v];
+            if (o.kind != DualPointKind::faceCentre || o.a >= nInternal ||
+                leakyZoneOfFace[o.a] == NO_INDEX)
+                continue;
+            Vec3 c, area;
+            faceCentreAndArea(m.faces[f], m.points, c, area);
+            k.kind = FaceKind::surface;
+            k.zone = primal.faceZones[leakyZoneOfFace[o.a]].name;
+            k.masterSideIsOwner = dot(area, zoneNormal[o.a]) >= 0;
+            k.flip = !k.masterSideIsOwner;
+            return k;
+        }
+        return k;
+    };
+    out.mesh = finishZones(std::move(dual), kindOf, std::move(cellZones), partition.baffles);
+    return out;
+}
+
+// The names of the parts: their region's ("part" for one without a name), numbered "_1",
+// "_2", ... when cut surfaces split the regions.
+std::vector<std::string> partNamesOf(const Parts& parts)
+{
+    const label nParts = static_cast<label>(parts.partRegion.size());
+    std::vector<std::string> partNames(nParts);
+    std::vector<int> seen(parts.regionNames.size(), 0);
+    for (label p = 0; p < nParts; ++p)
+    {
+        const label r = parts.partRegion[p];
+        const std::string base = parts.regionNames[r].empty() ? "part" : parts.regionNames[r];
+        partNames[p] = parts.anyCut ? base + "_" + std::to_string(++seen[r]) : base;
+    }
+    return partNames;
+}
+
+// Each internal surface's sides: the part its normal (flipMap applied) points away from.
+// (part, part) -> (zone, back part)
+std::map<std::pair<label, label>, std::pair<label, label>> surfaceSides(const PolyMesh& primal,
+                                                                        const Parts& parts)
+{
+    std::map<std::pair<label, label>, std::pair<label, label>> surfaceOfPair;
+    for (label f = 0; f < primal.nInternalFaces(); ++f)
+    {
+        const label zone = parts.cutZone[f];
+        if (zone == NO_INDEX) continue;
+        const label a = parts.cellPart[primal.owner[f]], b = parts.cellPart[primal.neighbour[f]];
+        const Zone& z = primal.faceZones[zone];
+        const std::size_t i = static_cast<std::size_t>(
+            std::find(z.labels.begin(), z.labels.end(), f) - z.labels.begin());
+        const bool flip = i < z.flipMap.size() && z.flipMap[i];
+        surfaceOfPair.try_emplace(std::minmax(a, b), zone, flip ? b : a);
+    }
+    return surfaceOfPair;
+}
+
+// The dual of a mesh in several parts: each part dualled on its own and joined
+// (buildRegionDual); the faces between parts are region interfaces or internal surfaces.
+PartitionedDual dualOfSeveralParts(const PolyMesh& primal, const DualOptions& options,
+                                   DualReport& report, const PartitionOptions& partition,
+                                   const Parts& parts)
+{
+    PartitionedDual out;
     for (std::size_t z = 0; z < primal.faceZones.size(); ++z)
-        if (std::find(leakyZoneOfFace.begin(), leakyZoneOfFace.end(), static_cast<label>(z)) !=
-            leakyZoneOfFace.end())
+        if (std::find(parts.leakyZoneOfFace.begin(), parts.leakyZoneOfFace.end(),
+                      static_cast<label>(z)) != parts.leakyZoneOfFace.end())
             out.notes.push_back("internal surface " + primal.faceZones[z].name +
                                 " has a free edge inside the volume of a mesh with several regions "
                                 "or cut surfaces: "
                                 "the dual does not follow it there (left out)");
-    std::vector<std::string> partNames(nParts);
-    {
-        std::vector<int> seen(nRegions, 0);
-        for (label p = 0; p < nParts; ++p)
-        {
-            const std::string base =
-                regionNames[partRegion[p]].empty() ? "part" : regionNames[partRegion[p]];
-            partNames[p] = anyCut ? base + "_" + std::to_string(++seen[partRegion[p]]) : base;
-        }
-    }
-    // Each internal surface's sides: the part its normal (flipMap applied) points away from.
-    std::map<std::pair<label, label>, std::pair<label, label>>
-        surfaceOfPair; // (part, part) -> (zone, back part)
-    for (label f = 0; f < nInternal; ++f)
-    {
-        if (cutZone[f] == NO_INDEX) continue;
-        const label a = cellPart[primal.owner[f]], b = cellPart[primal.neighbour[f]];
-        const Zone& z = primal.faceZones[cutZone[f]];
-        const std::size_t i = static_cast<std::size_t>(
-            std::find(z.labels.begin(), z.labels.end(), f) - z.labels.begin());
-        const bool flip = i < z.flipMap.size() && z.flipMap[i];
-        surfaceOfPair.try_emplace(std::minmax(a, b), cutZone[f], flip ? b : a);
-    }
+    const std::vector<std::string> partNames = partNamesOf(parts);
+    const auto surfaceOfPair = surfaceSides(primal, parts);
 
     RegionDual joined =
-        buildRegionDual(primal, cellPart, partNames, options, report, partition.split);
+        buildRegionDual(primal, parts.cellPart, partNames, options, report, partition.split);
     PolyMesh& dual = joined.merged;
     if (partition.split)
     {
@@ -347,8 +381,10 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
                                            partNames.begin());
         for (label c : z.labels) dualPart[c] = p;
     }
+    const std::vector<label>& partRegion = parts.partRegion;
+    const std::vector<std::string>& regionNames = parts.regionNames;
     std::vector<Zone> cellZones;
-    for (label r = 0; r < nRegions; ++r)
+    for (label r = 0; r < static_cast<label>(regionNames.size()); ++r)
     {
         Zone z{regionNames[r].empty() ? "part" : regionNames[r], {}, {}};
         for (label c = 0; c < dual.nCells(); ++c)
@@ -376,10 +412,37 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
         k.flip = !k.masterSideIsOwner;
         return k;
     };
-
-    out.mesh =
-        finishZones(std::move(dual), kindOf, std::move(cellZones), partition.baffles && anyCut);
+    out.mesh = finishZones(std::move(dual), kindOf, std::move(cellZones),
+                           partition.baffles && parts.anyCut);
     return out;
+}
+
+// The dual of the mesh or of its parts, joined, as the repair leaves it.
+PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, DualReport& report,
+                            const PartitionOptions& partition)
+{
+    const ThreadsForCells threads(primal.nCells());
+    // The usual case, one region and no internal surfaces: no per-cell or per-face work (and
+    // memory) beyond the dual's own.
+    const bool oneRegion =
+        !partition.regions || primal.cellZones.empty() ||
+        (primal.cellZones.size() == 1 &&
+         static_cast<label>(primal.cellZones[0].labels.size()) == primal.nCells());
+    if (primal.faceZones.empty() && oneRegion)
+    {
+        PartitionedDual out;
+        out.mesh = buildDualMesh(primal, options, report);
+        if (partition.regions && primal.cellZones.size() == 1)
+        {
+            out.mesh.cellZones.push_back(
+                zoneOfAllCells(primal.cellZones[0].name, out.mesh.nCells()));
+        }
+        return out;
+    }
+    const Parts parts = partsOf(primal, partition);
+    if (parts.partRegion.size() < 2)
+        return dualOfOnePiece(primal, options, report, partition, parts);
+    return dualOfSeveralParts(primal, options, report, partition, parts);
 }
 
 // The repair's final stage on the cells that still fail, on the finished mesh (where the
