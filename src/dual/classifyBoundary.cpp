@@ -10,55 +10,60 @@
 namespace pd
 {
 
-Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOptions& options)
+namespace
 {
-    Classification cls;
-    const auto& edges = mesh.edges();
-    const label nEdges = static_cast<label>(edges.size());
-    const label nPoints = mesh.nPoints();
-    const label nInternal = mesh.nInternalFaces();
-    std::vector<Vec3> boundaryCentres, boundaryAreas;
-    computeBoundaryFaceGeometry(mesh.faces, nInternal, mesh.points, boundaryCentres, boundaryAreas);
-    auto area = [&](label f) -> const Vec3& { return boundaryAreas[f - nInternal]; };
-    auto centre = [&](label f) -> const Vec3& { return boundaryCentres[f - nInternal]; };
-    const std::vector<label> facePatch = mesh.boundaryFacePatch();
-    const double cosFeature = std::cos(options.featureAngle * std::numbers::pi / 180.0);
-    // Normals closer than this (sine of the angle) are coplanar: round-off level for meshes
-    // whose flat patches are exactly flat, far below any real curvature.
-    constexpr double coplanarSine = 1e-10;
 
-    cls.edgeFlags.assign(nEdges, 0);
-    cls.concaveEdge.assign(nEdges, 0);
-    // The boundary faces of each edge and point: all this needs of edgeFaces and pointFaces,
-    // at a fraction of their cost.
-    cls.boundaryFaceEdges = buildBoundaryFaceEdges(mesh.faces, nInternal, edges, nPoints);
-    cls.pointBoundaryFaces = invertCompactList(mesh.faces, nPoints, nInternal, mesh.nFaces());
-    const labelCompactList& pointBoundaryFaces = cls.pointBoundaryFaces;
-    // The boundary edges with their boundary faces: the boundary faces' sides sorted by edge
-    // (then face), so only the boundary is visited, not every edge of the mesh.
+// The boundary faces' sides sorted by edge (then face), in runs of one edge each: so only the
+// boundary is visited, not every edge of the mesh.
+struct BoundaryEdgeRuns
+{
     struct EdgeFace
     {
         label edge, face;
     };
-    std::vector<EdgeFace> edgeFaces;
+    std::vector<EdgeFace> edgeFaces; // (boundary face sides) sorted by edge, then face
+    std::vector<std::size_t> start;  // (nRuns + 1) first side of each run
+};
+
+BoundaryEdgeRuns boundaryEdgeRuns(const Classification& cls, label nInternal)
+{
+    BoundaryEdgeRuns runs;
+    auto& edgeFaces = runs.edgeFaces;
     edgeFaces.reserve(cls.boundaryFaceEdges.values.size());
     for (label b = 0; b < cls.boundaryFaceEdges.size(); ++b)
         for (label e : cls.boundaryFaceEdges[b])
             if (e != NO_INDEX) edgeFaces.push_back({e, nInternal + b});
     std::sort(edgeFaces.begin(), edgeFaces.end(),
-              [](const EdgeFace& x, const EdgeFace& y)
+              [](const BoundaryEdgeRuns::EdgeFace& x, const BoundaryEdgeRuns::EdgeFace& y)
               { return x.edge != y.edge ? x.edge < y.edge : x.face < y.face; });
-    std::vector<std::size_t> runStart;
     for (std::size_t i = 0; i < edgeFaces.size(); ++i)
-        if (i == 0 || edgeFaces[i].edge != edgeFaces[i - 1].edge) runStart.push_back(i);
-    runStart.push_back(edgeFaces.size());
-    const label nRuns = static_cast<label>(runStart.size()) - 1;
+        if (i == 0 || edgeFaces[i].edge != edgeFaces[i - 1].edge) runs.start.push_back(i);
+    runs.start.push_back(edgeFaces.size());
+    return runs;
+}
+
+// The boundary edges' flags (feature, split) and re-entrant (concave) feature edges, from the
+// angle and patches of their boundary faces; counts into cls.
+void classifyEdges(const PolyMesh& mesh, const ClassificationOptions& options,
+                   const std::vector<label>& facePatch, double cosFeature, Classification& cls)
+{
+    const auto& edges = mesh.edges();
+    const label nInternal = mesh.nInternalFaces();
+    std::vector<Vec3> boundaryCentres, boundaryAreas;
+    computeBoundaryFaceGeometry(mesh.faces, nInternal, mesh.points, boundaryCentres, boundaryAreas);
+    auto area = [&](label f) -> const Vec3& { return boundaryAreas[f - nInternal]; };
+    auto centre = [&](label f) -> const Vec3& { return boundaryCentres[f - nInternal]; };
+    // Normals closer than this (sine of the angle) are coplanar: round-off level for meshes
+    // whose flat patches are exactly flat, far below any real curvature.
+    constexpr double coplanarSine = 1e-10;
+    const BoundaryEdgeRuns runs = boundaryEdgeRuns(cls, nInternal);
+    const label nRuns = static_cast<label>(runs.start.size()) - 1;
     label nFeatureEdges = 0, nSplitEdges = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nFeatureEdges, nSplitEdges)
     for (label r = 0; r < nRuns; ++r)
     {
-        const EdgeFace* bf = edgeFaces.data() + runStart[r];
-        const int n = static_cast<int>(runStart[r + 1] - runStart[r]);
+        const BoundaryEdgeRuns::EdgeFace* bf = runs.edgeFaces.data() + runs.start[r];
+        const int n = static_cast<int>(runs.start[r + 1] - runs.start[r]);
         const label e = bf[0].edge;
         std::uint8_t flags = boundaryEdge;
         if (n != 2)
@@ -90,8 +95,54 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
     }
     cls.nFeatureEdges = nFeatureEdges;
     cls.nSplitEdges = nSplitEdges;
+}
 
-    // Points: count feature and split edges, and distinct patches.
+// The feature and split edges at a boundary point p: how many, and the far ends of the
+// first two of each. `seen` is scratch.
+struct EdgesAtPoint
+{
+    label featureEnds[2] = {NO_INDEX, NO_INDEX}, splitEnds[2] = {NO_INDEX, NO_INDEX};
+    int nFeature = 0, nSplit = 0;
+};
+
+EdgesAtPoint flaggedEdgesAt(const PolyMesh& mesh, const Classification& cls, label p,
+                            std::vector<label>& seen)
+{
+    const auto& edges = mesh.edges();
+    EdgesAtPoint out;
+    seen.clear();
+    // Only boundary edges carry flags: p's are the sides of its boundary faces at p.
+    for (label f : cls.pointBoundaryFaces[p])
+    {
+        const SidesAtPoint sides = boundarySidesAt(cls, mesh, f, p);
+        for (const label e : {sides.leaving, sides.arriving})
+        {
+            if (e == NO_INDEX || std::find(seen.begin(), seen.end(), e) != seen.end()) continue;
+            seen.push_back(e);
+            const std::uint8_t flags = cls.edgeFlags[e];
+            const label other = edges[e].start == p ? edges[e].end : edges[e].start;
+            if (flags & featureEdge)
+            {
+                if (out.nFeature < 2) out.featureEnds[out.nFeature] = other;
+                ++out.nFeature;
+            }
+            if (flags & splitEdge)
+            {
+                if (out.nSplit < 2) out.splitEnds[out.nSplit] = other;
+                ++out.nSplit;
+            }
+        }
+    }
+    return out;
+}
+
+// Points: corners (feature lines end, branch, turn, or 3+ patches meet) and the points kept
+// as dual points, from their feature and split edges; the count into cls.
+void classifyPoints(const PolyMesh& mesh, const ClassificationOptions& options,
+                    const std::vector<label>& facePatch, double cosFeature, Classification& cls)
+{
+    const label nPoints = mesh.nPoints();
+    const label nInternal = mesh.nInternalFaces();
     cls.featurePoint.assign(nPoints, 0);
     cls.keepPoint.assign(nPoints, 0);
     const auto& points = mesh.points;
@@ -103,34 +154,9 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
 #pragma omp for schedule(static)
         for (label p = 0; p < nPoints; ++p)
         {
-            // Only boundary edges carry flags: p's are the sides of its boundary faces at p.
-            label featureEnds[2] = {NO_INDEX, NO_INDEX}, splitEnds[2] = {NO_INDEX, NO_INDEX};
-            int nFeature = 0, nSplit = 0;
-            seen.clear();
-            for (label f : pointBoundaryFaces[p])
-            {
-                const SidesAtPoint sides = boundarySidesAt(cls, mesh, f, p);
-                for (const label e : {sides.leaving, sides.arriving})
-                {
-                    if (e == NO_INDEX || std::find(seen.begin(), seen.end(), e) != seen.end())
-                        continue;
-                    seen.push_back(e);
-                    const std::uint8_t flags = cls.edgeFlags[e];
-                    const label other = edges[e].start == p ? edges[e].end : edges[e].start;
-                    if (flags & featureEdge)
-                    {
-                        if (nFeature < 2) featureEnds[nFeature] = other;
-                        ++nFeature;
-                    }
-                    if (flags & splitEdge)
-                    {
-                        if (nSplit < 2) splitEnds[nSplit] = other;
-                        ++nSplit;
-                    }
-                }
-            }
+            const EdgesAtPoint at = flaggedEdgesAt(mesh, cls, p, seen);
             const bool multiCell = options.multiCellPoints && (*options.multiCellPoints)[p];
-            if (nSplit == 0)
+            if (at.nSplit == 0)
             {
                 // An internal point on an internal surface's free edge: its sides' faces meet at
                 // it.
@@ -139,7 +165,7 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
             }
             label patches[3];
             int nPatches = 0;
-            for (label f : pointBoundaryFaces[p])
+            for (label f : cls.pointBoundaryFaces[p])
             {
                 const label patch = facePatch[f - nInternal];
                 if (std::find(patches, patches + nPatches, patch) == patches + nPatches &&
@@ -152,23 +178,44 @@ Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOption
                 return dot(normalised(points[p] - points[ends[0]]),
                            normalised(points[ends[1]] - points[p]));
             };
-            bool corner = nFeature == 1 || nFeature >= 3 || nPatches >= 3;
-            if (nFeature == 2 && turnCosine(featureEnds) < cosFeature) corner = true;
+            bool corner = at.nFeature == 1 || at.nFeature >= 3 || nPatches >= 3;
+            if (at.nFeature == 2 && turnCosine(at.featureEnds) < cosFeature) corner = true;
             cls.featurePoint[p] = corner;
             nFeaturePoints += corner ? 1 : 0;
             bool keep = corner || multiCell || (anyKeepPoints && (*options.keepPoints)[p]);
             if (!keep && options.preserveBoundary)
             {
                 // p itself is needed unless its split edges form one straight line through it.
-                const bool straight = nSplit == 2 && 1.0 - turnCosine(splitEnds) < 1e-12;
+                const bool straight = at.nSplit == 2 && 1.0 - turnCosine(at.splitEnds) < 1e-12;
                 keep = !straight;
             }
             // A lone split edge does not cut the fan around p: its midpoint is just a vertex of the
             // one dual face (see buildDualMesh), so p is not needed.
-            cls.keepPoint[p] = keep && nSplit != 1;
+            cls.keepPoint[p] = keep && at.nSplit != 1;
         }
     }
     cls.nFeaturePoints = nFeaturePoints;
+}
+
+} // namespace
+
+Classification classifyBoundary(const PolyMesh& mesh, const ClassificationOptions& options)
+{
+    Classification cls;
+    const auto& edges = mesh.edges();
+    const label nEdges = static_cast<label>(edges.size());
+    const label nPoints = mesh.nPoints();
+    const label nInternal = mesh.nInternalFaces();
+    const std::vector<label> facePatch = mesh.boundaryFacePatch();
+    const double cosFeature = std::cos(options.featureAngle * std::numbers::pi / 180.0);
+    cls.edgeFlags.assign(nEdges, 0);
+    cls.concaveEdge.assign(nEdges, 0);
+    // The boundary faces of each edge and point: all this needs of edgeFaces and pointFaces,
+    // at a fraction of their cost.
+    cls.boundaryFaceEdges = buildBoundaryFaceEdges(mesh.faces, nInternal, edges, nPoints);
+    cls.pointBoundaryFaces = invertCompactList(mesh.faces, nPoints, nInternal, mesh.nFaces());
+    classifyEdges(mesh, options, facePatch, cosFeature, cls);
+    classifyPoints(mesh, options, facePatch, cosFeature, cls);
     return cls;
 }
 
