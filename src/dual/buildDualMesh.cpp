@@ -49,8 +49,6 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
     using namespace assembly;
     PD_PROFILE("assemble dual");
     const label nPoints = primal.nPoints();
-    const auto& edges = primal.edges();
-    const label nEdges = static_cast<label>(edges.size());
     // Point-cell addressing only when some dual cell is split (it is costly to build).
     const bool anySplit = split.cellStart.back() != nPoints;
     // No dual cell split and no face centre inserted (the first round on most meshes): every
@@ -63,8 +61,10 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
         PD_PROFILE("dual points");
         if (anySplit) primal.pointCells();
         facePatch = patchOfEachBoundaryFace(primal);
-        points = numberDualPoints(primal, in, insertFaceCentre, report);
+        points = numberDualPoints(primal, in, insertFaceCentre, report); // builds the edges
     }
+    const auto& edges = primal.edges();
+    const label nEdges = static_cast<label>(edges.size());
     const DualCellOf dualCell{split, anySplit ? &primal.pointCells() : nullptr};
 
     // Internal dual faces, one ring per edge: the simple rings straight into their place in
