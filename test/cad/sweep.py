@@ -61,6 +61,8 @@ def in_slice(mesh_id):
     return level <= 2 and (2 * k + level) % 5 == 0
 
 
+SEED = parts.BASE_SEED  # the parts' base seed of this run (--seed)
+
 def slice_ids():
     return [mm.mesh_id(p, lv) for p in parts.part_ids() for lv in (0, 1, 2) if in_slice(mm.mesh_id(p, lv))]
 
@@ -440,7 +442,7 @@ def header(command, results, times):
     lines.append("Meshes: `test/cad/make_meshes.py` (parts from `test/cad/parts.py`, base seed %d; %s). "
                  "Each part at 4 uniform sizes: level 0 = smallest feature / 2 (two elements across it; walls 1.33 "
                  "elements thick), level 3 = smallest feature / 4, geometric in between. Gmsh: one thread, Mesh.RandomSeed 1, "
-                 "Delaunay 3D, msh 2.2 ASCII.\n" % (parts.BASE_SEED, times))
+                 "Delaunay 3D, msh 2.2 ASCII.\n" % (SEED, times))
     lines.append("Acceptance (polyDual, default options): exit status 0, plain `checkMesh` prints `Mesh OK.`, max "
                  "non-orthogonality < 70, max skewness < 4, total volume equal to the primal's to 1e-9 relative (dual: "
                  "divergence theorem over its boundary faces, pdtest's numpy reader; primal: the .msh tets, numpy). "
@@ -607,6 +609,8 @@ def main():
     ap.add_argument("--json", default=None, help="results file (default WORK/cad/results.json)")
     ap.add_argument("--compare", default=None, help="an earlier results.json")
     a = ap.parse_args()
+    global SEED
+    SEED = a.seed
     classes = a.classes.split(",") if a.classes else None
     only = a.only.split(",") if a.only else None
     levels = [int(x) for x in a.levels.split(",")] if a.levels else list(LEVELS)
