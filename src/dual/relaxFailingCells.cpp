@@ -69,6 +69,7 @@ bool failsLimits(double score, const QualityLimits& limits)
 struct PatchScore
 {
     double worst = 0, excess = 0, limit = 70;
+    bool clearOfLimit() const { return worst < limit - 1; }
     bool betterThan(const PatchScore& o) const
     {
         return excess < o.excess * (1 - 1e-12) && worst <= std::max(o.worst, limit - 1) + 1e-9;
@@ -92,7 +93,10 @@ class PointMover
         const double smallest = step / 64;
         PatchScore current = score();
         const Vec3 start = mesh_.points[p];
-        for (int iteration = 0; iteration < 200 && step > smallest; ++iteration)
+        // Done once every face it moves is below the limit with a degree to spare: a move never
+        // lifts a face there above that (betterThan), so going on would only polish.
+        for (int iteration = 0; iteration < 200 && step > smallest && !current.clearOfLimit();
+             ++iteration)
         {
             const Vec3 here = mesh_.points[p];
             Vec3 bestMove;
