@@ -87,6 +87,7 @@ struct Settings
     double featureAngle = 30;
     QualityLimits limits; // what the repair aims for, and what exit status 3 judges
     bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;
+    bool noRelax = false;
     std::string dolfynName, vtkFile;
     bool dolfynBinary = false;
     int decompose = -1; // -decompose N (0: N from system/decomposeParDict), -1: not asked
@@ -161,6 +162,9 @@ po::options_description visibleOptions(Settings& s)
         "the repair's limit on skewness (checkMesh's)")(
         "noRepair", po::bool_switch(&s.noRepair),
         "do not repair dual cells that fail the quality limits (for studying the raw dual)")(
+        "noRelax", po::bool_switch(&s.noRelax),
+        "repair without moving dual points: only face centres inserted and cells split (for "
+        "studying those; by default the points of cells that still fail are then relaxed)")(
         "dolfyn", po::value(&s.dolfynName)->value_name("name"),
         "also write DOLFYN files <name>.dge (and <name>.vrt/.cel/.bnd/.inp for "
         "tet/pyramid/prism/hex meshes)")(
@@ -315,6 +319,7 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
                                                       : CentreRule::hybrid;
     dualOptions.preserveBoundary = s.boundary == "preserve";
     dualOptions.repair = !s.noRepair;
+    dualOptions.relax = !s.noRelax;
     try
     {
         PartitionOptions partition;
@@ -454,7 +459,20 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
         fmt::print("  internal surfaces: the cells of {} points split into the surfaces' "
                    "two sides\n",
                    dualReport.surfacePoints);
-    if (dualReport.badCellsBeforeRepair > 0)
+    if (dualReport.badCellsBeforeRepair > 0 && dualReport.repairRounds == 0 &&
+        dualReport.repairedCells == 0)
+    {
+        if (dualReport.badCellsAfterRepair == 0)
+            fmt::print("  repaired {} cells that failed the quality limits by relaxation alone "
+                       "(the cells stay one per primal point); 0 cells still fail\n",
+                       dualReport.badCellsBeforeRepair);
+        else
+            fmt::print("  {} cells failed the quality limits: relaxed, and kept so (the cells "
+                       "stay one per primal point; the topological repair left more failing); "
+                       "{} cells still fail\n",
+                       dualReport.badCellsBeforeRepair, dualReport.badCellsAfterRepair);
+    }
+    else if (dualReport.badCellsBeforeRepair > 0)
         fmt::print("  repaired {} cells ({} failed the quality limits; {} split at "
                    "re-entrant edges into {} cells, "
                    "{} primal face centres inserted, {} rounds); {} cells still fail\n",
@@ -468,9 +486,9 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
                    "primal cell around the point)\n",
                    dualReport.cornerSplitCells, dualReport.cornerPieces);
     if (dualReport.relaxedPoints > 0)
-        fmt::print("  relaxed: {} interior dual points of the failing cells moved to lower "
-                   "their worst face (boundary and interfaces stay)\n",
-                   dualReport.relaxedPoints);
+        fmt::print("  relaxed: {} dual points of the failing cells moved to lower their worst "
+                   "face ({} of them within the boundary or an interface, which stay exact)\n",
+                   dualReport.relaxedPoints, dualReport.relaxedSurfacePoints);
     const std::size_t shown = std::min<std::size_t>(dualReport.repairSites.size(), 8);
     for (std::size_t i = 0; i < shown; ++i)
     {

@@ -20,6 +20,7 @@ struct DualOptions
         CentreRule::hybrid; // best checkMesh figures on the corpus (bench/CENTRE_RULES.md)
     bool preserveBoundary = true;
     bool repair = true; // repair cells that fail `limits` (barycentric refinement)
+    bool relax = true; // ... then moving the points of cells that still fail (buildPartitionedDual)
     QualityLimits limits;
     int maxRepairRounds = 10; // most meshes need 1-2; the last resort ends the others
     // For duals built piecewise (regions, see buildRegionDual): primal points always kept as
@@ -86,12 +87,13 @@ struct DualReport
     double maxNonOrthogonality = 0; // after repair, degrees
     double maxSkewness = 0;
     std::vector<DualPointOrigin> pointOrigins; // (dual nPoints) when recordPointOrigins
-    std::vector<label> cellStart; // (primal nPoints + 1) first dual cell of each point, likewise
-    label unsplitCutPoints = 0;   // points on cut faces whose cell could not be split
-    label surfacePoints = 0;      // points on cut faces whose cell was split into sides
-    label cornerSplitCells = 0;   // points whose cell became one piece per primal cell
-    label cornerPieces = 0;       // the pieces those became
-    label relaxedPoints = 0;      // free points moved by the final stage (relaxFailingCells)
+    std::vector<label> cellStart;   // (primal nPoints + 1) first dual cell of each point, likewise
+    label unsplitCutPoints = 0;     // points on cut faces whose cell could not be split
+    label surfacePoints = 0;        // points on cut faces whose cell was split into sides
+    label cornerSplitCells = 0;     // points whose cell became one piece per primal cell
+    label cornerPieces = 0;         // the pieces those became
+    label relaxedPoints = 0;        // points moved by the final stage (relaxFailingCells),
+    label relaxedSurfacePoints = 0; // of which on the boundary or a faceZone, within it
     // Points that still failed after refinement but are noSplitPoints: the caller may force
     // their split on every side (DualOptions::forceSplitPoints).
     std::vector<label> unsplitBadPoints;

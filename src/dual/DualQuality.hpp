@@ -33,21 +33,41 @@ CellQuality assessCells(const PolyMesh& mesh, const QualityLimits& limits);
 
 struct RelaxReport
 {
-    label movedPoints = 0;
+    label movedPoints = 0;        // of which
+    label movedSurfacePoints = 0; // on the boundary or a faceZone, within its surface
     int sweeps = 0;
 };
 
-// The repair's final stage, for the cells that still fail the limits: each free point of such
-// a cell (fixedPoint: (nPoints) mask of points that stay) moves by compass search to lower the
-// worst face of the cells around it (non-orthogonality, with failing pyramids and skewness
-// worse than any angle), point by point in id order (deterministic), for at most maxSweeps
-// sweeps over the failing cells. Only interior points move, so the boundary and the volume
-// stay exact.
-RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<std::uint8_t>& fixedPoint,
-                              const QualityLimits& limits, int maxSweeps = 8);
+// How a point may move and leave the boundary and the faceZones' surfaces (interfaces,
+// internal surfaces) exactly as they are: anywhere (inside the volume), within the one plane
+// of the surface faces around it (axis: its normal), along the line where two such planes
+// meet (axis: the line's direction; a feature edge, an interface's rim on the wall), or not at
+// all (corners, warped or folded faces, matched patches' points, rims of internal surfaces).
+struct PointFreedom
+{
+    enum Kind : std::uint8_t
+    {
+        free,
+        inPlane,
+        alongLine,
+        fixed
+    } kind = free;
+    Vec3 axis;
+};
 
-// (nPoints) the points of boundary faces and of faceZone faces (interfaces and internal
-// surfaces): what relaxFailingCells must not move.
-std::vector<std::uint8_t> pointsOnBoundaryAndZones(const PolyMesh& mesh);
+// (nPoints) each point's freedom in `mesh`.
+std::vector<PointFreedom> pointFreedoms(const PolyMesh& mesh);
+
+// (nFaces) 1 for boundary and faceZone faces: the surfaces pointFreedoms keeps.
+std::vector<std::uint8_t> surfaceFaces(const PolyMesh& mesh);
+
+// The repair's final stage, for the cells that still fail the limits: each point of such a
+// cell that may move (freedom: (nPoints), from pointFreedoms) moves by compass search, within
+// its freedom and never folding a surface face, to lower the faces of the cells around it
+// (non-orthogonality, with failing pyramids and skewness worse than any angle), point by point
+// in id order (deterministic), for at most maxSweeps sweeps over the failing cells. The
+// boundary, the faceZones' surfaces and so the volume stay exact.
+RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
+                              const QualityLimits& limits, int maxSweeps = 8);
 
 } // namespace pd

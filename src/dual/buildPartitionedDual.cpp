@@ -447,29 +447,54 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
 }
 
 // The repair's final stage on the cells that still fail, on the finished mesh (where the
-// faces between regions are faces like any other) and on each region's own mesh.
-void relaxWhereFailing(PolyMesh& mesh, const QualityLimits& limits, DualReport& report)
+// faces between regions are faces like any other) and on each region's own mesh; then the
+// report's figures anew.
+void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualReport& report)
 {
-    if (assessCells(mesh, limits).nBad == 0) return;
-    const RelaxReport relaxed = relaxFailingCells(mesh, pointsOnBoundaryAndZones(mesh), limits);
-    report.relaxedPoints += relaxed.movedPoints;
+    auto relax = [&](PolyMesh& mesh)
+    {
+        if (assessCells(mesh, limits).nBad == 0) return;
+        const RelaxReport relaxed = relaxFailingCells(mesh, pointFreedoms(mesh), limits);
+        report.relaxedPoints += relaxed.movedPoints;
+        report.relaxedSurfacePoints += relaxed.movedSurfacePoints;
+    };
+    relax(out.mesh);
+    for (PolyMesh& region : out.regionMeshes) relax(region);
+    const CellQuality quality = assessCells(out.mesh, limits);
+    report.badCellsAfterRepair = quality.nBad;
+    report.maxNonOrthogonality = quality.maxNonOrthogonality;
+    report.maxSkewness = quality.maxSkewness;
 }
 
 } // namespace
 
+// The repair as it was measured on test/cad first (faces centres inserted, cells split, corner
+// pieces; then the points of the cells that still fail relaxed). Where cells still fail, the
+// dual as it comes with only its failing cells' points relaxed: the splits and corner pieces
+// can leave more and worse cells than relaxation alone would (sliced_9_s3: 18 cells at up to 78
+// deg, where relaxation alone mends all 13 failing cells of the dual). The result with fewer
+// failing cells is kept.
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition)
 {
+    const DualReport fresh = report;
     PartitionedDual out = dualOfParts(primal, options, report, partition);
-    if (!options.repair || report.badCellsAfterRepair == 0) return out;
-    PD_PROFILE("relax failing cells");
-    relaxWhereFailing(out.mesh, options.limits, report);
-    for (PolyMesh& region : out.regionMeshes) relaxWhereFailing(region, options.limits, report);
-    const CellQuality quality = assessCells(out.mesh, options.limits);
-    report.badCellsAfterRepair = quality.nBad;
-    report.maxNonOrthogonality = quality.maxNonOrthogonality;
-    report.maxSkewness = quality.maxSkewness;
-    return out;
+    if (!options.repair || !options.relax || report.badCellsAfterRepair == 0) return out;
+    {
+        PD_PROFILE("relax failing cells");
+        relaxAndAssess(out, options.limits, report);
+    }
+    if (report.badCellsAfterRepair == 0) return out;
+    DualOptions asItComes = options;
+    asItComes.repair = false;
+    DualReport plainReport = fresh;
+    PartitionedDual plain = dualOfParts(primal, asItComes, plainReport, partition);
+    PD_PROFILE("relax the dual as it comes");
+    plainReport.badCellsBeforeRepair = assessCells(plain.mesh, options.limits).nBad;
+    relaxAndAssess(plain, options.limits, plainReport);
+    if (plainReport.badCellsAfterRepair >= report.badCellsAfterRepair) return out;
+    report = std::move(plainReport);
+    return plain;
 }
 
 } // namespace pd

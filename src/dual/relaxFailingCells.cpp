@@ -24,9 +24,10 @@ struct LocalGeometry
     std::vector<double> cellVolumes;
 };
 
-// How far a face is from the limits, in one figure to minimise: its non-orthogonality in
-// degrees while its pyramids are positive and its skewness below the limit, and beyond any
-// angle (180 plus how badly) when they are not.
+// How far a face is from the limits, in one figure to minimise: the larger of its
+// non-orthogonality in degrees and its skewness scaled so that the two limits coincide (so the
+// search neither trades one for the other up to its limit, nor stops just below it), and
+// beyond any angle when a pyramid is not positive.
 double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits, label f)
 {
     const label own = mesh.owner[f];
@@ -53,8 +54,7 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
     }
     const double skew = check::skewness(mesh.faces[f], mesh.points, xf, S, Cpf, d,
                                         f < mesh.nInternalFaces() ? 0.2 : 0.4);
-    if (skew > limits.maxSkewness) score = std::max(score, 180 + skew);
-    return score;
+    return std::max(score, skew / limits.maxSkewness * limits.maxNonOrthogonality);
 }
 
 bool failsLimits(double score, const QualityLimits& limits)
@@ -80,16 +80,19 @@ class PointMover
 {
   public:
     PointMover(PolyMesh& mesh, LocalGeometry& g, const QualityLimits& limits)
-        : mesh_(mesh), g_(g), limits_(limits)
+        : mesh_(mesh), g_(g), limits_(limits), surfaceFace_(surfaceFaces(mesh))
     {
     }
 
-    // Moves point p by compass search to lower its patch's score; true if it moved.
-    bool relax(label p)
+    // Moves point p by compass search, within its freedom, to lower its patch's score; true if
+    // it moved.
+    bool relax(label p, const PointFreedom& freedom)
     {
         collectPatch(p);
+        collectSurfaceCorners(p);
+        const std::vector<Vec3> directions = directionsFor(freedom);
         double step = 0.1 * shortestEdgeAt(p);
-        if (!(step > 0)) return false;
+        if (!(step > 0) || directions.empty()) return false;
         const double smallest = step / 64;
         PatchScore current = score();
         const Vec3 start = mesh_.points[p];
@@ -101,13 +104,11 @@ class PointMover
             const Vec3 here = mesh_.points[p];
             Vec3 bestMove;
             PatchScore best = current;
-            for (int axis = 0; axis < 6; ++axis)
+            for (const Vec3& direction : directions)
             {
-                Vec3 move;
-                (axis % 3 == 0   ? move.x
-                 : axis % 3 == 1 ? move.y
-                                 : move.z) = axis < 3 ? step : -step;
+                const Vec3 move = step * direction;
                 moveTo(p, here + move);
+                if (foldsSurface(p)) continue;
                 const PatchScore trial = score();
                 if (trial.betterThan(best)) best = trial, bestMove = move;
             }
@@ -126,12 +127,85 @@ class PointMover
     }
 
   private:
-    // The compass's directions: the axes both ways.
-    static Vec3 direction(int i)
+    // The compass's directions: the axes both ways, the plane's two axes, or the line's.
+    // The compass's directions: the axes (of space, the plane, the line) both ways, and the
+    // diagonals between them, which the search needs along a valley across the axes.
+    static std::vector<Vec3> directionsFor(const PointFreedom& freedom)
     {
-        Vec3 v;
-        (i % 3 == 0 ? v.x : i % 3 == 1 ? v.y : v.z) = i < 3 ? 1 : -1;
-        return v;
+        std::vector<Vec3> axes;
+        switch (freedom.kind)
+        {
+        case PointFreedom::free:
+            axes = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+            break;
+        case PointFreedom::inPlane:
+        {
+            const Vec3& n = freedom.axis;
+            const Vec3 helper = std::abs(n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+            const Vec3 u = normalised(helper - dot(helper, n) * n);
+            axes = {u, cross(n, u)};
+            break;
+        }
+        case PointFreedom::alongLine:
+            axes = {freedom.axis};
+            break;
+        case PointFreedom::fixed:
+            return {};
+        }
+        std::vector<Vec3> directions;
+        for (const Vec3& a : axes) directions.push_back(a);
+        for (const Vec3& a : axes) directions.push_back(-a);
+        if (axes.size() == 2)
+            for (double su : {1.0, -1.0})
+                for (double sv : {1.0, -1.0})
+                    directions.push_back(normalised(su * axes[0] + sv * axes[1]));
+        if (axes.size() == 3)
+            for (double sx : {1.0, -1.0})
+                for (double sy : {1.0, -1.0})
+                    for (double sz : {1.0, -1.0})
+                        directions.push_back(normalised(Vec3{sx, sy, sz}));
+        return directions;
+    }
+
+    // The corner at p of each surface face around it, and which way it faces now: a move that
+    // turns one over would fold the surface (and change it).
+    void collectSurfaceCorners(label p)
+    {
+        corners_.clear();
+        for (label f : mesh_.pointFaces()[p])
+        {
+            if (!surfaceFace_[f]) continue;
+            const auto face = mesh_.faces[f];
+            const std::size_t n = face.size();
+            for (std::size_t i = 0; i < n; ++i)
+                if (face[i] == p)
+                {
+                    SurfaceCorner c{face[(i + n - 1) % n], face[(i + 1) % n], {}, 0};
+                    c.normal = cornerArea(p, c);
+                    c.minimum = 1e-6 * dot(c.normal, c.normal);
+                    corners_.push_back(c);
+                }
+        }
+    }
+
+    struct SurfaceCorner
+    {
+        label before, after;
+        Vec3 normal;
+        double minimum;
+    };
+
+    Vec3 cornerArea(label p, const SurfaceCorner& c) const
+    {
+        const Vec3& x = mesh_.points[p];
+        return cross(mesh_.points[c.after] - x, mesh_.points[c.before] - x);
+    }
+
+    bool foldsSurface(label p) const
+    {
+        return std::any_of(corners_.begin(), corners_.end(),
+                           [&](const SurfaceCorner& c)
+                           { return !(dot(cornerArea(p, c), c.normal) > c.minimum); });
     }
 
     void collectPatch(label p)
@@ -216,12 +290,14 @@ class PointMover
     PolyMesh& mesh_;
     LocalGeometry& g_;
     const QualityLimits& limits_;
+    std::vector<std::uint8_t> surfaceFace_;
     std::vector<label> cells_, faces_;
+    std::vector<SurfaceCorner> corners_;
 };
 
 } // namespace
 
-RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<std::uint8_t>& fixedPoint,
+RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
                               const QualityLimits& limits, int maxSweeps)
 {
     RelaxReport report;
@@ -231,7 +307,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<std::uint8_t>& f
     PointMover mover(mesh, g, limits);
     for (int sweep = 0; sweep < maxSweeps; ++sweep)
     {
-        // The free points of the cells of the faces that fail.
+        // The points of the cells of the faces that fail, that may move.
         std::vector<label> candidates;
         for (label f = 0; f < nFaces; ++f)
         {
@@ -241,31 +317,25 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<std::uint8_t>& f
             for (label c : cells)
                 if (c != NO_INDEX)
                     for (label p : mesh.cellPoints()[c])
-                        if (!fixedPoint[p]) candidates.push_back(p);
+                        if (freedom[p].kind != PointFreedom::fixed) candidates.push_back(p);
         }
         std::sort(candidates.begin(), candidates.end());
         candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
         if (candidates.empty()) break;
         bool any = false;
         for (label p : candidates)
-            if (mover.relax(p)) any = moved[p] = true;
+            if (mover.relax(p, freedom[p])) any = moved[p] = true;
         ++report.sweeps;
         if (!any) break;
     }
-    report.movedPoints = static_cast<label>(std::count(moved.begin(), moved.end(), true));
+    for (label p = 0; p < mesh.nPoints(); ++p)
+        if (moved[p])
+        {
+            ++report.movedPoints;
+            if (freedom[p].kind != PointFreedom::free) ++report.movedSurfacePoints;
+        }
     mesh.clearDerived();
     return report;
-}
-
-std::vector<std::uint8_t> pointsOnBoundaryAndZones(const PolyMesh& mesh)
-{
-    std::vector<std::uint8_t> fixed(mesh.nPoints(), 0);
-    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
-        for (label p : mesh.faces[f]) fixed[p] = 1;
-    for (const Zone& z : mesh.faceZones)
-        for (label f : z.labels)
-            for (label p : mesh.faces[f]) fixed[p] = 1;
-    return fixed;
 }
 
 } // namespace pd

@@ -5,9 +5,10 @@ for each, polyDual with default options must exit 0 and give a dual on which Ope
 checkMesh prints `Mesh OK.`, with max non-orthogonality below 70 degrees and max skewness below
 4 (checkMesh's own figures) and the primal's total volume to 1e-9 relative.
 
-Exit status 3 (cells still failing after repair): a limit no dual of the mesh meets
-(-maxNonOrthogonality 20 on a coarse swept part whose best is about 25 degrees) must give 3, a
-warning naming how many cells fail, and exactly those cells in
+Exit status 3 (cells still failing after repair): a limit the repair cannot meet
+(-maxNonOrthogonality 20 -noRelax on a coarse swept part whose raw dual reaches 25 degrees: the
+topological repair alone cannot, where relaxation takes it to 18) must give 3, a warning
+naming how many cells fail, and exactly those cells in
 CASE/postProcessing/polyDual/failingCells.vtu, with the mesh written and valid.
 
 The whole corpus with OpenFOAM's pipeline beside it is test/cad/sweep.py (test/cad/RESULTS.md).
@@ -57,7 +58,8 @@ class ExitStatus(unittest.TestCase):
     def test_a_limit_no_dual_meets_gives_exit_3_and_the_failing_cells(self):
         rec = sweep.mesh_records([self.MESH], "validity-cases")[self.MESH]
         case = sweep.fresh(os.path.join(sweep.CASES, self.MESH, "strict"))
-        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case, "-maxNonOrthogonality", "20"],
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case, "-maxNonOrthogonality", "20",
+                            "-noRelax"],
                            capture_output=True, text=True, timeout=600)
         self.assertEqual(p.returncode, 3, p.stdout[-500:] + p.stderr[-500:])
         m = re.search(r"warning: (\d+) cells still fail the quality limits after repair \(non-orthogonality 20 deg", p.stderr)
@@ -71,6 +73,40 @@ class ExitStatus(unittest.TestCase):
         sweep.check_case(case, res, sweep.primal_volume(*sweep.read_msh22(rec["msh"]))[0])
         self.assertEqual(res.get("verdict"), "Mesh OK", res)
         self.assertGreater(res["maxNonOrth"], 20)
+
+
+class RelaxationAlone(unittest.TestCase):
+    """Where the topological repair leaves cells failing, the dual as it comes with its failing
+    cells' points relaxed (within the boundary and the interfaces) is kept when it fails less:
+    on sliced_9_s3 (four bodies cut by slicing surfaces, a coarse concave bore) the repair's
+    corner pieces fail at up to 78 deg, relaxation alone mends every cell; on swept_6_s0 it meets
+    -maxNonOrthogonality 20, which the repair alone cannot (ExitStatus). checkMesh judges, the
+    volume stays the primal's, and the cells stay one per primal point."""
+
+    def run_case(self, mesh_id, *options):
+        rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
+        case = sweep.fresh(os.path.join(sweep.CASES, mesh_id, "relaxed"))
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case] + list(options),
+                           capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stdout[-800:] + p.stderr[-500:])
+        self.assertRegex(p.stdout, r"repaired \d+ cells that failed the quality limits by relaxation alone")
+        self.assertRegex(p.stdout, r"relaxed: [1-9]\d* dual points")
+        res = {}
+        sweep.check_case(case, res, sweep.primal_volume(*sweep.read_msh22(rec["msh"]))[0])
+        self.assertEqual(res.get("verdict"), "Mesh OK", res)
+        self.assertLess(res["volumeError"], 1e-12)
+        nodes = int(re.search(r"primal\s+(\d+)", p.stdout).group(1))
+        self.assertEqual(int(re.search(r"\n  cells (\d+)", p.stdout).group(1)), nodes)
+        return res
+
+    def test_sliced_part_whose_repair_fails(self):
+        res = self.run_case("sliced_9_s3")
+        self.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT)
+        self.assertLess(res["maxSkewness"], sweep.SKEW_LIMIT)
+
+    def test_a_stricter_limit_than_the_repair_meets(self):
+        res = self.run_case(ExitStatus.MESH, "-maxNonOrthogonality", "20")
+        self.assertLess(res["maxNonOrth"], 20)
 
 
 sweep.add_mesh_tests(CadValidity, IDS)

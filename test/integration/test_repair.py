@@ -45,20 +45,27 @@ class Repair(unittest.TestCase):
         vol = re.search(r"relative change ([-\d.e+]+)", out)
         self.assertLess(abs(float(vol.group(1))), 1e-12)
 
-    def test_dual_of_dual_is_refined(self):
+    def cube_second_generation(self):
         # Cascading with centroids: near the walls the second generation inverts a few tets
-        # of cell centres; the barycentric refinement (face centres inserted) repairs them.
+        # of cell centres.
         msh = t.cached_gmsh("cube_coarse.msh", os.path.join(t.GEOMETRY, "cube.geo"), "-setnumber", "size", "0.1",
                             "-format", "msh22")
         first = os.path.join(self.work, "cube_first")
         t.polyDual(msh, "-case", first, "-centre", "centroid")
-        raw, fixed, out, _ = self.run_pair(first, "cube_second", "-centre", "centroid")
+        return first
+
+    def test_dual_of_dual_is_refined(self):
+        # The barycentric refinement (face centres inserted) repairs them (with -noRelax too:
+        # no point is moved).
+        raw, fixed, out, _ = self.run_pair(self.cube_second_generation(), "cube_second", "-centre", "centroid",
+                                           "-noRelax")
         self.assertFalse(raw["ok"])
         self.assertTrue(fixed["ok"], fixed["text"][-3000:])
         m = re.search(r"(\d+) primal face centres inserted", out)
+        self.assertIsNotNone(m, out)
         self.assertGreater(int(m.group(1)), 0)
         self.assertRegex(out, r"refined the cell of point \d+")
-
+        self.assertNotIn("relaxed:", out)
 
 if __name__ == "__main__":
     t.main()

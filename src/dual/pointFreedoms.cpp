@@ -1,0 +1,141 @@
+// pointFreedoms: how each point of a mesh may move and leave its boundary and faceZone surfaces
+// as they are.
+#include "dual/DualQuality.hpp"
+
+#include "geometry/Polygon.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+
+namespace pd
+{
+
+namespace
+{
+
+// Patches whose faces another mesh or patch must match point for point: their points stay.
+bool matchedPatch(const Patch& patch)
+{
+    const std::string_view type = patch.type;
+    return type.starts_with("mapped") || type.starts_with("cyclic") ||
+           type.starts_with("processor");
+}
+
+// The point's neighbours in face f (the vertices before and after it).
+std::pair<label, label> neighboursIn(const std::span<const label> face, label p)
+{
+    const std::size_t n = face.size();
+    for (std::size_t i = 0; i < n; ++i)
+        if (face[i] == p) return {face[(i + n - 1) % n], face[(i + 1) % n]};
+    return {NO_INDEX, NO_INDEX};
+}
+
+bool planarThrough(const std::span<const label> face, const std::vector<Vec3>& points,
+                   const Vec3& origin, const Vec3& normal)
+{
+    double size = 0, offPlane = 0;
+    for (label v : face)
+    {
+        size = std::max(size, mag(points[v] - origin));
+        offPlane = std::max(offPlane, std::abs(dot(points[v] - origin, normal)));
+    }
+    return offPlane <= 1e-10 * size;
+}
+
+// The surface faces (boundary, faceZones) and the points that must stay: those of matched
+// patches, and the rims of faceZones inside the volume (a surface edge with one zone face).
+struct Surfaces
+{
+    std::vector<std::uint8_t> face, pinned;
+};
+
+Surfaces surfacesOf(const PolyMesh& mesh)
+{
+    Surfaces s{std::vector<std::uint8_t>(mesh.nFaces(), 0),
+               std::vector<std::uint8_t>(mesh.nPoints(), 0)};
+    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f) s.face[f] = 1;
+    for (const Patch& patch : mesh.patches)
+        if (matchedPatch(patch))
+            for (label f = patch.start; f < patch.start + patch.size; ++f)
+                for (label p : mesh.faces[f]) s.pinned[p] = 1;
+    for (const Zone& z : mesh.faceZones)
+    {
+        std::vector<std::pair<label, label>> edges;
+        for (label f : z.labels)
+        {
+            s.face[f] = 1;
+            const auto face = mesh.faces[f];
+            for (std::size_t i = 0; i < face.size(); ++i)
+            {
+                const label a = face[i], b = face[(i + 1) % face.size()];
+                edges.emplace_back(std::min(a, b), std::max(a, b));
+            }
+        }
+        std::sort(edges.begin(), edges.end());
+        for (std::size_t i = 0; i < edges.size();)
+        {
+            std::size_t j = i;
+            while (j < edges.size() && edges[j] == edges[i]) ++j;
+            if (j - i == 1)
+            {
+                const auto [a, b] = edges[i];
+                const bool onBoundary = [&]
+                {
+                    for (label f : mesh.pointFaces()[a])
+                        if (f >= mesh.nInternalFaces()) return true;
+                    return false;
+                }();
+                if (!onBoundary) s.pinned[a] = s.pinned[b] = 1;
+            }
+            i = j;
+        }
+    }
+    return s;
+}
+
+// The freedom of a point on surface faces: the distinct planes of those faces (parallel
+// normals through the point are one plane), each face planar and not folded at the point.
+PointFreedom freedomOnSurfaces(const PolyMesh& mesh, const Surfaces& surfaces, label p)
+{
+    const PointFreedom fixed{PointFreedom::fixed, {}};
+    std::vector<Vec3> planes;
+    for (label f : mesh.pointFaces()[p])
+    {
+        if (!surfaces.face[f]) continue;
+        Vec3 centre, area;
+        faceCentreAndArea(mesh.faces[f], mesh.points, centre, area);
+        const Vec3 normal = normalised(area);
+        const auto [before, after] = neighboursIn(mesh.faces[f], p);
+        const Vec3& x = mesh.points[p];
+        if (!(mag(normal) > 0.5) || !planarThrough(mesh.faces[f], mesh.points, x, normal) ||
+            !(dot(cross(mesh.points[after] - x, mesh.points[before] - x), normal) > 0))
+            return fixed;
+        const bool known = std::any_of(planes.begin(), planes.end(),
+                                       [&](const Vec3& n) { return mag(cross(n, normal)) < 1e-9; });
+        if (!known) planes.push_back(normal);
+        if (planes.size() > 2) return fixed;
+    }
+    if (planes.empty()) return {PointFreedom::free, {}};
+    if (planes.size() == 1) return {PointFreedom::inPlane, planes[0]};
+    return {PointFreedom::alongLine, normalised(cross(planes[0], planes[1]))};
+}
+
+} // namespace
+
+std::vector<PointFreedom> pointFreedoms(const PolyMesh& mesh)
+{
+    const Surfaces surfaces = surfacesOf(mesh);
+    std::vector<PointFreedom> freedom(mesh.nPoints(), {PointFreedom::free, {}});
+    for (label p = 0; p < mesh.nPoints(); ++p)
+        freedom[p] = surfaces.pinned[p] ? PointFreedom{PointFreedom::fixed, {}}
+                                        : freedomOnSurfaces(mesh, surfaces, p);
+    return freedom;
+}
+
+std::vector<std::uint8_t> surfaceFaces(const PolyMesh& mesh)
+{
+    return surfacesOf(mesh).face;
+}
+
+} // namespace pd
