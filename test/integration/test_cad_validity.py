@@ -81,7 +81,7 @@ class RelaxationAlone(unittest.TestCase):
     on sliced_9_s3 (four bodies cut by slicing surfaces, a coarse concave bore) the repair's
     corner pieces fail at up to 78 deg, relaxation alone mends every cell; on swept_6_s0 it meets
     -maxNonOrthogonality 20, which the repair alone cannot (ExitStatus). checkMesh judges, the
-    volume stays the primal's, and the cells stay one per primal point."""
+    volume stays the primal's, and the cells are those of the dual as it comes (-noRepair)."""
 
     def run_case(self, mesh_id, *options):
         rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
@@ -95,8 +95,11 @@ class RelaxationAlone(unittest.TestCase):
         sweep.check_case(case, res, sweep.primal_volume(*sweep.read_msh22(rec["msh"]))[0])
         self.assertEqual(res.get("verdict"), "Mesh OK", res)
         self.assertLess(res["volumeError"], 1e-12)
-        nodes = int(re.search(r"primal\s+(\d+)", p.stdout).group(1))
-        self.assertEqual(int(re.search(r"\n  cells (\d+)", p.stdout).group(1)), nodes)
+        # The cells of the dual as it comes (one per point, per region at interface points).
+        raw = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case + "_raw", "-noRepair"],
+                             capture_output=True, text=True, timeout=600)
+        cells = re.compile(r"\n  cells (\d+)")
+        self.assertEqual(int(cells.search(p.stdout).group(1)), int(cells.search(raw.stdout).group(1)))
         return res
 
     def test_sliced_part_whose_repair_fails(self):
