@@ -83,7 +83,7 @@ std::vector<std::string> dictionaryArguments(const std::string& caseDir)
 // The settings of one run, from the command line and <case>/system/polyDualDict.
 struct Settings
 {
-    std::string input, caseDir, format, centre, boundary, regionsMode, numbering;
+    std::string input, caseDir, format, centre, boundary, regionsMode, numbering, keep;
     double featureAngle = 30;
     QualityLimits limits; // what the repair aims for, and what exit status 3 judges
     bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;
@@ -141,6 +141,11 @@ po::options_description visibleOptions(Settings& s)
         "split = each region its own mesh, constant/<region>/polyMesh, interfaces as mappedWall "
         "patch pairs | "
         "ignore = one region")(
+        "keep", po::value(&s.keep)->default_value("prism,hex")->value_name("shapes"),
+        "cells kept as they are (boundary layers), a comma-separated list of prism, hex, "
+        "pyramid, or none: the other cells become the dual, with the faces to the kept cells as "
+        "its boundary, each kept face there split into the kites of its points (none: every "
+        "cell dualled; ignored with -regions split)")(
         "baffles", po::bool_switch(&s.baffles),
         "internal surfaces (Gmsh physical surfaces inside a volume) become pairs of wall patches "
         "<name>_master / <name>_slave, as OpenFOAM's createBaffles makes them (default: a faceZone "
@@ -183,6 +188,30 @@ po::options_description visibleOptions(Settings& s)
     return options;
 }
 
+// The shapes -keep names (UsageError for any other word).
+KeepShapes keepShapes(const std::string& list)
+{
+    KeepShapes keep;
+    if (list == "none") return keep;
+    std::istringstream words(list);
+    std::string word;
+    while (std::getline(words, word, ','))
+    {
+        if (word == "prism")
+            keep.prisms = true;
+        else if (word == "hex")
+            keep.hexes = true;
+        else if (word == "pyramid")
+            keep.pyramids = true;
+        else
+            throw UsageError("-keep must be none or a comma-separated list of prism, hex, "
+                             "pyramid (not '" +
+                             word + "')");
+    }
+    if (!keep.any()) throw UsageError("-keep must be none or a list of prism, hex, pyramid");
+    return keep;
+}
+
 // Refuses values the run cannot use (UsageError).
 void validateSettings(const Settings& s)
 {
@@ -199,6 +228,7 @@ void validateSettings(const Settings& s)
         throw UsageError("-regions must be zones, split or ignore");
     if (s.regionsMode == "split" && s.noDual)
         throw UsageError("-regions split needs the dual (not -noDual)");
+    keepShapes(s.keep);
     if (!(s.featureAngle >= 0 && s.featureAngle <= 180))
         throw UsageError("-featureAngle must be in [0, 180]");
     if (!(s.limits.maxNonOrthogonality > 0 && s.limits.maxNonOrthogonality < 90))
@@ -321,6 +351,7 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
         partition.regions = s.regionsMode != "ignore";
         partition.split = s.regionsMode == "split";
         partition.baffles = s.baffles;
+        partition.keep = keepShapes(s.keep);
         PartitionedDual parts =
             buildPartitionedDual(primal, dualOptions, out.dualReport, partition);
         out.mesh = std::move(parts.mesh);
@@ -447,6 +478,11 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
                d.solids);
     fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges,
                dualReport.featurePoints);
+    if (const label kept = dualReport.keptPrisms + dualReport.keptHexes + dualReport.keptPyramids;
+        kept > 0)
+        fmt::print("  kept cells {} (prisms {}, hexes {}, pyramids {}), dual cells {}\n", kept,
+                   dualReport.keptPrisms, dualReport.keptHexes, dualReport.keptPyramids,
+                   result.mesh.nCells() - kept);
     if (dualReport.liftedCapTets > 0)
         fmt::print("  cap tets (flat, on a curved wall): {} central points lifted off the wall\n",
                    dualReport.liftedCapTets);

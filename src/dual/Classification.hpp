@@ -19,6 +19,9 @@ struct ClassificationOptions
     const std::vector<bool>* multiCellPoints = nullptr;
     // Boundary points kept as dual points whatever their edges (empty = none).
     const std::vector<std::uint8_t>* keepPoints = nullptr;
+    // (nBoundaryFaces or empty) boundary faces whose every side splits: with their points kept
+    // (keepPoints), the dual faces on them are their kites (point, side midpoints, centre).
+    const std::vector<std::uint8_t>* kiteFaces = nullptr;
 };
 
 enum EdgeFlags : std::uint8_t

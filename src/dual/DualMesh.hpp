@@ -40,6 +40,10 @@ struct DualOptions
     // The dual cells of the points on them are split into the two sides (multi-cell points),
     // the sides separated by the kites of the cut faces (see sectorsAlongCuts).
     std::vector<std::uint8_t> cutFaces;
+    // (nBoundaryFaces or empty) boundary faces facing cells kept as they are (-keep): every side
+    // of them splits, so with their points in keepPoints the dual faces on them are their kites,
+    // the pieces the kept side splits its faces into.
+    std::vector<std::uint8_t> kiteBoundaryFaces;
 };
 
 // Where a dual point comes from. cellCentre: a = primal cell; faceCentre: a = primal face
@@ -92,6 +96,8 @@ struct DualReport
     label cornerSplitCells = 0;   // points whose cell became one piece per primal cell
     label cornerPieces = 0;       // the pieces those became
     label relaxedPoints = 0;      // free points moved by the final stage (relaxFailingCells)
+    // Cells kept as they are (-keep), by primal shape.
+    label keptPrisms = 0, keptHexes = 0, keptPyramids = 0;
     // Points that still failed after refinement but are noSplitPoints: the caller may force
     // their split on every side (DualOptions::forceSplitPoints).
     std::vector<label> unsplitBadPoints;

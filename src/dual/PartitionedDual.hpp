@@ -9,7 +9,10 @@
 //                  and internal surfaces (by name), or with `baffles` each internal surface
 //                  as a pair of wall patches "<name>_master" / "<name>_slave"
 //   regionMeshes   with `split`: each region's own dual (interfaces as mappedWall pairs)
+// With kept cells (PartitionOptions::keep) each region's kept cells are a part of their own,
+// joined to the dual as the regions are; they stay in their region's cellZone.
 #include "dual/DualMesh.hpp"
+#include "dual/KeptCells.hpp"
 
 #include <string>
 #include <vector>
@@ -22,6 +25,9 @@ struct PartitionOptions
     bool regions = true;  // false: the whole mesh is one region
     bool split = false;   // also each region as its own mesh
     bool baffles = false; // internal surfaces become wall patch pairs
+    // Cells of these shapes are kept as they are (not with `split`); the rest is dualled with
+    // the faces to them as its boundary, and joined to them through the faces' kites.
+    KeepShapes keep;
 };
 
 struct PartitionedDual
@@ -30,6 +36,7 @@ struct PartitionedDual
     std::vector<PolyMesh> regionMeshes;
     std::vector<std::string> regionNames;
     std::vector<std::string> notes;
+    std::vector<label> keptCells; // (nKept) the mesh's cells kept from the primal, ascending
 };
 
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,

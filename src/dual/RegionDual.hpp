@@ -12,6 +12,7 @@
 //                 "<a>_to_<b>" / "<b>_to_<a>" (kept only when asked for)
 #include "dual/DualMesh.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,11 @@ struct RegionDual
 // region "unzoned"); fewer than two regions means nothing to do (empty result).
 std::vector<label> cellRegions(const PolyMesh& primal, std::vector<std::string>& names);
 
+// keptRegions: (nRegions or empty) 1 for a region of cells kept as they are, not dualled
+// (see KeptCells.hpp); the dualled regions' faces to them are split into kites on both sides.
 RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cellRegion,
                            const std::vector<std::string>& names, const DualOptions& options,
-                           DualReport& report, bool keepRegionMeshes);
+                           DualReport& report, bool keepRegionMeshes,
+                           const std::vector<std::uint8_t>& keptRegions = {});
 
 } // namespace pd

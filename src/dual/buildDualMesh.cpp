@@ -413,8 +413,8 @@ std::vector<label> RepairState::sectorsFor(label p) const
 // The classification again, with the multi-cell points' boundary edges split.
 void RepairState::reclassify()
 {
-    in.cls = classifyBoundary(
-        primal, {options.featureAngle, options.preserveBoundary, &multiCell, &keepPoints});
+    in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, &multiCell,
+                                       &keepPoints, &options.kiteBoundaryFaces});
 }
 
 // The splits before any assembly: the points on internal surfaces (their cells split into the
@@ -578,8 +578,8 @@ void prepareInputs(const PolyMesh& primal, const DualOptions& options, DualInput
     report.primalEdges = static_cast<label>(primal.edges().size());
     {
         PD_PROFILE("classify boundary");
-        in.cls = classifyBoundary(
-            primal, {options.featureAngle, options.preserveBoundary, nullptr, &options.keepPoints});
+        in.cls = classifyBoundary(primal, {options.featureAngle, options.preserveBoundary, nullptr,
+                                           &options.keepPoints, &options.kiteBoundaryFaces});
     }
     in.recordOrigins = options.recordPointOrigins;
     report.featureEdges = in.cls.nFeatureEdges;

@@ -145,8 +145,9 @@ struct Parts
     std::vector<label> cutZone;
     // (nInternalFaces) the faceZone of a surface with a free edge (left uncut), or NO_INDEX
     std::vector<label> leakyZoneOfFace;
-    std::vector<label> cellPart;   // (nCells) part of each cell
-    std::vector<label> partRegion; // (nParts) region of each part
+    std::vector<label> cellPart;        // (nCells) part of each cell
+    std::vector<label> partRegion;      // (nParts) region of each part
+    std::vector<std::uint8_t> partKept; // (nParts, or empty when none is) parts of kept cells
     bool anyCut = false, anyLeaky = false;
 };
 
@@ -221,6 +222,25 @@ void numberParts(UnionFind& sets, Parts& parts)
             parts.partRegion.push_back(parts.region[c]);
         }
         parts.cellPart[c] = partOfRoot[root];
+    }
+}
+
+// Each region's kept cells (kept: (nCells)) as a part of their own, after the others.
+void addKeptParts(const std::vector<std::uint8_t>& kept, Parts& parts)
+{
+    std::vector<label> keptPartOfRegion(parts.regionNames.size(), NO_INDEX);
+    parts.partKept.assign(parts.partRegion.size(), 0);
+    for (label c = 0; c < static_cast<label>(kept.size()); ++c)
+    {
+        if (!kept[c]) continue;
+        label& part = keptPartOfRegion[parts.region[c]];
+        if (part == NO_INDEX)
+        {
+            part = static_cast<label>(parts.partRegion.size());
+            parts.partRegion.push_back(parts.region[c]);
+            parts.partKept.push_back(1);
+        }
+        parts.cellPart[c] = part;
     }
 }
 
@@ -322,7 +342,10 @@ std::vector<std::string> partNamesOf(const Parts& parts)
     {
         const label r = parts.partRegion[p];
         const std::string base = parts.regionNames[r].empty() ? "part" : parts.regionNames[r];
-        partNames[p] = parts.anyCut ? base + "_" + std::to_string(++seen[r]) : base;
+        if (!parts.partKept.empty() && parts.partKept[p])
+            partNames[p] = base + "_kept";
+        else
+            partNames[p] = parts.anyCut ? base + "_" + std::to_string(++seen[r]) : base;
     }
     return partNames;
 }
@@ -338,6 +361,8 @@ std::map<std::pair<label, label>, std::pair<label, label>> surfaceSides(const Po
         const label zone = parts.cutZone[f];
         if (zone == NO_INDEX) continue;
         const label a = parts.cellPart[primal.owner[f]], b = parts.cellPart[primal.neighbour[f]];
+        // A surface between kept cells and the core is not followed: the pair is the interface.
+        if (!parts.partKept.empty() && (parts.partKept[a] || parts.partKept[b])) continue;
         const Zone& z = primal.faceZones[zone];
         const std::size_t i = static_cast<std::size_t>(
             std::find(z.labels.begin(), z.labels.end(), f) - z.labels.begin());
@@ -364,8 +389,8 @@ PartitionedDual dualOfSeveralParts(const PolyMesh& primal, const DualOptions& op
     const std::vector<std::string> partNames = partNamesOf(parts);
     const auto surfaceOfPair = surfaceSides(primal, parts);
 
-    RegionDual joined =
-        buildRegionDual(primal, parts.cellPart, partNames, options, report, partition.split);
+    RegionDual joined = buildRegionDual(primal, parts.cellPart, partNames, options, report,
+                                        partition.split, parts.partKept);
     PolyMesh& dual = joined.merged;
     if (partition.split)
     {
@@ -413,6 +438,9 @@ PartitionedDual dualOfSeveralParts(const PolyMesh& primal, const DualOptions& op
         k.flip = !k.masterSideIsOwner;
         return k;
     };
+    if (!parts.partKept.empty())
+        for (label c = 0; c < dual.nCells(); ++c)
+            if (parts.partKept[dualPart[c]]) out.keptCells.push_back(c);
     out.mesh = finishZones(std::move(dual), kindOf, std::move(cellZones),
                            partition.baffles && parts.anyCut);
     return out;
@@ -429,7 +457,10 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
         !partition.regions || primal.cellZones.empty() ||
         (primal.cellZones.size() == 1 &&
          static_cast<label>(primal.cellZones[0].labels.size()) == primal.nCells());
-    if (primal.faceZones.empty() && oneRegion)
+    const std::vector<std::uint8_t> kept = partition.split
+                                               ? std::vector<std::uint8_t>{}
+                                               : selectKeptCells(primal, partition.keep, report);
+    if (primal.faceZones.empty() && oneRegion && kept.empty())
     {
         PartitionedDual out;
         out.mesh = buildDualMesh(primal, options, report);
@@ -440,7 +471,8 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
         }
         return out;
     }
-    const Parts parts = partsOf(primal, partition);
+    Parts parts = partsOf(primal, partition);
+    if (!kept.empty()) addKeptParts(kept, parts);
     if (parts.partRegion.size() < 2)
         return dualOfOnePiece(primal, options, report, partition, parts);
     return dualOfSeveralParts(primal, options, report, partition, parts);
@@ -448,10 +480,15 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
 
 // The repair's final stage on the cells that still fail, on the finished mesh (where the
 // faces between regions are faces like any other) and on each region's own mesh.
-void relaxWhereFailing(PolyMesh& mesh, const QualityLimits& limits, DualReport& report)
+// The kept cells' points stay where they are (the cells are the primal's).
+void relaxWhereFailing(PolyMesh& mesh, const QualityLimits& limits,
+                       const std::vector<label>& keptCells, DualReport& report)
 {
     if (assessCells(mesh, limits).nBad == 0) return;
-    const RelaxReport relaxed = relaxFailingCells(mesh, pointsOnBoundaryAndZones(mesh), limits);
+    std::vector<std::uint8_t> fixed = pointsOnBoundaryAndZones(mesh);
+    for (label c : keptCells)
+        for (label p : mesh.cellPoints()[c]) fixed[p] = 1;
+    const RelaxReport relaxed = relaxFailingCells(mesh, fixed, limits);
     report.relaxedPoints += relaxed.movedPoints;
 }
 
@@ -463,8 +500,8 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
     PartitionedDual out = dualOfParts(primal, options, report, partition);
     if (!options.repair || report.badCellsAfterRepair == 0) return out;
     PD_PROFILE("relax failing cells");
-    relaxWhereFailing(out.mesh, options.limits, report);
-    for (PolyMesh& region : out.regionMeshes) relaxWhereFailing(region, options.limits, report);
+    relaxWhereFailing(out.mesh, options.limits, out.keptCells, report);
+    for (PolyMesh& region : out.regionMeshes) relaxWhereFailing(region, options.limits, {}, report);
     const CellQuality quality = assessCells(out.mesh, options.limits);
     report.badCellsAfterRepair = quality.nBad;
     report.maxNonOrthogonality = quality.maxNonOrthogonality;

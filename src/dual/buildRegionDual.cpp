@@ -1,6 +1,7 @@
 #include "dual/RegionDual.hpp"
 
 #include "core/Assert.hpp"
+#include "dual/KeptCells.hpp"
 #include "mesh/orderFaces.hpp"
 #include "mesh/subsetRegion.hpp"
 
@@ -8,6 +9,7 @@
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace pd
 {
@@ -86,7 +88,8 @@ namespace
 
 // Points on an interface are never split (their interface faces must be the same from both
 // sides); where an interface meets another surface (a patch, another interface) they are kept
-// in every region, as the sides may see different numbers of patches there.
+// in every region, as the sides may see different numbers of patches there. On an interface to
+// kept cells every point is kept: the kept faces' kites meet at it.
 struct InterfacePoints
 {
     std::vector<std::uint8_t> onInterface; // (primal nPoints)
@@ -94,7 +97,7 @@ struct InterfacePoints
 };
 
 InterfacePoints interfacePoints(const PolyMesh& primal, const std::vector<label>& cellRegion,
-                                label nRegions)
+                                label nRegions, const std::vector<std::uint8_t>& keptRegions)
 {
     const label nPrimalPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
@@ -109,9 +112,11 @@ InterfacePoints interfacePoints(const PolyMesh& primal, const std::vector<label>
         const label ro = cellRegion[primal.owner[f]], rn = cellRegion[primal.neighbour[f]];
         if (ro == rn) continue;
         const label pair = std::min(ro, rn) * nRegions + std::max(ro, rn);
+        const bool toKept = !keptRegions.empty() && keptRegions[ro] != keptRegions[rn];
         for (label p : primal.faces[f])
         {
             onInterface[p] = 1;
+            if (toKept) keep[p] = 1;
             if (firstPair[p] == NO_INDEX)
                 firstPair[p] = pair;
             else if (firstPair[p] != pair)
@@ -128,7 +133,8 @@ InterfacePoints interfacePoints(const PolyMesh& primal, const std::vector<label>
 // split, its interface faces' dual points on their centroids.
 DualOptions regionDualOptions(const DualOptions& options, const RegionSubset& sub,
                               const InterfacePoints& iface,
-                              const std::vector<std::uint8_t>& forceSplit)
+                              const std::vector<std::uint8_t>& forceSplit,
+                              const std::vector<std::uint8_t>& keptRegions)
 {
     DualOptions regionOptions = options;
     const label nSubPoints = sub.mesh.nPoints();
@@ -138,6 +144,16 @@ DualOptions regionDualOptions(const DualOptions& options, const RegionSubset& su
     for (label b = 0; b < sub.mesh.nBoundaryFaces(); ++b)
         regionOptions.centroidBoundaryFaces[b] =
             sub.interfaceRegion[sub.mesh.patchOfFace(sub.mesh.nInternalFaces() + b)] != NO_INDEX;
+    if (!keptRegions.empty())
+    {
+        regionOptions.kiteBoundaryFaces.assign(sub.mesh.nBoundaryFaces(), 0);
+        for (label b = 0; b < sub.mesh.nBoundaryFaces(); ++b)
+        {
+            const label other =
+                sub.interfaceRegion[sub.mesh.patchOfFace(sub.mesh.nInternalFaces() + b)];
+            regionOptions.kiteBoundaryFaces[b] = other != NO_INDEX && keptRegions[other];
+        }
+    }
     regionOptions.forceSplitPoints.assign(nSubPoints, 0);
     for (label p = 0; p < nSubPoints; ++p)
     {
@@ -311,19 +327,52 @@ void addRegionZones(PolyMesh& m, const std::vector<label>& cellStart,
     for (auto& [pair, z] : faceZones) m.faceZones.push_back(std::move(z));
 }
 
+// The primal edges of the faces between kept and dualled regions (empty without kept ones):
+// the kept side inserts their midpoints, as the core's dual has them.
+std::unordered_set<std::uint64_t> keptInterfaceEdges(const PolyMesh& primal,
+                                                     const std::vector<label>& cellRegion,
+                                                     const std::vector<std::uint8_t>& keptRegions)
+{
+    std::unordered_set<std::uint64_t> edges;
+    if (keptRegions.empty()) return edges;
+    for (label f = 0; f < primal.nInternalFaces(); ++f)
+    {
+        if (keptRegions[cellRegion[primal.owner[f]]] ==
+            keptRegions[cellRegion[primal.neighbour[f]]])
+            continue;
+        const auto v = primal.faces[f];
+        for (std::size_t i = 0; i < v.size(); ++i)
+            edges.insert(edgeKey(v[i], v[(i + 1) % v.size()]));
+    }
+    return edges;
+}
+
+// (sub nPatches) the kept region's patches facing a dualled region.
+std::vector<std::uint8_t> kitePatches(const RegionSubset& sub,
+                                      const std::vector<std::uint8_t>& keptRegions)
+{
+    std::vector<std::uint8_t> kite(sub.interfaceRegion.size(), 0);
+    for (std::size_t i = 0; i < kite.size(); ++i)
+        kite[i] = sub.interfaceRegion[i] != NO_INDEX && !keptRegions[sub.interfaceRegion[i]];
+    return kite;
+}
+
 // One pass over the regions: each region's dual (the points in forceSplit split into corner
 // pieces on every side), joined. cellPoint: (merged nCells) the primal point of each cell;
 // unsplitBad: primal points a region could not repair alone.
 RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cellRegion,
                            const std::vector<std::string>& names, const DualOptions& options,
-                           const std::vector<std::uint8_t>& forceSplit, DualReport& report,
+                           const std::vector<std::uint8_t>& forceSplit,
+                           const std::vector<std::uint8_t>& keptRegions, DualReport& report,
                            bool keepRegionMeshes, std::vector<label>& cellPoint,
                            std::vector<label>& unsplitBad)
 {
     const label nRegions = static_cast<label>(names.size());
     RegionDual out;
     out.names = names;
-    const InterfacePoints iface = interfacePoints(primal, cellRegion, nRegions);
+    const InterfacePoints iface = interfacePoints(primal, cellRegion, nRegions, keptRegions);
+    const std::unordered_set<std::uint64_t> keptEdges =
+        keptInterfaceEdges(primal, cellRegion, keptRegions);
 
     SharedPoints shared;
     shared.ofPoint.assign(primal.nPoints(), NO_INDEX);
@@ -341,14 +390,27 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
             cellStart.push_back(cellStart.back());
             continue;
         }
-        const DualOptions regionOptions = regionDualOptions(options, sub, iface, forceSplit);
         DualReport regionReport;
-        PolyMesh dual = buildDualMesh(sub.mesh, regionOptions, regionReport);
-        addReport(report, regionReport, sub.pointMap);
-        for (label p : regionReport.unsplitBadPoints) unsplitBad.push_back(sub.pointMap[p]);
-        for (label p = 0; p < sub.mesh.nPoints(); ++p)
-            for (label d = regionReport.cellStart[p]; d < regionReport.cellStart[p + 1]; ++d)
-                cellPoint.push_back(sub.pointMap[p]);
+        PolyMesh dual;
+        if (!keptRegions.empty() && keptRegions[r])
+        {
+            // Kept cells are no primal point's: NO_INDEX, never forced to split.
+            KeptCellsMesh kept = keptCellsMesh(sub, kitePatches(sub, keptRegions), keptEdges);
+            dual = std::move(kept.mesh);
+            regionReport.pointOrigins = std::move(kept.pointOrigins);
+            cellPoint.insert(cellPoint.end(), dual.nCells(), NO_INDEX);
+        }
+        else
+        {
+            const DualOptions regionOptions =
+                regionDualOptions(options, sub, iface, forceSplit, keptRegions);
+            dual = buildDualMesh(sub.mesh, regionOptions, regionReport);
+            addReport(report, regionReport, sub.pointMap);
+            for (label p : regionReport.unsplitBadPoints) unsplitBad.push_back(sub.pointMap[p]);
+            for (label p = 0; p < sub.mesh.nPoints(); ++p)
+                for (label d = regionReport.cellStart[p]; d < regionReport.cellStart[p + 1]; ++d)
+                    cellPoint.push_back(sub.pointMap[p]);
+        }
 
         const std::vector<label> mergedPoint =
             mergeRegionPoints(dual, regionReport, sub, shared, points);
@@ -372,7 +434,8 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
 
 RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cellRegion,
                            const std::vector<std::string>& names, const DualOptions& options,
-                           DualReport& report, bool keepRegionMeshes)
+                           DualReport& report, bool keepRegionMeshes,
+                           const std::vector<std::uint8_t>& keptRegions)
 {
     // A point on an interface is repaired on every side at once or not at all (its interface
     // faces must match): the points a region could not repair alone, and those of the joined
@@ -385,8 +448,9 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
     {
         report = before;
         std::vector<label> cellPoint, unsplitBad;
-        RegionDual out = joinRegionDuals(primal, cellRegion, names, options, forceSplit, report,
-                                         keepRegionMeshes, cellPoint, unsplitBad);
+        RegionDual out =
+            joinRegionDuals(primal, cellRegion, names, options, forceSplit, keptRegions, report,
+                            keepRegionMeshes, cellPoint, unsplitBad);
         if (!options.repair) return out;
         // The joined mesh's figures are the honest ones (its shared points are placed once).
         PD_ASSERT(static_cast<label>(cellPoint.size()) == out.merged.nCells());
@@ -402,7 +466,7 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
         };
         for (label p : unsplitBad) force(p);
         for (label c = 0; c < out.merged.nCells(); ++c)
-            if (quality.bad[c]) force(cellPoint[c]);
+            if (quality.bad[c] && cellPoint[c] != NO_INDEX) force(cellPoint[c]);
         if (!more) return out;
     }
 }

@@ -60,6 +60,7 @@ void classifyEdges(const PolyMesh& mesh, const ClassificationOptions& options,
     const BoundaryEdgeRuns runs = boundaryEdgeRuns(cls, nInternal);
     const label nRuns = static_cast<label>(runs.start.size()) - 1;
     label nFeatureEdges = 0, nSplitEdges = 0;
+    const bool anyKiteFaces = options.kiteFaces && !options.kiteFaces->empty();
 #pragma omp parallel for schedule(static) reduction(+ : nFeatureEdges, nSplitEdges) if (pd::worthThreads(nRuns))
     for (label r = 0; r < nRuns; ++r)
     {
@@ -87,6 +88,9 @@ void classifyEdges(const PolyMesh& mesh, const ClassificationOptions& options,
             const double length = mag(mesh.points[edges[e].end] - mesh.points[edges[e].start]);
             cls.concaveEdge[e] = dot(n0, centre(bf[1].face) - centre(bf[0].face)) > 1e-6 * length;
         }
+        if (anyKiteFaces)
+            for (int i = 0; i < n; ++i)
+                if ((*options.kiteFaces)[bf[i].face - nInternal]) flags |= splitEdge;
         if (options.multiCellPoints && ((*options.multiCellPoints)[edges[e].start] ||
                                         (*options.multiCellPoints)[edges[e].end]))
             flags |= splitEdge;
