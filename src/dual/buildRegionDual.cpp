@@ -70,6 +70,8 @@ void addReport(DualReport& total, const DualReport& r, const std::vector<label>&
     total.splitPieces += r.splitPieces;
     total.insertedFaceCentres += r.insertedFaceCentres;
     total.surfacePoints += r.surfacePoints;
+    total.cornerSplitCells += r.cornerSplitCells;
+    total.cornerPieces += r.cornerPieces;
     total.unsplitCutPoints += r.unsplitCutPoints;
     total.repairRounds = std::max(total.repairRounds, r.repairRounds);
     for (DualReport::RepairSite site : r.repairSites)
