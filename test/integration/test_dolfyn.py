@@ -322,7 +322,7 @@ class DolfynCase(unittest.TestCase):
         msh = t.cached_gmsh("hexblock.msh", HEXBLOCK)
         case = os.path.join(work, "case")
         name = os.path.join(work, "block")
-        out = t.polyDual(msh, "-case", case, "-format", "ascii", "-dolfyn", name).stdout
+        out = t.polyDual(msh, "-case", case, "-format", "ascii", "-dolfyn", name, "-keep", "none").stdout
         self.assertIn("stock 0.527 layout", out)
         self.assertNotIn("warning", out)
         self.assertTrue(t.checkMesh(case)["ok"])
@@ -332,7 +332,8 @@ class DolfynCase(unittest.TestCase):
         self.check_dge(d, e, 5e-9)
         self.assertGreater(np.ptp(d["faceReals"][:len(e.mesh.neighbour), 6]), 0.05)  # graded: lambda not all 1/2
         self.check_preprocessor_files(name, e, "hex")
-        t.polyDual(msh, "-case", os.path.join(work, "case_bin"), "-dolfyn", name + "_bin", "-dolfynBinary")
+        t.polyDual(msh, "-case", os.path.join(work, "case_bin"), "-dolfyn", name + "_bin", "-dolfynBinary",
+                   "-keep", "none")
         self.check_dge(read_dge_binary(name + "_bin.dge"), e, 1e-6)
 
     def test_polyhedral_dual_uses_ngon_extension_and_says_why(self):

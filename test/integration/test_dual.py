@@ -42,7 +42,10 @@ class Dual(unittest.TestCase):
         primal = os.path.join(self.work, tag + "_primal")
         dual = os.path.join(self.work, tag + "_dual")
         t.polyDual("-noDual", primal_mesh(name, level), "-case", primal, "-format", "ascii")
-        out = t.polyDual(primal_mesh(name, level), "-case", dual, "-format", "ascii", *options).stdout
+        # The full dual of every cell (-keep none: the layered meshes' prisms and hexes too; the
+        # layers kept are test_layers.py's).
+        out = t.polyDual(primal_mesh(name, level), "-case", dual, "-format", "ascii", "-keep", "none",
+                         *options).stdout
         return t.PolyMeshData(primal), t.PolyMeshData(dual), dual, out
 
     def test_checkMesh_and_invariants(self):
@@ -145,7 +148,7 @@ class Dual(unittest.TestCase):
     def test_dual_of_dual(self):
         P, D, case, _ = self.convert("cube", "coarse")
         second = os.path.join(self.work, "cube_second_generation")
-        t.polyDual(case, "-case", second, "-format", "ascii")
+        t.polyDual(case, "-case", second, "-format", "ascii", "-keep", "none")
         r = t.checkMesh(second)
         self.assertTrue(r["ok"], r["text"][-3000:])
         D2 = t.PolyMeshData(second)
