@@ -472,7 +472,12 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
         return out;
     }
     Parts parts = partsOf(primal, partition);
-    if (!kept.empty()) addKeptParts(kept, parts);
+    if (!kept.empty())
+    {
+        // A mesh without cellZones stays without: its one region has no name.
+        if (primal.cellZones.empty()) parts.regionNames = {""};
+        addKeptParts(kept, parts);
+    }
     if (parts.partRegion.size() < 2)
         return dualOfOnePiece(primal, options, report, partition, parts);
     return dualOfSeveralParts(primal, options, report, partition, parts);
