@@ -10,6 +10,9 @@ binary's record is compared with --compare.
     /usr/bin/python3 test/regression/hash_outputs.py --bin NEW_BIN_DIR --meshes DIR --out new.json \\
         --compare old.json
 
+--extra ARGS appends options to every run of the binary (recorded under the same keys), e.g.
+--extra="-keep none" to compare a binary that has -keep with one from before it.
+
 Meshes: every .msh, .vol and .neu file in DIR (the integration tests leave theirs in
 build/test-work/meshes). Small meshes (< SMALL bytes) get every variant, the others the
 default run and -format ascii; every default run's case is dualled again (OpenFOAM polyMesh
@@ -57,10 +60,13 @@ def scrub(text, case):
     return VOLATILE.sub("", text)
 
 
+EXTRA = []
+
+
 def run_one(binary, mesh, variant, workroot):
     case = tempfile.mkdtemp(prefix="case_", dir=workroot)
     args = [a if a not in ("DOLFYN", "VTK") else os.path.join(case, a.lower()) for a in variant]
-    cmd = [os.path.join(binary, "polyDual"), mesh, "-case", case] + args
+    cmd = [os.path.join(binary, "polyDual"), mesh, "-case", case] + args + EXTRA
     env = dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "2"))
     p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=1800)
     files = {}
@@ -98,7 +104,9 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--compare", help="an earlier --out to compare with")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--extra", default="", help="options appended to every run")
     a = ap.parse_args()
+    EXTRA[:] = a.extra.split()
     meshes = []
     for m in a.meshes:
         if os.path.isdir(m):
