@@ -254,6 +254,21 @@ class Layers(unittest.TestCase):
               % (name, level, primal.nCells, len(kept_primal), dual.nCells, shape, counted, pure,
                  report["maxNonOrth"], report["maxSkewness"], worst), flush=True)
 
+    def test_openfoam_polymesh_with_prisms(self):
+        # An OpenFOAM polyMesh as input (the primal written by -noDual): its prisms are kept too.
+        for name in ("prisms_flat", "prisms_sphere"):
+            with self.subTest(mesh=name):
+                msh = primal_mesh(name, "coarse")
+                primal = os.path.join(self.work, name + "_foam_primal")
+                dual = os.path.join(self.work, name + "_foam_dual")
+                t.polyDual("-noDual", msh, "-case", primal)
+                out = t.polyDual(primal, "-case", dual).stdout
+                self.assertTrue(t.checkMesh(dual)["ok"])
+                P = t.PolyMeshData(primal)
+                n_prisms = int(np.sum((cell_face_counts(P) == 5)))
+                self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids 0)" % (n_prisms, n_prisms), out)
+                self.assertLess(abs(t.PolyMeshData(dual).total_volume() / P.total_volume() - 1), 1e-12)
+
     def test_keep_none_is_the_full_dual(self):
         # -keep none: every cell dualled, one cell per primal point, as before the option.
         for name in ("prisms_flat", "hexes_flat"):
