@@ -34,8 +34,9 @@ Physical Surface("sides") = {layer[2], layer[3], layer[4], layer[5], core[2], co
 Physical Volume("fluid") = {layer[1], core[1]};
 """
 
-# A sphere (radius 0.25) in the unit box with 4 prism layers extruded along its normals (no
-# vector: Gmsh's built-in boundary-layer extrusion), the box meshed with tets around them.
+# A sphere (radius 0.25) in the unit box with 4 layers extruded along its normals (no vector:
+# Gmsh's built-in boundary-layer extrusion), prisms, or hexes from recombined quads (pyramids to
+# the tets), the box meshed with tets around them.
 SPHERE = """DefineConstant[ size = 0.12 ];
 Mesh.RandomSeed = 19;
 lc = size; r = 0.25; ls = size * 0.6;
@@ -54,6 +55,7 @@ Curve Loop(6) = {-2, -12, 7}; Surface(6) = {6} In Sphere{1};
 Curve Loop(7) = {-3, -7, -11}; Surface(7) = {7} In Sphere{1};
 Curve Loop(8) = {-4, 11, -6}; Surface(8) = {8} In Sphere{1};
 s[] = {1:8};
+%(recombine)s
 layer[] = Extrude { Surface{s[]}; Layers{ {1,1,1,1}, {0.01,0.025,0.045,0.07} }; Recombine; };
 top[] = {}; vol[] = {};
 For i In {0:7}
@@ -105,7 +107,9 @@ MESHES = {
     "hexes_flat": (FLAT % {"layers": LAYERS, "what": "hexes (recombined quads) with pyramids to the tets",
                            "recombine": "Recombine Surface{1};", "graded": GRADED},
                    "0.1", "0.07", ["floor"], LAYERS, "hexahedra"),
-    "prisms_sphere": (SPHERE, "0.12", "0.09", ["sphere"], 4, "prisms"),
+    "prisms_sphere": (SPHERE % {"recombine": ""}, "0.12", "0.09", ["sphere"], 4, "prisms"),
+    "hexes_sphere": (SPHERE % {"recombine": "Recombine Surface{s[]};"}, "0.12", "0.1", ["sphere"], 4,
+                     "hexahedra"),
     "two_bodies": (TWO_BODIES, "0.12", "0.09", ["floor", "ceiling"], 4, "prisms"),
 }
 
@@ -245,13 +249,22 @@ class Layers(unittest.TestCase):
             self.assertEqual(df, pf, wall)
             self.assertLess(abs(da.sum() - pa.sum()) / pa.sum(), 1e-12, wall)
 
-        # All layers but the one touching the core stay pure prisms / hexes in checkMesh's count.
+        # All layers but the one touching the core stay pure prisms / hexes in checkMesh's count
+        # (a lower bound: some dual cells are hex-shaped too, e.g. the repair's corner pieces),
+        # and, cell by cell, every kept cell with no point on the core is its primal cell's
+        # faces exactly.
         pure = len(kept_primal) * (layers - 1) // layers
         counted = int(re.search(r"\n\s+%s:\s+(\d+)" % shape, report["text"]).group(1))
         self.assertGreaterEqual(counted, pure, report["text"][:3000])
-        print("%s %s: Mesh OK., primal cells %d, kept %d, output cells %d, %s %d (pure layers %d), "
+        dfaces = cell_face_counts(dual)
+        core_point_ids = {p for _, p in core_points}
+        away = [c for c in kept_primal if not (pcorners[c] & core_point_ids)]
+        self.assertGreaterEqual(len(away), pure)
+        for c in away:
+            self.assertEqual(dfaces[matched[c]], pfaces[c], "kept cell %d away from the core" % c)
+        print("%s %s: Mesh OK., primal cells %d, kept %d (away from the core %d), output cells %d, %s %d (pure layers %d), "
               "max non-orthogonality %.1f, max skewness %.2f, worst kept volume change %.1e"
-              % (name, level, primal.nCells, len(kept_primal), dual.nCells, shape, counted, pure,
+              % (name, level, primal.nCells, len(kept_primal), len(away), dual.nCells, shape, counted, pure,
                  report["maxNonOrth"], report["maxSkewness"], worst), flush=True)
 
     def test_openfoam_polymesh_with_prisms(self):
