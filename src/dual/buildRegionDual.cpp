@@ -396,7 +396,7 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
         PolyMesh dual;
         if (!keptRegions.empty() && keptRegions[r])
         {
-            // Kept cells are no primal point's: NO_INDEX, never forced to split.
+            // A kept cell is no primal point's dual cell: NO_INDEX, never forced to split.
             KeptCellsMesh kept = keptCellsMesh(sub, kitePatches(sub, keptRegions), keptEdges);
             dual = std::move(kept.mesh);
             regionReport.pointOrigins = std::move(kept.pointOrigins);

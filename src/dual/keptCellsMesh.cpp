@@ -2,6 +2,7 @@
 //   mesh (kept nCells), pointOrigins (mesh nPoints) in the subset's numbering
 #include "dual/KeptCells.hpp"
 
+#include "core/Profile.hpp"
 #include "geometry/Polygon.hpp"
 #include "mesh/orderFaces.hpp"
 
@@ -54,6 +55,7 @@ void appendFace(FaceSet& set, const std::vector<label>& loop, label back, label 
 KeptCellsMesh keptCellsMesh(const RegionSubset& sub, const std::vector<std::uint8_t>& kitePatch,
                             const std::unordered_set<std::uint64_t>& interfaceEdges)
 {
+    PD_PROFILE("kept cells' mesh");
     const PolyMesh& m = sub.mesh;
     KeptPoints kp{sub, interfaceEdges, m.points, {}, {}};
     kp.origins.reserve(m.points.size());

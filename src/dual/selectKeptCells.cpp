@@ -1,6 +1,7 @@
 // selectKeptCells: the primal cells of the kept shapes.   (nCells, or empty if none) 1 = kept
 #include "dual/KeptCells.hpp"
 
+#include "core/Profile.hpp"
 #include "mesh/cellShapes.hpp"
 
 #include <algorithm>
@@ -23,6 +24,7 @@ std::vector<std::uint8_t> selectKeptCells(const PolyMesh& primal, const KeepShap
     }
     if (std::none_of(nFaces.begin(), nFaces.end(), [](std::uint8_t n) { return n == 5 || n == 6; }))
         return {};
+    PD_PROFILE("select kept cells");
     std::vector<std::uint8_t> kept(primal.nCells(), 0);
     const CellShapes shapes = recogniseCellShapes(primal);
     for (label c = 0; c < primal.nCells(); ++c)
