@@ -359,6 +359,9 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
         out.regionMeshes = std::move(parts.regionMeshes);
         out.regionMeshNames = std::move(parts.regionNames);
         out.partitionNotes = std::move(parts.notes);
+        if (parts.keepIgnored && !s.quiet)
+            fmt::print("  note: -regions split dualises every cell: the prisms and hexes are not "
+                       "kept\n");
     }
     catch (const InputError& e)
     {

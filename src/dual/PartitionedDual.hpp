@@ -37,6 +37,7 @@ struct PartitionedDual
     std::vector<std::string> regionNames;
     std::vector<std::string> notes;
     std::vector<label> keptCells; // (nKept) the mesh's cells kept from the primal, ascending
+    bool keepIgnored = false;     // cells of the kept shapes dualled all the same (`split`)
 };
 
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,

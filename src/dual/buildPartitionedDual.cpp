@@ -503,6 +503,11 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
                                      DualReport& report, const PartitionOptions& partition)
 {
     PartitionedDual out = dualOfParts(primal, options, report, partition);
+    if (partition.split && partition.keep.any())
+    {
+        DualReport shapes;
+        out.keepIgnored = !selectKeptCells(primal, partition.keep, shapes).empty();
+    }
     if (!options.repair || report.badCellsAfterRepair == 0) return out;
     PD_PROFILE("relax failing cells");
     relaxWhereFailing(out.mesh, options.limits, out.keptCells, report);

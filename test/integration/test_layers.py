@@ -334,6 +334,19 @@ class Layers(unittest.TestCase):
         self.assertAlmostEqual(upper, 1.0, delta=1e-12)
         self.assertIn("lower_to_upper", t.read_zones(os.path.join(case, "constant", "polyMesh"), "faceZones"))
 
+    def test_regions_split_ignores_keep(self):
+        # -regions split: every cell dualled, as with -keep none, byte for byte.
+        msh = primal_mesh("two_bodies", "coarse")
+        a = os.path.join(self.work, "split_default")
+        b = os.path.join(self.work, "split_none")
+        t.polyDual(msh, "-case", a, "-regions", "split")
+        t.polyDual(msh, "-case", b, "-regions", "split", "-keep", "none")
+        for region in ("lower", "upper"):
+            for n in ("points", "faces", "owner", "neighbour", "boundary"):
+                with open(os.path.join(a, "constant", region, "polyMesh", n), "rb") as fa, \
+                        open(os.path.join(b, "constant", region, "polyMesh", n), "rb") as fb:
+                    self.assertEqual(fa.read(), fb.read(), region + "/" + n)
+
     def test_bad_keep_word(self):
         p = t.polyDual(primal_mesh("prisms_flat", "coarse"), "-case", os.path.join(self.work, "bad"),
                        "-keep", "prism,tet", check=False)
