@@ -87,3 +87,38 @@ TEST(classifyBoundary, multiCellPointsSplitEveryBoundaryEdgeAtThem)
             EXPECT_TRUE(split.edgeFlags[e] & splitEdge) << "edge " << e;
         }
 }
+
+// Kite faces (the faces to kept cells): every side of them splits, even inside a flat patch.
+TEST(classifyBoundary, kiteFacesSplitEverySide)
+{
+    const PolyMesh mesh = test::hexBlock(2);
+    const label nInternal = mesh.nInternalFaces();
+    std::vector<std::uint8_t> kite(mesh.nBoundaryFaces(), 0), keep(mesh.nPoints(), 0);
+    for (label f = nInternal; f < mesh.nFaces(); ++f)
+        if (mesh.patches[mesh.patchOfFace(f)].name == "z1")
+        {
+            kite[f - nInternal] = 1;
+            for (label p : mesh.faces[f]) keep[p] = 1;
+        }
+    const Classification plain = classifyBoundary(mesh, {});
+    const Classification kites = classifyBoundary(mesh, {30, true, nullptr, &keep, &kite});
+    const auto& edges = mesh.edges();
+    int insideTop = 0;
+    for (std::size_t e = 0; e < edges.size(); ++e)
+    {
+        const bool onTop = mesh.points[edges[e].start].z == 1 && mesh.points[edges[e].end].z == 1;
+        if (onTop)
+        {
+            EXPECT_TRUE(kites.edgeFlags[e] & splitEdge) << "edge " << e;
+        }
+        // The 4 edges inside the flat top do not split without kites.
+        if (onTop && !(plain.edgeFlags[e] & splitEdge)) ++insideTop;
+    }
+    EXPECT_EQ(insideTop, 4);
+    EXPECT_EQ(kites.nSplitEdges, plain.nSplitEdges + 4);
+    for (label p = 0; p < mesh.nPoints(); ++p)
+        if (keep[p])
+        {
+            EXPECT_TRUE(kites.keepPoint[p]) << "point " << p;
+        }
+}
