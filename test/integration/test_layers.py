@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# ctest-labels: sanitize
 """Issue 19: boundary layers kept. Prism and hex layers (Gmsh extrusions made here: a flat wall
 into graded prisms, recombined quads into hexes with pyramids to the tets, prisms along the
 normals of a sphere, two bodies with layers on the floor of one and the ceiling of the other)
