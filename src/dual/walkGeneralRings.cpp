@@ -1,6 +1,7 @@
 // walkGeneralRings: the internal dual faces around each primal edge, walked through the faces
 // and split at cuts.   sets: (nChunks) faces of each chunk of edges, in edge order
 #include "dual/DualAssembly.hpp"
+#include "dual/EdgeRing.hpp"
 
 #include <span>
 #include <utility>
@@ -25,9 +26,26 @@ int edgeDirection(std::span<const label> loop, label a, label b)
     return 0;
 }
 
-// One chunk's walk. The ring of cells around edge a -> b is walked through face/cell adjacency
-// in the right-hand sense about the edge, so the normal runs a -> b: ringFaces[i] is crossed
-// before ringCells[i]; a boundary chain ends with one more face.
+// One edge's faces as a Ring (EdgeRing.hpp): face i crossed in the right-hand sense about the
+// edge a -> b, so the dual face's normal runs a -> b.
+struct FaceRing
+{
+    const PolyMesh& primal;
+    const label nInternal;
+    std::span<const label> ef{};          // the edge's faces
+    std::vector<signed char> direction{}; // +1 where face i runs a -> b, -1 where b -> a
+
+    int size() const { return static_cast<int>(ef.size()); }
+    label otherSide(label f) const
+    {
+        return f < nInternal ? primal.neighbour[f] : outsideCode(f - nInternal);
+    }
+    label after(int i) const { return direction[i] > 0 ? otherSide(ef[i]) : primal.owner[ef[i]]; }
+    label before(int i) const { return direction[i] > 0 ? primal.owner[ef[i]] : otherSide(ef[i]); }
+};
+
+// One chunk's walk: ringFaces[i] is crossed before ringCells[i]; a boundary chain ends with
+// one more face.
 struct GeneralRingWalk
 {
     const PolyMesh& primal;
@@ -42,33 +60,15 @@ struct GeneralRingWalk
     const bool anySplit;
     label nonManifoldEdges = 0; // boundary edges with several fans
     std::vector<label> loop{};  // the face being emitted
-    std::vector<signed char> direction{};
-    std::vector<char> used{};
+    FaceRing ring{primal, nInternal};
+    std::vector<char> crossed{};
+    std::vector<int> starts{};
     std::vector<label> ringFaces{}, ringCells{};
-    // The edge being walked and its faces.
+    // The edge being walked.
     label e = 0, a = 0, b = 0;
-    std::span<const label> ef{};
-    int m = 0;
 
     void emit(label back, label front) { appendFace(out, loop, back, front, NO_INDEX); }
 
-    // Cell entered when crossing face i in the walking direction, and the cell left.
-    label cellAfter(int i) const
-    {
-        return direction[i] > 0 ? (ef[i] < nInternal ? primal.neighbour[ef[i]] : NO_INDEX)
-                                : primal.owner[ef[i]];
-    }
-    label cellBefore(int i) const
-    {
-        return direction[i] > 0 ? primal.owner[ef[i]]
-                                : (ef[i] < nInternal ? primal.neighbour[ef[i]] : NO_INDEX);
-    }
-    int nextFace(int i, label cell) const
-    {
-        for (int j = 0; j < m; ++j)
-            if (j != i && !used[j] && cellBefore(j) == cell) return j;
-        return -1;
-    }
     // The dual cells of a and b that ring cell i belongs to: a dual face's two sides.
     std::pair<label, label> keyOf(int i) const
     {
@@ -110,14 +110,14 @@ void GeneralRingWalk::walkEdge(label edge)
     e = edge;
     a = edges[e].start;
     b = edges[e].end;
-    ef = edgeFaces[e];
-    m = static_cast<int>(ef.size());
-    direction.resize(m);
-    used.assign(m, 0);
+    ring.ef = edgeFaces[e];
+    const int m = ring.size();
+    ring.direction.resize(m);
+    crossed.assign(m, 0);
     for (int i = 0; i < m; ++i)
     {
-        direction[i] = static_cast<signed char>(edgeDirection(primal.faces[ef[i]], a, b));
-        if (direction[i] == 0) nonManifold("inconsistent face/edge addressing", e, a, b);
+        ring.direction[i] = static_cast<signed char>(edgeDirection(primal.faces[ring.ef[i]], a, b));
+        if (ring.direction[i] == 0) nonManifold("inconsistent face/edge addressing", e, a, b);
     }
     if (!(cls.edgeFlags[e] & boundaryEdge))
         walkCyclic();
@@ -129,23 +129,13 @@ void GeneralRingWalk::walkCyclic()
 {
     ringFaces.clear();
     ringCells.clear();
-    int i = 0;
-    used[0] = true;
-    for (;;)
-    {
-        const label cell = cellAfter(i);
-        ringFaces.push_back(ef[i]);
-        ringCells.push_back(cell);
-        const int j = nextFace(i, cell);
-        if (j < 0)
-        {
-            // Closed when the next face is the first one.
-            if (cellBefore(0) == cell) break;
-            nonManifold("open cell fan", e, a, b);
-        }
-        used[j] = true;
-        i = j;
-    }
+    const FanEnd end = walkFan(ring, 0, crossed,
+                               [&](int i)
+                               {
+                                   ringFaces.push_back(ring.ef[i]);
+                                   ringCells.push_back(ring.after(i));
+                               });
+    if (end != FanEnd::closed) nonManifold("open cell fan", e, a, b);
     if (ringCells.size() < 3) nonManifold("fewer than 3 cells", e, a, b);
     emitRing(true);
 }
@@ -154,24 +144,20 @@ void GeneralRingWalk::walkCyclic()
 void GeneralRingWalk::walkChains()
 {
     int chains = 0;
-    for (int s = 0; s < m; ++s)
+    chainStarts(ring, starts);
+    for (int s : starts)
     {
-        if (ef[s] < nInternal || direction[s] > 0 || used[s]) continue;
-        ringFaces.assign({ef[s]});
+        if (crossed[s]) continue;
+        ringFaces.clear();
         ringCells.clear();
-        used[s] = true;
-        int i = s;
-        for (;;)
-        {
-            const label cell = cellAfter(i);
-            ringCells.push_back(cell);
-            const int j = nextFace(i, cell);
-            if (j < 0) nonManifold("open cell fan", e, a, b);
-            used[j] = true;
-            i = j;
-            ringFaces.push_back(ef[j]);
-            if (ef[j] >= nInternal) break;
-        }
+        const FanEnd end = walkFan(ring, s, crossed,
+                                   [&](int i)
+                                   {
+                                       ringFaces.push_back(ring.ef[i]);
+                                       if (!isOutside(ring.after(i)))
+                                           ringCells.push_back(ring.after(i));
+                                   });
+        if (end != FanEnd::boundary || ringCells.empty()) nonManifold("open cell fan", e, a, b);
         emitRing(false);
         ++chains;
     }

@@ -1,6 +1,7 @@
 // walkSimpleRings: one internal dual face per primal edge (one per fan on the boundary),
 // walked from the edge links.   out: (nEdges + boundary fans) faces, edge order
 #include "dual/DualAssembly.hpp"
+#include "dual/EdgeRing.hpp"
 
 namespace pd::assembly
 {
@@ -72,6 +73,16 @@ FaceSet sizedRingSet(const ChunkCounts& counts, std::size_t corners)
     return set;
 }
 
+// One edge's links as a Ring (EdgeRing.hpp).
+struct LinkRing
+{
+    const EdgeLink* row;
+    int m;
+    int size() const { return m; }
+    label before(int j) const { return row[j].before; }
+    label after(int j) const { return row[j].after; }
+};
+
 // One chunk's walk: writes its faces into the ring set from its counted start on.
 struct SimpleRingWalk
 {
@@ -79,15 +90,15 @@ struct SimpleRingWalk
     const std::vector<Edge>& edges;
     const DualPoints& points;
     FaceSet& set;
-    std::size_t face, value;           // where the next face and its values go
-    std::size_t faceEnd, valueEnd;     // the chunk's counted end
-    label nonManifoldEdges = 0;        // boundary edges with several fans
-    std::vector<label> loop{};         // the face being walked
-    std::vector<std::size_t> starts{}; // a boundary edge's links from the outside
+    std::size_t face, value;       // where the next face and its values go
+    std::size_t faceEnd, valueEnd; // the chunk's counted end
+    label nonManifoldEdges = 0;    // boundary edges with several fans
+    std::vector<label> loop{};     // the face being walked
+    std::vector<int> starts{};     // a boundary edge's links from the outside
+    std::vector<char> crossed{};   // the edge's links crossed so far
     // The edge being walked and its links.
     label e = 0, a = 0, b = 0;
-    const EdgeLink* row = nullptr;
-    int m = 0;
+    LinkRing ring{nullptr, 0};
 
     // `loop` as the next face. The counts came from the links; a walk that disagrees is
     // caught at the edge's end at the latest, but must not write past the chunk meanwhile.
@@ -104,21 +115,14 @@ struct SimpleRingWalk
         ++face;
     }
 
-    // The link that leaves `cell`, or -1.
-    int leaving(label cell) const
-    {
-        for (int j = 0; j < m; ++j)
-            if (row[j].before == cell) return j;
-        return -1;
-    }
-
     void walkEdge(const EdgeLinks& links, label edge)
     {
         e = edge;
         a = edges[e].start;
         b = edges[e].end;
-        row = links.links.data() + links.offsets[e];
-        m = static_cast<int>(links.offsets[e + 1] - links.offsets[e]);
+        ring = {links.links.data() + links.offsets[e],
+                static_cast<int>(links.offsets[e + 1] - links.offsets[e])};
+        crossed.assign(static_cast<std::size_t>(ring.m), 0);
         if (!(cls.edgeFlags[e] & boundaryEdge))
             walkCyclic();
         else
@@ -129,22 +133,16 @@ struct SimpleRingWalk
     // links were filled in.
     void walkCyclic()
     {
+        const int m = ring.m;
         int start = 0;
         for (int j = 1; j < m; ++j)
-            if (row[j].after < row[start].after) start = j;
-        if (m < 3 || isOutside(row[start].after)) nonManifold("fewer than 3 cells", e, a, b);
+            if (ring.after(j) < ring.after(start)) start = j;
+        if (m < 3 || isOutside(ring.after(start))) nonManifold("fewer than 3 cells", e, a, b);
         loop.clear();
-        int j = start;
-        for (int step = 0; step < m; ++step)
-        {
-            const label cell = row[j].after;
-            loop.push_back(cell);
-            j = leaving(cell);
-            if (j < 0) nonManifold("open cell fan", e, a, b);
-            if (j == start) break;
-        }
-        if (j != start || static_cast<int>(loop.size()) != m)
-            nonManifold("several cell fans", e, a, b);
+        const FanEnd end =
+            walkFan(ring, start, crossed, [&](int j) { loop.push_back(ring.after(j)); });
+        if (end != FanEnd::closed) nonManifold("open cell fan", e, a, b);
+        if (static_cast<int>(loop.size()) != m) nonManifold("several cell fans", e, a, b);
         emit(a, b);
     }
 
@@ -152,36 +150,30 @@ struct SimpleRingWalk
     // order of those faces.
     void walkChains()
     {
-        starts.clear();
-        for (int j = 0; j < m; ++j)
-            if (isOutside(row[j].before)) starts.push_back(static_cast<std::size_t>(j));
-        std::sort(starts.begin(), starts.end(),
-                  [&](std::size_t x, std::size_t y) { return row[x].before > row[y].before; });
+        chainStarts(ring, starts);
         int visited = 0;
-        for (std::size_t s : starts)
+        for (int s : starts)
         {
-            loop.assign({points.boundaryFaceBase + outsideFace(row[s].before)});
-            int j = static_cast<int>(s);
-            ++visited;
-            for (int step = 0;; ++step)
-            {
-                const label cell = row[j].after;
-                if (isOutside(cell) || step == m) nonManifold("open cell fan", e, a, b);
-                loop.push_back(cell);
-                j = leaving(cell);
-                if (j < 0) nonManifold("open cell fan", e, a, b);
-                ++visited;
-                if (isOutside(row[j].after))
-                {
-                    loop.push_back(points.boundaryFaceBase + outsideFace(row[j].after));
-                    break;
-                }
-            }
+            loop.assign({points.boundaryFaceBase + outsideFace(ring.before(s))});
+            const FanEnd end =
+                walkFan(ring, s, crossed,
+                        [&](int j)
+                        {
+                            const label cell = ring.after(j);
+                            if (!isOutside(cell))
+                                loop.push_back(cell);
+                            else if (j == s)
+                                nonManifold("open cell fan", e, a, b);
+                            else
+                                loop.push_back(points.boundaryFaceBase + outsideFace(cell));
+                            ++visited;
+                        });
+            if (end != FanEnd::boundary) nonManifold("open cell fan", e, a, b);
             if (points.edgeMidpoint[e] != NO_INDEX) loop.push_back(points.edgeMidpoint[e]);
             emit(a, b);
         }
         if (starts.empty()) nonManifold("no boundary face starts a fan", e, a, b);
-        if (visited != m) nonManifold("several cell fans", e, a, b);
+        if (visited != ring.m) nonManifold("several cell fans", e, a, b);
         if (starts.size() > 1) ++nonManifoldEdges;
     }
 };

@@ -1,0 +1,68 @@
+#pragma once
+// EdgeRing: the walk round the ring of cells about one primal edge, link by link (in the spirit
+// of OpenFOAM's edgeFaceCirculator), shared by walkSimpleRings and walkGeneralRings.
+//   Ring: size() links, link j crossing from cell before(j) into after(j) (outsideCode(b) for
+//   boundary face b);   crossed: (size()) the links already crossed.
+// The two walkers differ only in where their links come from and what they make of them: the
+// simple rings read EdgeLinks (no faces, no edgeFaces: the fast path builds neither) and start a
+// cyclic ring at its lowest cell; the general rings read the edge's faces (they need each face's
+// dual point for the cuts and inserted centres) and start at the edge's first face. Either start
+// is what the faces were written with, so each is kept. Internal to src/dual.
+#include "dual/EdgeLinks.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace pd::assembly
+{
+
+// How a fan's walk ended: back at its first link (an internal edge's ring), through a
+// boundary face (a boundary edge's chain), or at a cell with no way on (not a manifold ring).
+enum class FanEnd
+{
+    closed,
+    boundary,
+    open
+};
+
+// The first link not yet crossed that leaves `cell`, or -1.
+template <class Ring>
+int leavingLink(const Ring& ring, const std::vector<char>& crossed, label cell)
+{
+    const int m = ring.size();
+    for (int j = 0; j < m; ++j)
+        if (!crossed[j] && ring.before(j) == cell) return j;
+    return -1;
+}
+
+// Walks one fan from link `start` (not yet crossed), crossing into each cell and out through
+// the link that leaves it: visit(j) for every link crossed, `start` first. Ends after a link
+// into the outside, or where the only way on is `start` again; each link is crossed once.
+template <class Ring, class Visit>
+FanEnd walkFan(const Ring& ring, int start, std::vector<char>& crossed, Visit&& visit)
+{
+    int j = start;
+    for (;;)
+    {
+        crossed[j] = 1;
+        visit(j);
+        const label cell = ring.after(j);
+        if (isOutside(cell)) return FanEnd::boundary;
+        const int next = leavingLink(ring, crossed, cell);
+        if (next < 0) return ring.before(start) == cell ? FanEnd::closed : FanEnd::open;
+        j = next;
+    }
+}
+
+// The links a boundary edge's chains start from (entering from the outside), in the order of
+// their boundary faces, so the chains do not depend on the order the links are listed in.
+template <class Ring> void chainStarts(const Ring& ring, std::vector<int>& starts)
+{
+    starts.clear();
+    for (int j = 0; j < ring.size(); ++j)
+        if (isOutside(ring.before(j))) starts.push_back(j);
+    std::sort(starts.begin(), starts.end(),
+              [&](int x, int y) { return ring.before(x) > ring.before(y); });
+}
+
+} // namespace pd::assembly
