@@ -315,7 +315,6 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
                                                       : CentreRule::hybrid;
     dualOptions.preserveBoundary = s.boundary == "preserve";
     dualOptions.repair = !s.noRepair;
-    try
     {
         PartitionOptions partition;
         partition.regions = s.regionsMode != "ignore";
@@ -327,14 +326,6 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
         out.regionMeshes = std::move(parts.regionMeshes);
         out.regionMeshNames = std::move(parts.regionNames);
         out.partitionNotes = std::move(parts.notes);
-    }
-    catch (const InputError& e)
-    {
-        // The dual builder knows the mesh, not the file it came from.
-        const std::string prefix = e.file() + ": ";
-        const std::string what = e.what();
-        throw InputError(s.input, 0,
-                         what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
     }
     primalCounts.edges = out.dualReport.primalEdges > 0 ? out.dualReport.primalEdges
                                                         : static_cast<long>(primal.edges().size());
@@ -551,7 +542,8 @@ int reportFailingCells(const RunResult& result, const Settings& s)
     return 3;
 }
 
-// Read, dual, write, summary. Throws InputError for bad input. Returns the exit status.
+// Read, dual, write, summary. Throws InputError for bad input, TopologyError for a mesh the
+// dual builder cannot dual. Returns the exit status.
 int run(const Settings& s)
 {
     StageTimer timer(!s.quiet);
@@ -627,6 +619,12 @@ int main(int argc, char** argv)
     catch (const InputError& e)
     {
         std::cerr << "polyDual: error: " << e.what() << "\n";
+        return 1;
+    }
+    catch (const TopologyError& e)
+    {
+        // The dual builder knows the mesh, not the file it came from.
+        std::cerr << "polyDual: error: " << settings.input << ": " << e.what() << "\n";
         return 1;
     }
     catch (const std::exception& e)

@@ -1,6 +1,7 @@
 #pragma once
 // Errors: InputError for bad input files (reported as "file:line: message", exit 1),
-// UsageError for bad command lines (exit 2).
+// TopologyError for a mesh the dual builder cannot dual (reported against the input it came
+// from, exit 1), UsageError for bad command lines (exit 2).
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,13 @@ class InputError : public std::runtime_error
     }
     std::string file_;
     long line_;
+};
+
+// The builder knows the mesh, not the file it was read from: the caller names the input.
+class TopologyError : public std::runtime_error
+{
+  public:
+    using std::runtime_error::runtime_error;
 };
 
 class UsageError : public std::runtime_error

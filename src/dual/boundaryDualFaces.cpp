@@ -101,8 +101,7 @@ void BoundaryFanWalk::walk(std::size_t start, bool wedge)
         c = d;
     }
     if (loop.size() < 3)
-        throw InputError("primal mesh", 0,
-                         "degenerate dual boundary face at point " + std::to_string(p));
+        throw TopologyError("degenerate dual boundary face at point " + std::to_string(p));
     appendFace(out, loop, dualCell(p, primal.owner[corners[start].face]), NO_INDEX,
                facePatch[corners[start].face - nInternal]);
 }

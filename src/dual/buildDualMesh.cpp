@@ -30,9 +30,8 @@ std::vector<label> patchOfEachBoundaryFace(const PolyMesh& primal)
     std::vector<label> facePatch = primal.boundaryFacePatch();
     for (label b = 0; b < primal.nBoundaryFaces(); ++b)
         if (facePatch[b] == NO_INDEX)
-            throw InputError("primal mesh", 0,
-                             "boundary face " + std::to_string(primal.nInternalFaces() + b) +
-                                 " is in no patch");
+            throw TopologyError("boundary face " + std::to_string(primal.nInternalFaces() + b) +
+                                " is in no patch");
     return facePatch;
 }
 
@@ -184,27 +183,21 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
         }
     }
     // Face-connected components of each group.
-    std::vector<int> component(cells.size());
-    std::iota(component.begin(), component.end(), 0);
-    auto root = [&](int x)
-    {
-        while (component[x] != x) x = component[x] = component[component[x]];
-        return x;
-    };
+    UnionFind components(cells.size());
     auto indexOf = [&](label c)
     { return int(std::lower_bound(cells.begin(), cells.end(), c) - cells.begin()); };
     for (label f : primal.pointFaces()[p])
     {
         if (f >= nInternal) continue;
         const int x = indexOf(primal.owner[f]), y = indexOf(primal.neighbour[f]);
-        if (group[x] == group[y]) component[root(x)] = root(y);
+        if (group[x] == group[y]) components.unite(x, y);
     }
     std::vector<label> sector(cells.size());
     std::vector<label> number(cells.size(), NO_INDEX);
     label nSectors = 0;
     for (std::size_t c = 0; c < cells.size(); ++c)
     {
-        const int r = root(int(c));
+        const label r = components.find(int(c));
         if (number[r] == NO_INDEX) number[r] = nSectors++;
         sector[c] = number[r];
     }

@@ -19,10 +19,9 @@ CellSplit unsplit(label nPoints)
 
 void nonManifold(const std::string& what, label e, label a, label b)
 {
-    throw InputError("primal mesh", 0,
-                     what + " around edge " + std::to_string(e) + " (points " + std::to_string(a) +
-                         ", " + std::to_string(b) +
-                         "): the mesh is not a valid manifold volume mesh");
+    throw TopologyError(what + " around edge " + std::to_string(e) + " (points " +
+                        std::to_string(a) + ", " + std::to_string(b) +
+                        "): the mesh is not a valid manifold volume mesh");
 }
 
 // Numbered first, placed second: the numbers fix the dual points' order (cell centres,

@@ -1,8 +1,8 @@
 // Fuzz targets for the readers, one per PD_FUZZ_TARGET_<name> definition: msh (Gmsh 2.2/4.1,
 // ASCII and binary), netgenVol, netgenNeutral, polyMesh (ASCII/binary, plain or gzip). Each
 // input goes through what polyDual does with a file: read, convert to face addressing and, for
-// small meshes, build the dual. Clear input errors (pd::InputError) are the expected outcome;
-// anything else (another exception, a sanitizer report, a hang) is a finding.
+// small meshes, build the dual. Clear input errors (pd::InputError, pd::TopologyError) are the
+// expected outcome; anything else (another exception, a sanitizer report, a hang) is a finding.
 #include "core/Error.hpp"
 #include "dual/DualMesh.hpp"
 #include "io/readMesh.hpp"
@@ -83,6 +83,11 @@ void convert(const std::string& path)
     {
         static const bool verbose = std::getenv("PD_FUZZ_VERBOSE") != nullptr;
         if (verbose) std::printf("  input error: %s\n", e.what());
+    }
+    catch (const pd::TopologyError& e)
+    {
+        static const bool verbose = std::getenv("PD_FUZZ_VERBOSE") != nullptr;
+        if (verbose) std::printf("  topology error: %s\n", e.what());
     }
 }
 
