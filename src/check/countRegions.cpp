@@ -1,36 +1,22 @@
 #include "check/checks.hpp"
-
-#include <numeric>
+#include "core/UnionFind.hpp"
 
 namespace pd::check
 {
 
 RegionsReport countRegions(const PolyMesh& mesh)
 {
-    // Union-find over internal faces, then regions numbered in order of their lowest cell.
+    // Union-find over internal faces, then regions numbered in order of their lowest cell (so
+    // the numbers do not depend on which cell is a set's representative).
     const label nCells = mesh.nCells();
-    std::vector<label> parent(nCells);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](label c)
-    {
-        while (parent[c] != c)
-        {
-            parent[c] = parent[parent[c]];
-            c = parent[c];
-        }
-        return c;
-    };
-    for (label f = 0; f < mesh.nInternalFaces(); ++f)
-    {
-        const label a = find(mesh.owner[f]), b = find(mesh.neighbour[f]);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    UnionFind sets(static_cast<std::size_t>(nCells));
+    for (label f = 0; f < mesh.nInternalFaces(); ++f) sets.unite(mesh.owner[f], mesh.neighbour[f]);
     RegionsReport r;
     r.cellRegion.assign(nCells, NO_INDEX);
     std::vector<label> regionOfRoot(nCells, NO_INDEX);
     for (label c = 0; c < nCells; ++c)
     {
-        const label root = find(c);
+        const label root = sets.find(c);
         if (regionOfRoot[root] == NO_INDEX) regionOfRoot[root] = r.nRegions++;
         r.cellRegion[c] = regionOfRoot[root];
     }
