@@ -1,8 +1,8 @@
 #pragma once
 // Per-cell validity of a (dual) mesh by the figures checkMesh counts and CFD solvers need:
 // positive cell volumes and face pyramids, non-orthogonality and skewness below limits.
-// Used by the dual builder to find the cells to repair; formulas as checkMesh's (see
-// formats/openfoam-polymesh.md).
+// Used by the dual builder to find the cells to repair; formulas as checkMesh's (OpenFOAM's
+// primitiveMeshTools and polyMeshTools, as src/check has them).
 #include "mesh/PolyMesh.hpp"
 
 #include <cstdint>

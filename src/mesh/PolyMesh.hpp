@@ -94,7 +94,8 @@ class PolyMesh
     const labelCompactList& cellFaces() const;  // (nCells) faces of the cell
     const labelCompactList& cellPoints() const; // (nCells) points of the cell
 
-    // Derived geometry (OpenFOAM's formulas, see ../shared/formats/openfoam-polymesh.md).
+    // Derived geometry (OpenFOAM's formulas: primitiveMeshFaceCentresAndAreas and
+    // primitiveMeshCellCentresAndVols).
     const std::vector<Vec3>& faceCentres() const;   // (nFaces)
     const std::vector<Vec3>& faceAreas() const;     // (nFaces) area vectors
     const std::vector<Vec3>& cellCentres() const;   // (nCells)
@@ -110,12 +111,17 @@ class PolyMesh
 
     // Drops every cached derived quantity (call after changing the primary arrays).
     void clearDerived();
-    // Drops every cache; const because caches are not the mesh (they are rebuilt on demand).
-    // References obtained from the getters before the call dangle after it.
+    // Drops every cache to lower the peak memory (the dual builder calls it on the primal it
+    // was given as const once it has read all it needs). The mesh itself is unchanged, so the
+    // const holds for what the mesh is; it does not hold for what the getters handed out:
+    // references obtained before the call dangle after it, and the call must not run while
+    // another thread uses the mesh.
     void releaseDerived() const;
 
   private:
     struct Derived;
+    // Mutable because the caches are not the mesh: the const getters fill them on first use and
+    // releaseDerived() empties them, neither changing a primary array.
     mutable std::unique_ptr<Derived> derived_;
     Derived& derived() const;
 };
