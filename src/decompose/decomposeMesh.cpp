@@ -1,4 +1,5 @@
 #include "decompose/decomposeMesh.hpp"
+#include "core/PackedId.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>
@@ -96,12 +97,13 @@ void decomposeZones(const PolyMesh& mesh, const std::vector<label>& cellProc,
         out.mesh.cellZones.push_back(std::move(local));
     }
     if (mesh.faceZones.empty()) return;
-    // Local face i as i, or -1 - i where it is reversed; labelMax where p does not hold it.
+    // Local face i and whether it is reversed (OrientedIndex codes); labelMax where p does not
+    // hold it.
     std::vector<label> localFace(mesh.nFaces(), labelMax);
     for (std::size_t i = 0; i < out.faceProcAddressing.size(); ++i)
     {
         const label a = out.faceProcAddressing[i];
-        localFace[std::abs(a) - 1] = a > 0 ? static_cast<label>(i) : -1 - static_cast<label>(i);
+        localFace[std::abs(a) - 1] = OrientedIndex::of(static_cast<label>(i), a < 0).code;
     }
     for (const Zone& zone : mesh.faceZones)
     {
@@ -111,8 +113,9 @@ void decomposeZones(const PolyMesh& mesh, const std::vector<label>& cellProc,
             const label l = localFace[zone.labels[i]];
             if (l == labelMax) continue;
             const bool flip = i < zone.flipMap.size() && zone.flipMap[i];
-            local.labels.push_back(l >= 0 ? l : -1 - l);
-            local.flipMap.push_back(l >= 0 ? flip : !flip);
+            const OrientedIndex face{l};
+            local.labels.push_back(face.index());
+            local.flipMap.push_back(face.reversed() ? !flip : flip);
         }
         out.mesh.faceZones.push_back(std::move(local));
     }

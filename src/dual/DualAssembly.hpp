@@ -6,6 +6,8 @@
 // Internal to src/dual.
 #include "core/Assert.hpp"
 #include "core/Error.hpp"
+#include "core/Mask.hpp"
+#include "core/PackedId.hpp"
 #include "core/Profile.hpp"
 #include "dual/Classification.hpp"
 #include "dual/DualMesh.hpp"
@@ -26,8 +28,7 @@ struct DualInputs
 {
     Classification cls;
     bool recordOrigins = false;
-    const std::vector<std::uint8_t>* cutFaces =
-        nullptr;                       // internal surfaces (DualOptions::cutFaces)
+    const Mask* cutFaces = nullptr;    // internal surfaces (DualOptions::cutFaces)
     std::vector<Vec3> cellCentres;     // (nCells) central points
     std::vector<Vec3> boundaryCentres; // (nBoundaryFaces) central points
     std::optional<EdgeLinks>
@@ -119,6 +120,11 @@ template <class Body> void forEachChunk(int n, Body&& body)
         if (error) std::rethrow_exception(error);
 }
 
+// A dual face's vertex that is edge e's midpoint, not numbered yet (cut rings are walked in
+// parallel; their midpoints are numbered after the walk, in edge order, then joinFaceSets puts
+// them in).
+using PendingMidpoint = NegativeCode<struct PendingMidpointTag>;
+
 inline void appendFace(FaceSet& out, const std::vector<label>& loop, label back, label front,
                        label patch)
 {
@@ -146,16 +152,16 @@ FaceSet walkSimpleRings(const PolyMesh& primal, const Classification& cls, const
 
 // Stage 2 otherwise: the ring of cells around each edge, walked through the faces, split into
 // one dual face per pair of dual cells it separates. sets: (nChunks) the faces of each chunk
-// of edges; a cut midpoint not yet numbered is the placeholder -2 - e, flagged in
+// of edges; a cut midpoint not yet numbered is the placeholder PendingMidpoint{e}, flagged in
 // needsMidpoint (nEdges). nonManifold: (nChunks) boundary edges with several fans.
 void walkGeneralRings(const PolyMesh& primal, const Classification& cls, const DualCellOf& dualCell,
-                      const DualPoints& points, std::vector<FaceSet>& sets,
-                      std::vector<char>& needsMidpoint, std::vector<label>& nonManifold);
+                      const DualPoints& points, std::vector<FaceSet>& sets, Mask& needsMidpoint,
+                      std::vector<label>& nonManifold);
 
 // Stage 3: the faces between the dual cells of a multi-cell point (the chained kites of the
 // primal faces between its sectors). Appends the midpoints they need to `points`.
 FaceSet kiteFaces(const PolyMesh& primal, const DualCellOf& dualCell, DualPoints& points,
-                  const std::vector<std::uint8_t>* cutFaces);
+                  const Mask* cutFaces);
 
 // Stage 4: the dual boundary faces around each boundary point, split into wedges at split
 // edges. facePatch: (nBoundaryFaces) patch of each primal boundary face; sets: (nChunks) the
@@ -165,7 +171,7 @@ void boundaryDualFaces(const PolyMesh& primal, const Classification& cls,
                        const std::vector<label>& facePatch, std::vector<FaceSet>& sets);
 
 // Stage 5: `first` (the simple rings, in place) followed by every set of `parts` in order, the
-// placeholders -2 - e replaced by edgeMidpoint[e]. The parts are emptied.
+// placeholders PendingMidpoint{e} replaced by edgeMidpoint[e]. The parts are emptied.
 FaceSet joinFaceSets(FaceSet&& first, const std::vector<FaceSet*>& parts,
                      const std::vector<label>& edgeMidpoint);
 

@@ -1,6 +1,7 @@
 #pragma once
 // The polyhedral dual of a face-addressed mesh (thesis chapter 3): one cell per primal point,
 // one internal face per primal edge, boundary faces per primal boundary point and patch region.
+#include "core/Mask.hpp"
 #include "dual/Classification.hpp"
 #include "dual/DualQuality.hpp"
 #include "geometry/Simplex.hpp"
@@ -39,7 +40,7 @@ struct DualOptions
     // (primal nFaces or empty) internal faces the dual must not cross: internal surfaces.
     // The dual cells of the points on them are split into the two sides (multi-cell points),
     // the sides separated by the kites of the cut faces (see sectorsAlongCuts).
-    std::vector<std::uint8_t> cutFaces;
+    Mask cutFaces;
 };
 
 // Where a dual point comes from. cellCentre: a = primal cell; faceCentre: a = primal face

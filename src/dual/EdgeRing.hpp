@@ -8,6 +8,7 @@
 // cyclic ring at its lowest cell; the general rings read the edge's faces (they need each face's
 // dual point for the cuts and inserted centres) and start at the edge's first face. Either start
 // is what the faces were written with, so each is kept. Internal to src/dual.
+#include "core/Mask.hpp"
 #include "dual/EdgeLinks.hpp"
 
 #include <algorithm>
@@ -26,8 +27,7 @@ enum class FanEnd
 };
 
 // The first link not yet crossed that leaves `cell`, or -1.
-template <class Ring>
-int leavingLink(const Ring& ring, const std::vector<char>& crossed, label cell)
+template <class Ring> int leavingLink(const Ring& ring, const Mask& crossed, label cell)
 {
     const int m = ring.size();
     for (int j = 0; j < m; ++j)
@@ -39,7 +39,7 @@ int leavingLink(const Ring& ring, const std::vector<char>& crossed, label cell)
 // the link that leaves it: visit(j) for every link crossed, `start` first. Ends after a link
 // into the outside, or where the only way on is `start` again; each link is crossed once.
 template <class Ring, class Visit>
-FanEnd walkFan(const Ring& ring, int start, std::vector<char>& crossed, Visit&& visit)
+FanEnd walkFan(const Ring& ring, int start, Mask& crossed, Visit&& visit)
 {
     int j = start;
     for (;;)

@@ -1,5 +1,6 @@
 #pragma once
 // Sides of the dual cells of points on internal surfaces (the dual's cut faces).
+#include "core/Mask.hpp"
 #include "mesh/PolyMesh.hpp"
 
 #include <cstdint>
@@ -16,10 +17,7 @@ namespace pd
 // whose faces are flagged in `extension` (nFaces), and the point in `onFreeEdge` (nPoints: its
 // dual cells' faces on and beyond the surface meet at it). Rows are empty for points off the cuts
 // and for points no two-sided split was found for (counted in `unsplit`).
-std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
-                                                 const std::vector<std::uint8_t>& cutFaces,
-                                                 std::vector<std::uint8_t>& extension,
-                                                 std::vector<std::uint8_t>& onFreeEdge,
-                                                 label& unsplit);
+std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal, const Mask& cutFaces,
+                                                 Mask& extension, Mask& onFreeEdge, label& unsplit);
 
 } // namespace pd

@@ -72,7 +72,7 @@ PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
     FaceSet ringSet;
     std::vector<FaceSet> chunkSets(nChunks);
     std::vector<label> chunkNonManifold(nChunks, 0);
-    std::vector<char> needsMidpoint(nEdges, 0);
+    Mask needsMidpoint(nEdges, 0);
     {
         PD_PROFILE("edge rings");
         if (simpleRings)

@@ -30,11 +30,12 @@ FaceSet joinFaceSets(FaceSet&& first, const std::vector<FaceSet*>& parts,
         const std::size_t f0 = faceStart[i], v0 = valueStart[i];
         for (std::size_t k = 1; k < c.faces.offsets.size(); ++k)
             set.faces.offsets[f0 + k] = static_cast<label>(v0) + c.faces.offsets[k];
-        // Placeholders -2 - e of the edge rings become the midpoints allocated since.
+        // The edge rings' placeholders become the midpoints allocated since.
         for (std::size_t k = 0; k < c.faces.values.size(); ++k)
         {
             const label v = c.faces.values[k];
-            set.faces.values[v0 + k] = v < NO_INDEX ? edgeMidpoint[-2 - v] : v;
+            set.faces.values[v0 + k] =
+                PendingMidpoint::holds(v) ? edgeMidpoint[PendingMidpoint::of(v).index] : v;
         }
         std::copy(c.backCell.begin(), c.backCell.end(), set.backCell.begin() + f0);
         std::copy(c.frontCell.begin(), c.frontCell.end(), set.frontCell.begin() + f0);

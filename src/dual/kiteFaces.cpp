@@ -19,7 +19,7 @@ struct Kite
 // The kites of the primal faces at p whose two cells are in different sectors, oriented from
 // the lower dual cell to the higher, sorted by sector pair, surface flag and start.
 void kitesAt(const PolyMesh& primal, const DualCellOf& dualCell, DualPoints& points,
-             const std::vector<std::uint8_t>* cutFaces, label p, std::vector<Kite>& kites)
+             const Mask* cutFaces, label p, std::vector<Kite>& kites)
 {
     const label nInternal = primal.nInternalFaces();
     const auto& pointFaces = primal.pointFaces();
@@ -99,7 +99,7 @@ void chainKites(const std::vector<Kite>& kites, std::size_t g, std::size_t h, la
 // follows the cut surface. Serial: few points are multi-cell, and the midpoints they number
 // are appended in point order.
 FaceSet kiteFaces(const PolyMesh& primal, const DualCellOf& dualCell, DualPoints& points,
-                  const std::vector<std::uint8_t>* cutFaces)
+                  const Mask* cutFaces)
 {
     FaceSet out;
     std::vector<label> loop;

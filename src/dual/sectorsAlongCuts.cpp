@@ -19,8 +19,7 @@ namespace
 // Groups of the cells around p (local indices into `cells`) joined across the faces at p that
 // are not cut; returns the number of groups, `side` the group of each cell.
 int groupCells(const PolyMesh& primal, std::span<const label> cells,
-               const std::vector<label>& faces, const std::vector<char>& cut,
-               std::vector<label>& side)
+               const std::vector<label>& faces, const Mask& cut, std::vector<label>& side)
 {
     const label nInternal = primal.nInternalFaces();
     UnionFind sets(cells.size());
@@ -64,8 +63,7 @@ struct CutPath
     Vec3 normal;
 };
 
-CutPath cutPathAt(const PolyMesh& primal, label p, const std::vector<label>& faces,
-                  const std::vector<char>& cut)
+CutPath cutPathAt(const PolyMesh& primal, label p, const std::vector<label>& faces, const Mask& cut)
 {
     CutPath out;
     std::vector<std::pair<label, int>> degree; // (neighbour, cut faces at it)
@@ -134,8 +132,7 @@ struct LinkGraph
 // other side (beyond the free edge), not over the surface, so faces whose centre lies over the
 // wedge cost extra.
 LinkGraph closingGraph(const PolyMesh& primal, label p, const std::vector<label>& faces,
-                       const std::vector<char>& cut, const Vec3& normal,
-                       const std::vector<label>& ends)
+                       const Mask& cut, const Vec3& normal, const std::vector<label>& ends)
 {
     const label nInternal = primal.nInternalFaces();
     const Vec3& x = primal.points[p];
@@ -192,8 +189,8 @@ LinkGraph closingGraph(const PolyMesh& primal, label p, const std::vector<label>
 // Dijkstra over the link graph from `source` to the first node isTarget accepts, avoiding the
 // forbidden nodes: the face slots of the path into `path`; false when no target is reached.
 template <class IsTarget>
-bool cheapestPath(const LinkGraph& g, label source, IsTarget&& isTarget,
-                  const std::vector<char>& forbidden, std::vector<std::size_t>& path)
+bool cheapestPath(const LinkGraph& g, label source, IsTarget&& isTarget, const Mask& forbidden,
+                  std::vector<std::size_t>& path)
 {
     std::vector<double> cost(g.nodes.size(), std::numeric_limits<double>::infinity());
     std::vector<std::size_t> via(g.nodes.size(), g.links.size());
@@ -245,7 +242,7 @@ bool cheapestPath(const LinkGraph& g, label source, IsTarget&& isTarget,
 // from the rim (the surface's edge in the wall) to the free edge's neighbour: the closing path
 // runs from there to any other rim point. False when no closing path is found.
 bool closingPathAt(const PolyMesh& primal, label p, const std::vector<label>& faces,
-                   const std::vector<char>& cut, bool onBoundary, std::vector<std::size_t>& path)
+                   const Mask& cut, bool onBoundary, std::vector<std::size_t>& path)
 {
     CutPath cutPath = cutPathAt(primal, p, faces, cut);
     std::vector<label>& ends = cutPath.ends;
@@ -266,7 +263,7 @@ bool closingPathAt(const PolyMesh& primal, label p, const std::vector<label>& fa
     if (source == NO_INDEX || (!onBoundary && target == NO_INDEX)) return false;
     auto isTarget = [&](label n)
     { return onBoundary ? g.nodes[n] != ends[0] && onRim(g.nodes[n]) : n == target; };
-    std::vector<char> forbidden(g.nodes.size(), 0);
+    Mask forbidden(g.nodes.size(), 0);
     for (label q : cutPath.inner)
         if (const label n = g.node(q); n != NO_INDEX) forbidden[n] = 1;
     return cheapestPath(g, source, isTarget, forbidden, path);
@@ -274,11 +271,8 @@ bool closingPathAt(const PolyMesh& primal, label p, const std::vector<label>& fa
 
 } // namespace
 
-std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
-                                                 const std::vector<std::uint8_t>& cutFaces,
-                                                 std::vector<std::uint8_t>& extension,
-                                                 std::vector<std::uint8_t>& onFreeEdge,
-                                                 label& unsplit)
+std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal, const Mask& cutFaces,
+                                                 Mask& extension, Mask& onFreeEdge, label& unsplit)
 {
     const label nPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
@@ -289,7 +283,7 @@ std::vector<std::vector<label>> sectorsAlongCuts(const PolyMesh& primal,
     onFreeEdge.assign(nPoints, 0);
     unsplit = 0;
     std::vector<label> faces, side;
-    std::vector<char> cut;
+    Mask cut;
     std::vector<std::size_t> path;
     for (label p = 0; p < nPoints; ++p)
     {

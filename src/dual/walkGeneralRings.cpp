@@ -55,13 +55,13 @@ struct GeneralRingWalk
     const DualCellOf& dualCell;
     const DualPoints& points;
     FaceSet& out;
-    std::vector<char>& needsMidpoint;
+    Mask& needsMidpoint;
     const label nInternal;
     const bool anySplit;
     label nonManifoldEdges = 0; // boundary edges with several fans
     std::vector<label> loop{};  // the face being emitted
     FaceRing ring{primal, nInternal};
-    std::vector<char> crossed{};
+    Mask crossed{};
     std::vector<int> starts{};
     std::vector<label> ringFaces{}, ringCells{};
     // The edge being walked.
@@ -88,12 +88,12 @@ struct GeneralRingWalk
         PD_ASSERT(x != NO_INDEX); // the driver inserts the centres of all cut faces
         return x;
     }
-    // The edge's midpoint, or the placeholder -2 - e for one numbered after the walk.
+    // The edge's midpoint, or a placeholder for one numbered after the walk.
     label midpointOrPlaceholder()
     {
         if (points.edgeMidpoint[e] != NO_INDEX) return points.edgeMidpoint[e];
         needsMidpoint[e] = 1;
-        return -2 - e;
+        return PendingMidpoint{e}.code();
     }
 
     void walkEdge(label edge);
@@ -277,8 +277,8 @@ void reserveForEdgeRings(FaceSet& out, label nEdgesHere)
 } // namespace
 
 void walkGeneralRings(const PolyMesh& primal, const Classification& cls, const DualCellOf& dualCell,
-                      const DualPoints& points, std::vector<FaceSet>& sets,
-                      std::vector<char>& needsMidpoint, std::vector<label>& nonManifoldEdges)
+                      const DualPoints& points, std::vector<FaceSet>& sets, Mask& needsMidpoint,
+                      std::vector<label>& nonManifoldEdges)
 {
     const auto& edges = primal.edges();
     const auto& edgeFaces = primal.edgeFaces(); // built before the parallel walk reads it

@@ -95,7 +95,7 @@ struct SimpleRingWalk
     label nonManifoldEdges = 0;    // boundary edges with several fans
     std::vector<label> loop{};     // the face being walked
     std::vector<int> starts{};     // a boundary edge's links from the outside
-    std::vector<char> crossed{};   // the edge's links crossed so far
+    Mask crossed{};                // the edge's links crossed so far
     // The edge being walked and its links.
     label e = 0, a = 0, b = 0;
     LinkRing ring{nullptr, 0};

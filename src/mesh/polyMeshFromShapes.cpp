@@ -8,6 +8,7 @@
 #include "core/RawVector.hpp"
 
 #include "core/Error.hpp"
+#include "core/PackedId.hpp"
 #include "core/Threads.hpp"
 
 #include <algorithm>
@@ -25,6 +26,10 @@ namespace pd
 
 namespace
 {
+
+// A surface element in a field whose values >= 0 are CellFace codes (a face occurrence's `who`,
+// a slot's partner).
+using SurfaceElementCode = NegativeCode<struct SurfaceElementTag>;
 
 constexpr ShapeFaces tetFaces{4, {3, 3, 3, 3}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}};
 constexpr ShapeFaces pyramidFaces{
@@ -140,7 +145,7 @@ void flipShape(CellShape shape, std::span<label> v)
 
 // One face occurrence, bucketed by its lowest vertex; the other vertices sorted: the next two
 // packed in `rest01` (one integer compare instead of an array compare), the fourth in `rest2`
-// (NO_INDEX for triangles). `who` >= 0 is 8*cell + local face, < 0 is -1 - element. Labels
+// (NO_INDEX for triangles). `who` >= 0 is a CellFace, < 0 a SurfaceElementCode. Labels
 // are below 2^31, so bit 31 of rest01 is free: it holds the loop's winding (whether the
 // lowest vertex's successor is lower than its predecessor), which two occurrences of one face
 // share only when their cells lie on the same side of it (duplicated or folded elements).
@@ -191,7 +196,7 @@ template <class It> FaceGroup readGroup(It first, It last)
         }
         else
         {
-            if (g.element == NO_INDEX) g.element = -1 - it->who;
+            if (g.element == NO_INDEX) g.element = SurfaceElementCode::of(it->who).index;
             ++g.nElements;
         }
     }
@@ -435,16 +440,17 @@ FaceKeys bucketFaceKeys(const ShapeMesh& shapes, const std::vector<bool>& elemen
                 {
                     label loop[4];
                     for (int i = 0; i < sf.nVertices[f]; ++i) loop[i] = v[sf.vertex[f][i]];
-                    const auto [bucket, key] = faceKeyOf(loop, sf.nVertices[f], 8 * s + f);
+                    const auto [bucket, key] =
+                        faceKeyOf(loop, sf.nVertices[f], CellFace::of(s, f).code);
                     emit(bucket, key);
                 }
                 return;
             }
             const label e = s - nCells;
             if (!elementValid[e]) return;
-            const auto [bucket, key] =
-                faceKeyOf(shapes.boundaryFaces[e].data(),
-                          static_cast<int>(shapes.boundaryFaces.rowSize(e)), -1 - e);
+            const auto [bucket, key] = faceKeyOf(shapes.boundaryFaces[e].data(),
+                                                 static_cast<int>(shapes.boundaryFaces.rowSize(e)),
+                                                 SurfaceElementCode{e}.code());
             emit(bucket, key);
         },
         out.bucketStart, out.keys);
@@ -464,15 +470,15 @@ template <class Visit> void forEachFaceGroup(FaceKey* first, FaceKey* last, Visi
 }
 
 // What lies across each cell-local face ("slot", numbered cell by cell):
-//   partner[slot] >= 0    8 * cell + local face of the cell on the other side
+//   partner[slot] >= 0    CellFace of the cell on the other side
 //   partner[slot] == NO_INDEX   a boundary face no surface element tags (defaultFaces)
-//   partner[slot] <= -2   a boundary face tagged by surface element -2 - partner[slot]
+//   partner[slot] <= -2   a boundary face tagged by a surface element (SurfaceElementCode)
 struct FaceMatch
 {
     std::vector<label> slotStart; // (nCells + 1) each cell's first slot
     std::vector<label> partner;
     std::vector<label> taggedInternal; // surface elements on internal faces (internal surfaces)
-    label slotOf(label who) const { return slotStart[who / 8] + who % 8; }
+    label slotOf(label who) const { return slotStart[CellFace{who}.cell()] + CellFace{who}.face(); }
 };
 
 std::vector<label> cellSlotStart(const ShapeMesh& shapes)
@@ -496,19 +502,21 @@ std::vector<label> cellSlotStart(const ShapeMesh& shapes)
         [&](const FaceGroup& g)
         {
             if (g.nCellFaces > 2)
-                throw InputError(fileName, 0,
-                                 "non-conforming mesh: a face of " +
-                                     elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
-                                     describeElement(shapes, g.cellFace[0] / 8) + " is shared by " +
-                                     std::to_string(g.nCellFaces) +
-                                     " volume elements (expected at most 2: duplicated or "
-                                     "overlapping elements)");
+                throw InputError(
+                    fileName, 0,
+                    "non-conforming mesh: a face of " +
+                        elementName(shapes, inputCell, CellFace{g.cellFace[0]}.cell()) + " " +
+                        describeElement(shapes, CellFace{g.cellFace[0]}.cell()) + " is shared by " +
+                        std::to_string(g.nCellFaces) +
+                        " volume elements (expected at most 2: duplicated or "
+                        "overlapping elements)");
             if (g.overlapping())
                 throw InputError(
                     fileName, 0,
-                    "overlapping elements: " + elementName(shapes, inputCell, g.cellFace[1] / 8) +
-                        " and " + elementName(shapes, inputCell, g.cellFace[0] / 8) + " " +
-                        describeElement(shapes, g.cellFace[0] / 8) +
+                    "overlapping elements: " +
+                        elementName(shapes, inputCell, CellFace{g.cellFace[1]}.cell()) + " and " +
+                        elementName(shapes, inputCell, CellFace{g.cellFace[0]}.cell()) + " " +
+                        describeElement(shapes, CellFace{g.cellFace[0]}.cell()) +
                         " lie on the same side of a shared face (a duplicated or folded element)");
         });
     throw std::logic_error("polyMeshFromShapes: no bad face in the bucket that had one");
@@ -568,7 +576,8 @@ FaceMatch matchFaces(const ShapeMesh& shapes, std::span<const label> inputCell,
                              else
                              {
                                  partner[match.slotOf(g.cellFace[0])] =
-                                     g.element == NO_INDEX ? NO_INDEX : -2 - g.element;
+                                     g.element == NO_INDEX ? NO_INDEX
+                                                           : SurfaceElementCode{g.element}.code();
                                  nDefault += g.element == NO_INDEX ? 1 : 0;
                                  nUnmatched += g.nElements > 1 ? g.nElements - 1 : 0;
                              }
@@ -581,7 +590,7 @@ FaceMatch matchFaces(const ShapeMesh& shapes, std::span<const label> inputCell,
     return match;
 }
 
-// The faces in OpenFOAM order, as the owner's 8 * cell + local face (faceWho), and where each
+// The faces in OpenFOAM order, as the owner's CellFace (faceWho), and where each
 // patch starts (the last patch is defaultFaces).
 struct FaceOrder
 {
@@ -603,7 +612,7 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
     {
         const label across = partner[s];
         if (across < 0) return false;
-        const label other = across / 8;
+        const label other = CellFace{across}.cell();
         return other > c || (other == c && slotOf(across) > s); // a cell facing itself: once
     };
     // Per cell, its owned internal faces and its boundary faces: counted in parallel, so the
@@ -631,14 +640,19 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
     const label defaultPatch = static_cast<label>(shapes.patchNames.size());
     const label nPatches = defaultPatch + 1;
     auto patchOfSlot = [&](label s)
-    { return partner[s] == NO_INDEX ? defaultPatch : shapes.boundaryPatch[-2 - partner[s]]; };
-    std::vector<label> boundaryWho(boundaryStart.back()); // 8 * cell + local face, in cell order
+    {
+        return partner[s] == NO_INDEX
+                   ? defaultPatch
+                   : shapes.boundaryPatch[SurfaceElementCode::of(partner[s]).index];
+    };
+    std::vector<label> boundaryWho(boundaryStart.back()); // CellFace codes, in cell order
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
         label at = boundaryStart[c];
         for (label s = slotStart[c]; s < slotStart[c + 1]; ++s)
-            if (partner[s] < 0) boundaryWho[at++] = 8 * c + (s - slotStart[c]);
+            if (partner[s] < 0)
+                boundaryWho[at++] = CellFace::of(c, static_cast<int>(s - slotStart[c])).code;
     }
     std::vector<label>& patchStart = out.patchStart;
     patchStart.assign(nPatches + 1, 0);
@@ -656,10 +670,10 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
             if (ownsFace(c, s))
             {
                 // Insertion by neighbour (a handful of faces per cell).
-                const label who = 8 * c + (s - slotStart[c]);
-                const label key = partner[s] / 8;
+                const label who = CellFace::of(c, static_cast<int>(s - slotStart[c])).code;
+                const label key = CellFace{partner[s]}.cell();
                 label* j = last++;
-                for (; j > first && partner[slotOf(j[-1])] / 8 > key; --j) *j = j[-1];
+                for (; j > first && CellFace{partner[slotOf(j[-1])]}.cell() > key; --j) *j = j[-1];
                 *j = who;
             }
     }
@@ -675,7 +689,7 @@ PolyMesh meshFaces(const ShapeMesh& shapes, const FaceMatch& match, const FaceOr
     const label nFaces = static_cast<label>(order.faceWho.size());
     const label nInternal = order.nInternal;
     auto faceSize = [&](label who)
-    { return shapeFaces(shapes.cellShape[who / 8]).nVertices[who % 8]; };
+    { return shapeFaces(shapes.cellShape[CellFace{who}.cell()]).nVertices[CellFace{who}.face()]; };
     PolyMesh mesh;
     mesh.faces.offsets.resize(nFaces + 1);
     mesh.faces.offsets[0] = 0;
@@ -689,14 +703,14 @@ PolyMesh meshFaces(const ShapeMesh& shapes, const FaceMatch& match, const FaceOr
     for (label i = 0; i < nFaces; ++i)
     {
         const label who = order.faceWho[i];
-        const label c = who / 8;
-        const int f = who % 8;
+        const label c = CellFace{who}.cell();
+        const int f = CellFace{who}.face();
         const ShapeFaces& sf = shapeFaces(shapes.cellShape[c]);
         const auto v = shapes.cellVertices[c];
         label* out = mesh.faces.values.data() + mesh.faces.offsets[i];
         for (int k = 0; k < sf.nVertices[f]; ++k) out[k] = v[sf.vertex[f][k]];
         mesh.owner[i] = c;
-        if (i < nInternal) mesh.neighbour[i] = match.partner[match.slotOf(who)] / 8;
+        if (i < nInternal) mesh.neighbour[i] = CellFace{match.partner[match.slotOf(who)]}.cell();
     }
     return mesh;
 }
@@ -835,7 +849,8 @@ PolyMesh polyMeshFromShapes(ShapeMesh&& shapes, const std::string& fileName,
         throw InputError(
             fileName, 0,
             "the mesh has no volume elements (tetrahedra, hexahedra, prisms or pyramids)");
-    if (nCells > labelMax / 8) throw InputError(fileName, 0, "too many cells for 32-bit labels");
+    if (nCells > labelMax / CellFace::maxFaces)
+        throw InputError(fileName, 0, "too many cells for 32-bit labels");
 
     const RawVector<label> inputCell = compactAndOrder(shapes, report, order);
     orientElements(shapes, inputCell, fileName, report);

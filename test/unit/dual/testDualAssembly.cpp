@@ -101,7 +101,7 @@ TEST(DualAssembly, simpleAndGeneralRingWalksAgree)
         FaceSet simple =
             walkSimpleRings(primal, in.cls, buildEdgeLinks(primal), points, nonManifold);
         std::vector<FaceSet> sets(nChunks);
-        std::vector<char> needsMidpoint(primal.edges().size(), 0);
+        Mask needsMidpoint(primal.edges().size(), 0);
         walkGeneralRings(primal, in.cls, DualCellOf{split, nullptr}, points, sets, needsMidpoint,
                          nonManifold);
         std::vector<FaceSet*> parts;

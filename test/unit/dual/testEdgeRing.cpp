@@ -21,8 +21,7 @@ struct TestRing
 };
 
 // The cells a fan from `start` enters (outside codes included), and how it ended.
-std::pair<std::vector<label>, FanEnd> fanFrom(const TestRing& ring, int start,
-                                              std::vector<char>& crossed)
+std::pair<std::vector<label>, FanEnd> fanFrom(const TestRing& ring, int start, Mask& crossed)
 {
     std::vector<label> cells;
     const FanEnd end =
@@ -36,7 +35,7 @@ std::pair<std::vector<label>, FanEnd> fanFrom(const TestRing& ring, int start,
 TEST(EdgeRing, closedRingFollowsTheCells)
 {
     const TestRing ring{{{2, 3}, {0, 1}, {3, 0}, {1, 2}}};
-    std::vector<char> crossed(4, 0);
+    Mask crossed(4, 0);
     const auto [cells, end] = fanFrom(ring, 1, crossed);
     EXPECT_EQ(end, FanEnd::closed);
     EXPECT_EQ(cells, (std::vector<label>{1, 2, 3, 0}));
@@ -55,7 +54,7 @@ TEST(EdgeRing, boundaryChainsInTheOrderOfTheirFaces)
     std::vector<int> starts;
     chainStarts(ring, starts);
     EXPECT_EQ(starts, (std::vector<int>{2, 0}));
-    std::vector<char> crossed(5, 0);
+    Mask crossed(5, 0);
     const auto [first, firstEnd] = fanFrom(ring, starts[0], crossed);
     EXPECT_EQ(firstEnd, FanEnd::boundary);
     EXPECT_EQ(first, (std::vector<label>{5, 6, outsideCode(1)}));
@@ -68,7 +67,7 @@ TEST(EdgeRing, boundaryChainsInTheOrderOfTheirFaces)
 TEST(EdgeRing, missingLinkLeavesTheFanOpen)
 {
     const TestRing ring{{{0, 1}, {1, 2}, {3, 0}}};
-    std::vector<char> crossed(3, 0);
+    Mask crossed(3, 0);
     EXPECT_EQ(fanFrom(ring, 0, crossed).second, FanEnd::open);
     EXPECT_EQ(leavingLink(ring, crossed, 3), 2);
 }
