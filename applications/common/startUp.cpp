@@ -3,25 +3,22 @@
 // allocator). See startUp.hpp.
 //
 // Big flat arrays (faces, addressing, geometry: tens to hundreds of MB) are first touched
-// right after allocation, and with 4 KB pages each touch is a page fault: profiling the 2.3M
-// tet run showed a quarter of the CPU time in the kernel's fault path and page zeroing.
+// right after allocation, and with 4 KB pages each touch is a page fault: profiling a large
+// run showed much of the CPU time in the kernel's fault path and page zeroing.
 // Allocations of 4 MB and more are therefore advised into transparent huge pages (2 MB),
-// which cuts those faults ~500-fold; the machine's THP mode is "madvise", so nothing else
-// uses them. The replacement operator new keeps malloc/free semantics (operator delete is
-// the default one, which calls free). Sanitizer builds keep the stock allocator, whose
-// new/delete bookkeeping they check. Once the programs re-execute with glibc's huge-page
-// tunable (reexecWithRuntimeSettings, below), glibc advises the whole heap itself; the advice here
-// remains for runs without it.
+// which cuts those faults by orders of magnitude (bench/MEASUREMENTS.md); the machine's THP mode is
+// "madvise", so nothing else uses them. The replacement operator new keeps malloc/free semantics
+// (operator delete is the default one, which calls free). Sanitizer builds keep the stock
+// allocator, whose new/delete bookkeeping they check. Once the programs re-execute with glibc's
+// huge-page tunable (reexecWithRuntimeSettings, below), glibc advises the whole heap itself; the
+// advice here remains for runs without it.
 //
 // glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
 // mmap'd block freed so far, after which blocks of tens of MB come from the heap and stay
 // resident once freed (the stages free and allocate arrays of many sizes). Blocks below the
 // threshold come from the heap and are reused there without the kernel zeroing fresh pages
-// again; blocks above it are mapped and unmapped. Measured (with the heap in huge pages,
-// reexecWithRuntimeSettings; msh 4.1 binary, 2 cores): threshold 4 / 8 / 16 / 64 MB: 300k tets
-// 0.24 / 0.20 / 0.19 / 0.19 s, 72 / 74 / 73 / 80 MB; 2.2M tets 1.61 / 1.59 / 1.41 / 1.37 s,
-// 473 / 472 / 480 / 505 MB (msh 2.2: 473 / 486 / 496 / 536 MB). Earlier, without huge pages
-// for the heap, 2.2M tets peaked at 590-606 MB with the default threshold.
+// again; blocks above it are mapped and unmapped. 16 MB was the best balance of time and peak
+// memory among the thresholds tried (bench/MEASUREMENTS.md).
 #include "common/startUp.hpp"
 
 #include <cstdint>

@@ -11,13 +11,13 @@ namespace pd
 // at process start, those the user has not set:
 //  - glibc's tunable glibc.malloc.hugetlb=1 added to GLIBC_TUNABLES, unless that tunable is
 //    already set (to any value, which is also how a user opts out): the whole heap, not just
-//    the biggest arrays, is advised into 2 MB pages. Measured (2 cores, a VM where each 4 KB
-//    page fault is costly): 300k tets 0.33 -> 0.24 s, 2.2M tets 1.82 -> 1.53 s.
+//    the biggest arrays, is advised into 2 MB pages (fewer page faults: figures in
+//    bench/MEASUREMENTS.md).
 //  - OMP_WAIT_POLICY=PASSIVE, unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set: OpenMP threads
 //    waiting at a barrier or for the next region sleep instead of spinning. libgomp reads its
 //    environment when it is loaded, before main, so setting it in main changes nothing.
-//    Spinning waits cost a busy machine most: with two CPU hogs on the 2 cores a 3k-tet part
-//    took 0.26-0.35 s on 2 threads against 0.04 s on one (bench/BUSY.md).
+//    Spinning waits cost a busy machine most: a small mesh ran several times slower on 2
+//    threads than on one beside CPU hogs (bench/MEASUREMENTS.md, bench/BUSY.md).
 // Returns when nothing is left to set, or when the exec is not possible (or in sanitizer
 // builds); the run then simply goes on without them.
 void reexecWithRuntimeSettings(char** argv);

@@ -414,7 +414,9 @@ void writeDecomposition(const RunResult& result, const Settings& s)
     }
 }
 
-// The dual's summary lines: its counts (thesis table 5.1), features, repairs and quality.
+// The dual's summary lines: its counts (table 5.1 of the reference thesis, G. Balafas,
+// Polyhedral Mesh Generation for CFD-Analysis of Complex Structures, 2014), features, repairs
+// and quality.
 void printDualSummary(const RunResult& result, const Settings& s, const Counts& primalCounts)
 {
     const DualReport& dualReport = result.dualReport;

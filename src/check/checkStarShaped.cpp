@@ -9,7 +9,8 @@ StarShapedReport checkStarShaped(const PolyMesh& mesh)
 {
     // Every face is split into triangles (x_f, p_i, p_i+1) and each closed by the cell centre;
     // the cell is star-shaped about its centre with respect to this decomposition only when all
-    // these tets have positive volume on the side of the cell (thesis 4.2).
+    // these tets have positive volume on the side of the cell (thesis 4.2: G. Balafas, Polyhedral
+    // Mesh Generation for CFD-Analysis of Complex Structures, 2014).
     const auto& xf = mesh.faceCentres();
     const auto& C = mesh.cellCentres();
     const auto& V = mesh.cellVolumes();

@@ -6,6 +6,8 @@
 // offending cells, faces or points (ascending, unique). `failed` is what checkMesh's check
 // returns; whether a failure counts towards "Failed N mesh checks" is decided by the caller
 // (meshCheckReport.hpp), as in checkMesh.
+// "thesis N.N": a section of G. Balafas, Polyhedral Mesh Generation for CFD-Analysis of Complex
+// Structures (Master's thesis, 2014; ../shared/reference/).
 #include "mesh/PolyMesh.hpp"
 
 #include <array>

@@ -7,7 +7,7 @@
 // counts are prefix-summed bucket-major, and each chunk then writes its items at its own
 // cursors. Within a bucket, items come in source order whatever the thread count. Atomic
 // cursors would make every write a locked instruction, which stops the processor from
-// overlapping the cache misses of these random writes (measured: twice slower). `produce` runs
+// overlapping the cache misses of these random writes (bench/MEASUREMENTS.md). `produce` runs
 // twice (count, then fill) and must emit the same items both times.
 #include "core/Label.hpp"
 #include "core/RawVector.hpp"

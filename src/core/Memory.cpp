@@ -14,7 +14,7 @@ std::size_t peakResidentBytes()
 {
     // The high-water mark of this program's own memory (VmHWM). getrusage's ru_maxrss is not:
     // Linux carries it across exec, so a polyDual started from a large process (a Python
-    // script with numpy: 97 MB for a 5k-tet mesh) reported that process's size as its peak.
+    // script with numpy) reported that process's size as its peak.
     if (std::FILE* status = std::fopen("/proc/self/status", "r"))
     {
         char line[256];

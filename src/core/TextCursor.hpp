@@ -107,6 +107,7 @@ class TextCursor
     // Skips to the start of the next line.
     void skipLine() { restOfLine(); }
 
+    // The next token as an integer; `what` names it in the error ("expected <what>, found ...").
     template <class Int> Int integer(const char* what)
     {
         skipSpace();
@@ -117,6 +118,7 @@ class TextCursor
         pos_ = ptr;
         return value;
     }
+    // The next token as a finite real; `what` as for integer().
     double real(const char* what)
     {
         skipSpace();
@@ -142,7 +144,8 @@ class TextCursor
                  std::to_string(left) + " bytes follow (at least " + std::to_string(minBytes) +
                  " per item): truncated or corrupt file");
     }
-    // Requires the next token to be `word`.
+    // Requires the next token to be `word`; `context` (optional) follows it in the error
+    // ("expected 'word' <context>, found ...").
     void expect(std::string_view word, const char* context = nullptr)
     {
         const std::string_view t = token();
@@ -152,20 +155,22 @@ class TextCursor
                  (t.empty() ? ", found end of file"
                             : ", found '" + std::string(t.substr(0, 40)) + "'"));
     }
-    // Requires the next non-space character to be c.
+    // Requires the next character after blanks, newlines and comments to be c, and passes it.
     void expectChar(char c)
     {
         skipSpaceAndComments();
         if (pos_ >= end_ || *pos_ != c) fail(std::string("expected '") + c + "'" + describeFound());
         ++pos_;
     }
+    // Whether the next character after blanks, newlines and comments is c (not passed).
     bool peekChar(char c)
     {
         skipSpaceAndComments();
         return pos_ < end_ && *pos_ == c;
     }
 
-    // Raw bytes of a binary block; `count` items of `size` bytes each.
+    // The next `bytes` raw bytes (a binary block), passed; `what` names the block in the error
+    // when fewer are left.
     const char* binary(std::size_t bytes, const char* what)
     {
         if (static_cast<std::size_t>(end_ - pos_) < bytes)
@@ -175,13 +180,15 @@ class TextCursor
         // Binary data may contain newline bytes; they do not count as lines.
         return p;
     }
+    // The next sizeof(T) raw bytes as a T (the machine's byte order); `what` as for binary().
     template <class T> T binaryValue(const char* what)
     {
         T value;
         std::memcpy(&value, binary(sizeof(T), what), sizeof(T));
         return value;
     }
-    // Advances over exactly one character (e.g. the newline after a binary header).
+    // Advances over n characters (default one, e.g. the newline after a binary header), counting
+    // the newlines among them; stops at the end.
     void advance(std::size_t n = 1)
     {
         for (std::size_t i = 0; i < n && pos_ < end_; ++i, ++pos_)

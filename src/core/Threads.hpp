@@ -13,13 +13,10 @@
 namespace pd
 {
 
-// Loops of fewer items than this run on the calling thread. Measured with bench/region_cost.cpp
-// on 2 cores (AMD EPYC VM, libgomp, passive waits; the machine shared, load average ~9):
-// starting and joining a region of 2 threads costs ~5 us without hogs and ~23 us with two CPU
-// hogs on the cores (3.3 ms with libgomp's default spinning waits), while a loop item costs
-// 1-5 ns in the lightest loops and 5-50 ns in most mesh stages. With 2 hogs, 4k light items
-// on 2 threads took 25 us against 20 us on one, 16k items 55 us against 77 us: from ~16k
-// items on even the lightest loops win their region back on a busy machine.
+// Loops of fewer items than this run on the calling thread: starting and joining a parallel
+// region costs thousands of the lightest loop items, and more on a busy machine; from this
+// many items on even the lightest loops win their region back (bench/region_cost.cpp, figures
+// in bench/MEASUREMENTS.md).
 inline constexpr std::int64_t parallelGrain = 16384;
 inline bool worthThreads(std::int64_t nItems)
 {

@@ -1,6 +1,8 @@
 #pragma once
 // Boundary classification of a primal mesh (thesis 2.4.3-2.4.4): feature edges and feature
 // points (corners), and which boundary edges split dual boundary faces.
+// "thesis N.N": a section of G. Balafas, Polyhedral Mesh Generation for CFD-Analysis of Complex
+// Structures (Master's thesis, 2014; ../shared/reference/).
 #include "mesh/PolyMesh.hpp"
 
 #include <algorithm>

@@ -1,6 +1,8 @@
 #pragma once
 // The polyhedral dual of a face-addressed mesh (thesis chapter 3): one cell per primal point,
 // one internal face per primal edge, boundary faces per primal boundary point and patch region.
+// "thesis N.N": a section of G. Balafas, Polyhedral Mesh Generation for CFD-Analysis of Complex
+// Structures (Master's thesis, 2014; ../shared/reference/).
 #include "core/Mask.hpp"
 #include "dual/Classification.hpp"
 #include "dual/DualQuality.hpp"

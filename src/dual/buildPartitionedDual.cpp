@@ -110,10 +110,9 @@ namespace
 
 // Threads for the dual of a mesh of nCells, for as long as it lives: a parallel loop's start
 // and its barriers cost more than a few thousand cells of work gain, and far more on a busy
-// machine, where a waiting thread spins against the one doing the work (measured on a 10k-tet
-// part with four regions: 0.2 s on one thread, 0.8 s on two, 6 s on two beside another job,
-// with libgomp's spinning waits, which the start-up now turns passive). One of the rules of
-// core/Threads.hpp. The output does not depend on the thread count.
+// machine, where a waiting thread spins against the one doing the work (bench/MEASUREMENTS.md;
+// measured with libgomp's spinning waits, which the start-up now turns passive). One of the rules
+// of core/Threads.hpp. The output does not depend on the thread count.
 class ThreadsForCells
 {
   public:

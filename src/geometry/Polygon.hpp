@@ -1,5 +1,7 @@
 #pragma once
 // Polygon geometry on a vertex loop given as point ids into a point array.
+// "thesis N.N": a section of G. Balafas, Polyhedral Mesh Generation for CFD-Analysis of Complex
+// Structures (Master's thesis, 2014; ../shared/reference/).
 #include "core/Label.hpp"
 #include "core/Vec3.hpp"
 

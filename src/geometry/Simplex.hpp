@@ -1,6 +1,8 @@
 #pragma once
 // Tetrahedron and triangle geometry: centroid, circumcentre, inradius, and the central points
 // of thesis 4.3.1 (centroid, circumcentre, hybrid of Garimella with the minimum-distance rule).
+// "thesis N.N": a section of G. Balafas, Polyhedral Mesh Generation for CFD-Analysis of Complex
+// Structures (Master's thesis, 2014; ../shared/reference/).
 #include "core/Vec3.hpp"
 
 namespace pd

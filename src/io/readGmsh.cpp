@@ -959,8 +959,8 @@ class GmshReader
     // fall back to the serial parser. Count, then fill: a first pass over each chunk reads
     // only the element number and type of every line, which fixes each chunk's place in the
     // final arrays; the second parses the lines straight into that place. Per-chunk arrays
-    // and their concatenation would leave freed blocks in the heap under every later peak
-    // (300k tets: 83 -> 72 MB peak; the count pass costs less than the copies it replaces).
+    // and their concatenation would leave freed blocks in the heap under every later peak (the
+    // count pass costs less than the copies it replaces: bench/MEASUREMENTS.md).
     bool fastElements2(long n)
     {
         const char *begin, *end;

@@ -125,7 +125,7 @@ void formatInBlocks(OutFile& out, fmt::memory_buffer& b, std::size_t n, Format f
     out.write(b);
     b.clear();
     // A few hundred KB of text per thread and round: larger blocks are no faster, only more
-    // resident buffer (300k tets, ASCII out: 1 << 15 items peaked 4 MB higher).
+    // resident buffer (bench/MEASUREMENTS.md).
     constexpr std::size_t blockItems = 1 << 13;
     const int nThreads = n < 4 * blockItems ? 1 : std::max(1, omp_get_max_threads());
     std::vector<fmt::memory_buffer> buffers(static_cast<std::size_t>(nThreads));
