@@ -2,13 +2,12 @@
 // EdgeRing: the walk round the ring of cells about one primal edge, link by link (in the spirit
 // of OpenFOAM's edgeFaceCirculator), shared by walkSimpleRings and walkGeneralRings.
 //   Ring: size() links, link j crossing from cell before(j) into after(j) (outsideCode(b) for
-//   boundary face b);   crossed: (size()) the links already crossed.
+//   boundary face b).
 // The two walkers differ only in where their links come from and what they make of them: the
 // simple rings read EdgeLinks (no faces, no edgeFaces: the fast path builds neither) and start a
 // cyclic ring at its lowest cell; the general rings read the edge's faces (they need each face's
 // dual point for the cuts and inserted centres) and start at the edge's first face. Either start
 // is what the faces were written with, so each is kept. Internal to src/dual.
-#include "core/Mask.hpp"
 #include "dual/EdgeLinks.hpp"
 
 #include <algorithm>
@@ -26,32 +25,34 @@ enum class FanEnd
     open
 };
 
-// The first link not yet crossed that leaves `cell`, or -1.
-template <class Ring> int leavingLink(const Ring& ring, const Mask& crossed, label cell)
+// The first link that leaves `cell`, or -1. Around a manifold edge each cell is left through
+// one link only, so the first is the one.
+template <class Ring> int leavingLink(const Ring& ring, label cell)
 {
     const int m = ring.size();
     for (int j = 0; j < m; ++j)
-        if (!crossed[j] && ring.before(j) == cell) return j;
+        if (ring.before(j) == cell) return j;
     return -1;
 }
 
-// Walks one fan from link `start` (not yet crossed), crossing into each cell and out through
-// the link that leaves it: visit(j) for every link crossed, `start` first. Ends after a link
-// into the outside, or where the only way on is `start` again; each link is crossed once.
-template <class Ring, class Visit>
-FanEnd walkFan(const Ring& ring, int start, Mask& crossed, Visit&& visit)
+// Walks one fan from link `start`, crossing into each cell and out through the link that
+// leaves it: visit(j) for every link crossed, `start` first. Ends after a link into the
+// outside, or where the way on is `start` again; open at a cell with no way on, or after more
+// crossings than links (a cell left twice: no manifold ring). No mask of crossed links: the
+// bound on the steps is enough, and the walk is the hot loop of the dual's fast path.
+template <class Ring, class Visit> FanEnd walkFan(const Ring& ring, int start, Visit&& visit)
 {
     int j = start;
-    for (;;)
+    for (int step = 0; step < ring.size(); ++step)
     {
-        crossed[j] = 1;
         visit(j);
         const label cell = ring.after(j);
         if (isOutside(cell)) return FanEnd::boundary;
-        const int next = leavingLink(ring, crossed, cell);
-        if (next < 0) return ring.before(start) == cell ? FanEnd::closed : FanEnd::open;
-        j = next;
+        j = leavingLink(ring, cell);
+        if (j < 0) return FanEnd::open;
+        if (j == start) return FanEnd::closed;
     }
+    return FanEnd::open;
 }
 
 // The links a boundary edge's chains start from (entering from the outside), in the order of

@@ -61,7 +61,6 @@ struct GeneralRingWalk
     label nonManifoldEdges = 0; // boundary edges with several fans
     std::vector<label> loop{};  // the face being emitted
     FaceRing ring{primal, nInternal};
-    Mask crossed{};
     std::vector<int> starts{};
     std::vector<label> ringFaces{}, ringCells{};
     // The edge being walked.
@@ -113,7 +112,6 @@ void GeneralRingWalk::walkEdge(label edge)
     ring.ef = edgeFaces[e];
     const int m = ring.size();
     ring.direction.resize(m);
-    crossed.assign(m, 0);
     for (int i = 0; i < m; ++i)
     {
         ring.direction[i] = static_cast<signed char>(edgeDirection(primal.faces[ring.ef[i]], a, b));
@@ -129,7 +127,7 @@ void GeneralRingWalk::walkCyclic()
 {
     ringFaces.clear();
     ringCells.clear();
-    const FanEnd end = walkFan(ring, 0, crossed,
+    const FanEnd end = walkFan(ring, 0,
                                [&](int i)
                                {
                                    ringFaces.push_back(ring.ef[i]);
@@ -147,10 +145,9 @@ void GeneralRingWalk::walkChains()
     chainStarts(ring, starts);
     for (int s : starts)
     {
-        if (crossed[s]) continue;
         ringFaces.clear();
         ringCells.clear();
-        const FanEnd end = walkFan(ring, s, crossed,
+        const FanEnd end = walkFan(ring, s,
                                    [&](int i)
                                    {
                                        ringFaces.push_back(ring.ef[i]);

@@ -95,7 +95,6 @@ struct SimpleRingWalk
     label nonManifoldEdges = 0;    // boundary edges with several fans
     std::vector<label> loop{};     // the face being walked
     std::vector<int> starts{};     // a boundary edge's links from the outside
-    Mask crossed{};                // the edge's links crossed so far
     // The edge being walked and its links.
     label e = 0, a = 0, b = 0;
     LinkRing ring{nullptr, 0};
@@ -122,7 +121,6 @@ struct SimpleRingWalk
         b = edges[e].end;
         ring = {links.links.data() + links.offsets[e],
                 static_cast<int>(links.offsets[e + 1] - links.offsets[e])};
-        crossed.assign(static_cast<std::size_t>(ring.m), 0);
         if (!(cls.edgeFlags[e] & boundaryEdge))
             walkCyclic();
         else
@@ -139,8 +137,7 @@ struct SimpleRingWalk
             if (ring.after(j) < ring.after(start)) start = j;
         if (m < 3 || isOutside(ring.after(start))) nonManifold("fewer than 3 cells", e, a, b);
         loop.clear();
-        const FanEnd end =
-            walkFan(ring, start, crossed, [&](int j) { loop.push_back(ring.after(j)); });
+        const FanEnd end = walkFan(ring, start, [&](int j) { loop.push_back(ring.after(j)); });
         if (end != FanEnd::closed) nonManifold("open cell fan", e, a, b);
         if (static_cast<int>(loop.size()) != m) nonManifold("several cell fans", e, a, b);
         emit(a, b);
@@ -156,7 +153,7 @@ struct SimpleRingWalk
         {
             loop.assign({points.boundaryFaceBase + outsideFace(ring.before(s))});
             const FanEnd end =
-                walkFan(ring, s, crossed,
+                walkFan(ring, s,
                         [&](int j)
                         {
                             const label cell = ring.after(j);

@@ -1,9 +1,11 @@
 #include "../checks.hpp"
 #include "../meshes.hpp"
+#include "core/Error.hpp"
 #include "dual/DualMesh.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>
+#include <string>
 
 using namespace pd;
 
@@ -148,5 +150,24 @@ TEST(buildDualMesh, cornerPiecesOfOnePointFitTheirNeighbours)
         EXPECT_NEAR(dual.totalVolume(), 1.0, 1e-14) << "point " << p;
         test::expectClosedAndOriented(dual);
         EXPECT_EQ(assessCells(dual, options.limits).nNegativePyramids, 0) << "point " << p;
+    }
+}
+
+// A boundary face in no patch cannot be dualled: a TopologyError (the caller names the input).
+TEST(buildDualMesh, boundaryFaceInNoPatchIsATopologyError)
+{
+    PolyMesh primal = test::cubeOfSixTets();
+    primal.patches.back().size -= 1;
+    const label lastFace = primal.nFaces() - 1;
+    DualReport report;
+    try
+    {
+        buildDualMesh(primal, DualOptions{}, report);
+        FAIL() << "no error";
+    }
+    catch (const TopologyError& e)
+    {
+        EXPECT_EQ(std::string(e.what()),
+                  "boundary face " + std::to_string(lastFace) + " is in no patch");
     }
 }

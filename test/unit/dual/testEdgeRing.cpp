@@ -21,11 +21,10 @@ struct TestRing
 };
 
 // The cells a fan from `start` enters (outside codes included), and how it ended.
-std::pair<std::vector<label>, FanEnd> fanFrom(const TestRing& ring, int start, Mask& crossed)
+std::pair<std::vector<label>, FanEnd> fanFrom(const TestRing& ring, int start)
 {
     std::vector<label> cells;
-    const FanEnd end =
-        walkFan(ring, start, crossed, [&](int j) { cells.push_back(ring.after(j)); });
+    const FanEnd end = walkFan(ring, start, [&](int j) { cells.push_back(ring.after(j)); });
     return {cells, end};
 }
 
@@ -35,11 +34,9 @@ std::pair<std::vector<label>, FanEnd> fanFrom(const TestRing& ring, int start, M
 TEST(EdgeRing, closedRingFollowsTheCells)
 {
     const TestRing ring{{{2, 3}, {0, 1}, {3, 0}, {1, 2}}};
-    Mask crossed(4, 0);
-    const auto [cells, end] = fanFrom(ring, 1, crossed);
+    const auto [cells, end] = fanFrom(ring, 1);
     EXPECT_EQ(end, FanEnd::closed);
     EXPECT_EQ(cells, (std::vector<label>{1, 2, 3, 0}));
-    EXPECT_EQ(std::count(crossed.begin(), crossed.end(), 1), 4);
 }
 
 // A boundary edge with two fans (boundary faces 0..3 as outside codes): each chain from the
@@ -54,20 +51,21 @@ TEST(EdgeRing, boundaryChainsInTheOrderOfTheirFaces)
     std::vector<int> starts;
     chainStarts(ring, starts);
     EXPECT_EQ(starts, (std::vector<int>{2, 0}));
-    Mask crossed(5, 0);
-    const auto [first, firstEnd] = fanFrom(ring, starts[0], crossed);
+    const auto [first, firstEnd] = fanFrom(ring, starts[0]);
     EXPECT_EQ(firstEnd, FanEnd::boundary);
     EXPECT_EQ(first, (std::vector<label>{5, 6, outsideCode(1)}));
-    const auto [second, secondEnd] = fanFrom(ring, starts[1], crossed);
+    const auto [second, secondEnd] = fanFrom(ring, starts[1]);
     EXPECT_EQ(secondEnd, FanEnd::boundary);
     EXPECT_EQ(second, (std::vector<label>{7, outsideCode(2)}));
 }
 
-// A cell with no link out of it: the fan is open.
+// A cell with no link out of it: the fan is open; a ring that never comes back to its start
+// (a cell left twice) is open too.
 TEST(EdgeRing, missingLinkLeavesTheFanOpen)
 {
     const TestRing ring{{{0, 1}, {1, 2}, {3, 0}}};
-    Mask crossed(3, 0);
-    EXPECT_EQ(fanFrom(ring, 0, crossed).second, FanEnd::open);
-    EXPECT_EQ(leavingLink(ring, crossed, 3), 2);
+    EXPECT_EQ(fanFrom(ring, 0).second, FanEnd::open);
+    EXPECT_EQ(leavingLink(ring, 3), 2);
+    const TestRing loopsBack{{{0, 1}, {1, 2}, {2, 1}}};
+    EXPECT_EQ(fanFrom(loopsBack, 0).second, FanEnd::open);
 }
