@@ -6,8 +6,9 @@
 // The two walkers differ only in where their links come from and what they make of them: the
 // simple rings read EdgeLinks (no faces, no edgeFaces: the fast path builds neither) and start a
 // cyclic ring at its lowest cell; the general rings read the edge's faces (they need each face's
-// dual point for the cuts and inserted centres) and start at the edge's first face. Either start
-// is what the faces were written with, so each is kept. Internal to src/dual.
+// dual point for the cuts and inserted centres) and start at the edge's first face. The starts
+// fix where each written face's vertex list begins: one rule for both would rotate the faces of
+// one path and change the output, so each keeps its own. Internal to src/dual.
 #include "dual/EdgeLinks.hpp"
 
 #include <algorithm>
@@ -17,7 +18,8 @@ namespace pd::assembly
 {
 
 // How a fan's walk ended: back at its first link (an internal edge's ring), through a
-// boundary face (a boundary edge's chain), or at a cell with no way on (not a manifold ring).
+// boundary face (a boundary edge's chain), or open: a cell with no way on, or no way back to
+// the start (not a manifold ring).
 enum class FanEnd
 {
     closed,
