@@ -351,7 +351,6 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
     dualOptions.preserveBoundary = s.boundary == "preserve";
     dualOptions.repair = !s.noRepair;
     dualOptions.relax = !s.noRelax;
-    try
     {
         PartitionOptions partition;
         partition.regions = s.regionsMode != "ignore";
@@ -367,14 +366,6 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
         if (parts.keepIgnored && !s.quiet)
             fmt::print("  note: -regions split dualises every cell: the prisms and hexes are not "
                        "kept\n");
-    }
-    catch (const InputError& e)
-    {
-        // The dual builder knows the mesh, not the file it came from.
-        const std::string prefix = e.file() + ": ";
-        const std::string what = e.what();
-        throw InputError(s.input, 0,
-                         what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
     }
     primalCounts.edges = out.dualReport.primalEdges > 0 ? out.dualReport.primalEdges
                                                         : static_cast<long>(primal.edges().size());
@@ -463,7 +454,9 @@ void writeDecomposition(const RunResult& result, const Settings& s)
     }
 }
 
-// The dual's summary lines: its counts (thesis table 5.1), features, repairs and quality.
+// The dual's summary lines: its counts (table 5.1 of the reference thesis, G. Balafas,
+// Polyhedral Mesh Generation for CFD-Analysis of Complex Structures, 2014), features, repairs
+// and quality.
 void printDualSummary(const RunResult& result, const Settings& s, const Counts& primalCounts)
 {
     const DualReport& dualReport = result.dualReport;
@@ -609,7 +602,8 @@ int reportFailingCells(const RunResult& result, const Settings& s)
     return 3;
 }
 
-// Read, dual, write, summary. Throws InputError for bad input. Returns the exit status.
+// Read, dual, write, summary. Throws InputError for bad input, TopologyError for a mesh the
+// dual builder cannot dual. Returns the exit status.
 int run(const Settings& s)
 {
     StageTimer timer(!s.quiet);
@@ -685,6 +679,12 @@ int main(int argc, char** argv)
     catch (const InputError& e)
     {
         std::cerr << "polyDual: error: " << e.what() << "\n";
+        return 1;
+    }
+    catch (const TopologyError& e)
+    {
+        // The dual builder knows the mesh, not the file it came from.
+        std::cerr << "polyDual: error: " << settings.input << ": " << e.what() << "\n";
         return 1;
     }
     catch (const std::exception& e)

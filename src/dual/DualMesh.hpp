@@ -1,6 +1,9 @@
 #pragma once
 // The polyhedral dual of a face-addressed mesh (thesis chapter 3): one cell per primal point,
 // one internal face per primal edge, boundary faces per primal boundary point and patch region.
+// "thesis N.N": a section of G. Balafas, Polyhedral Mesh Generation for CFD-Analysis of Complex
+// Structures (Master's thesis, 2014; ../shared/reference/).
+#include "core/Mask.hpp"
 #include "dual/Classification.hpp"
 #include "dual/DualQuality.hpp"
 #include "geometry/Simplex.hpp"
@@ -40,7 +43,7 @@ struct DualOptions
     // (primal nFaces or empty) internal faces the dual must not cross: internal surfaces.
     // The dual cells of the points on them are split into the two sides (multi-cell points),
     // the sides separated by the kites of the cut faces (see sectorsAlongCuts).
-    std::vector<std::uint8_t> cutFaces;
+    Mask cutFaces;
     // (nBoundaryFaces or empty) boundary faces facing cells kept as they are (-keep): every side
     // of them splits, so with their points in keepPoints the dual faces on them are their kites,
     // the pieces the kept side splits its faces into.
