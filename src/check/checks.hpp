@@ -8,6 +8,7 @@
 // (meshCheckReport.hpp), as in checkMesh.
 // "thesis N.N": a section of G. Balafas, Polyhedral Mesh Generation for CFD-Analysis of Complex
 // Structures (Master's thesis, 2014; ../shared/reference/).
+#include "core/Tolerances.hpp"
 #include "mesh/PolyMesh.hpp"
 
 #include <array>
@@ -17,12 +18,6 @@
 
 namespace pd::check
 {
-
-// OpenFOAM's tolerances (double precision build).
-inline constexpr double VSMALL = 1e-300;
-inline constexpr double ROOTVSMALL = 1e-150;
-inline constexpr double SMALL = 1e-15;
-inline constexpr double GREAT = 1e15;
 
 // ---------------------------------------------------------------------------------- topology
 

@@ -9,6 +9,7 @@
 // cursors would make every write a locked instruction, which stops the processor from
 // overlapping the cache misses of these random writes (bench/MEASUREMENTS.md). `produce` runs
 // twice (count, then fill) and must emit the same items both times.
+#include "core/Chunks.hpp"
 #include "core/Label.hpp"
 #include "core/RawVector.hpp"
 #include "core/Threads.hpp"
@@ -28,8 +29,7 @@ void bucketScatterTo(label nBuckets, label nSources, Produce&& produce,
                      std::vector<label>& bucketStart, Allocate&& allocate, Store&& store)
 {
     constexpr int nChunks = bucketScatterChunks;
-    auto chunkBegin = [&](int k)
-    { return static_cast<label>(static_cast<long>(nSources) * k / nChunks); };
+    auto chunkBegin = [&](int k) { return pd::chunkBegin(nSources, k, nChunks); };
     // cursor[k * nBuckets + b]: chunk k's count in bucket b, then its first position there.
     RawVector<label> cursor(static_cast<std::size_t>(nChunks) * static_cast<std::size_t>(nBuckets));
 #pragma omp parallel for schedule(static, 1) if (pd::worthThreads(nSources))

@@ -5,6 +5,7 @@
 // stage reads and writes the structs below, passed explicitly: no stage sees another's locals.
 // Internal to src/dual.
 #include "core/Assert.hpp"
+#include "core/Chunks.hpp"
 #include "core/Error.hpp"
 #include "core/Mask.hpp"
 #include "core/PackedId.hpp"
@@ -96,7 +97,7 @@ constexpr int nChunks = 64;
 // First item of chunk k of n items.
 inline label chunkBegin(label n, int k)
 {
-    return static_cast<label>(static_cast<long>(n) * k / nChunks);
+    return pd::chunkBegin(n, k, nChunks);
 }
 
 // Runs body(chunk) for chunks 0..n-1 in parallel. Exceptions are rethrown after the loop, the

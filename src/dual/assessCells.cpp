@@ -13,8 +13,6 @@ namespace pd
 namespace
 {
 
-constexpr double ROOTVSMALL = 1e-150;
-
 } // namespace
 
 CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)

@@ -15,8 +15,6 @@ namespace pd
 namespace
 {
 
-constexpr double ROOT_VSMALL = 1e-150;
-
 // The mesh's geometry as the search changes it, point by point.
 struct LocalGeometry
 {
@@ -44,7 +42,7 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
         const Vec3& Cn = g.cellCentres[nei];
         if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) score = 1000;
         d = Cn - g.cellCentres[own];
-        const double cosine = dot(d, S) / (mag(d) * mag(S) + ROOT_VSMALL);
+        const double cosine = dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
         score = std::max(score, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
     }
     else

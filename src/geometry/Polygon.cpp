@@ -1,5 +1,7 @@
 #include "geometry/Polygon.hpp"
 
+#include "core/Tolerances.hpp"
+
 namespace pd
 {
 
@@ -53,7 +55,7 @@ void faceCentreAndArea(std::span<const label> loop, const std::vector<Vec3>& poi
         sumA += a;
         sumAc += a * c;
     }
-    constexpr double ROOTVSMALL = 1e-150; // OpenFOAM's guard for degenerate faces
+    // OpenFOAM's guard for degenerate faces.
     if (sumA < ROOTVSMALL)
     {
         centre = average;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/TextCursor.hpp"
+#include "io/TextCursor.hpp"
 
 #include <algorithm>
 #include <filesystem>

@@ -1,7 +1,8 @@
 #include "io/readGmsh.hpp"
 
-#include "core/TextCursor.hpp"
 #include "core/Threads.hpp"
+#include "io/TextCursor.hpp"
+#include "io/foamWord.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -1057,7 +1058,7 @@ class GmshReader
         for (std::size_t i = 0; i < patchList.size(); ++i)
         {
             patchIndex[patchList[i].first] = static_cast<label>(i);
-            mesh.patchNames.push_back(sanitise(patchList[i].second));
+            mesh.patchNames.push_back(foamWord(patchList[i].second));
         }
         for (label e = 0; e < nElements; ++e)
         {
@@ -1077,21 +1078,12 @@ class GmshReader
         {
             index = static_cast<label>(mesh.regionNames.size());
             auto nameIt = physicalNames_.find({3, tag});
-            mesh.regionNames.push_back(sanitise(
+            mesh.regionNames.push_back(foamWord(
                 nameIt != physicalNames_.end() ? nameIt->second : "zone" + std::to_string(tag)));
         }
         for (label c = 0; c < nCells; ++c)
             if (cellPhysical_[c] != 0) mesh.cellRegion[c] = regionIndex[cellPhysical_[c]];
         return mesh;
-    }
-
-    // OpenFOAM words cannot hold blanks, quotes or braces.
-    static std::string sanitise(std::string name)
-    {
-        for (char& c : name)
-            if (TextCursor::isSpace(c) || TextCursor::isDelimiter(c) || c == '/' || c == '\\')
-                c = '_';
-        return name.empty() ? std::string("unnamed") : name;
     }
 
     std::string path_;

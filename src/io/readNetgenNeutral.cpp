@@ -1,6 +1,6 @@
 #include "io/readNetgen.hpp"
 
-#include "core/TextCursor.hpp"
+#include "io/TextCursor.hpp"
 
 #include <charconv>
 #include <cmath>

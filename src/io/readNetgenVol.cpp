@@ -1,6 +1,7 @@
 #include "io/readNetgen.hpp"
 
-#include "core/TextCursor.hpp"
+#include "io/TextCursor.hpp"
+#include "io/foamWord.hpp"
 
 #include <algorithm>
 #include <map>
@@ -10,14 +11,6 @@ namespace pd
 
 namespace
 {
-
-// OpenFOAM words cannot hold blanks, quotes or braces.
-std::string foamWord(std::string name)
-{
-    for (char& c : name)
-        if (TextCursor::isSpace(c) || TextCursor::isDelimiter(c) || c == '/' || c == '\\') c = '_';
-    return name;
-}
 
 class VolReader
 {

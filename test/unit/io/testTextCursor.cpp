@@ -1,4 +1,4 @@
-#include "core/TextCursor.hpp"
+#include "io/TextCursor.hpp"
 
 #include <cstdio>
 #include <gtest/gtest.h>

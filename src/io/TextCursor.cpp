@@ -1,4 +1,4 @@
-#include "core/TextCursor.hpp"
+#include "io/TextCursor.hpp"
 
 #include <cerrno>
 #include <cstdio>
