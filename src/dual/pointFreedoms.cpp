@@ -79,7 +79,8 @@ Surfaces surfacesOf(const PolyMesh& mesh)
             while (j < edges.size() && edges[j] == edges[i]) ++j;
             if (j - i == 1)
             {
-                const auto [a, b] = edges[i];
+                // Plain names, not a structured binding: clang 14 cannot capture one.
+                const label a = edges[i].first, b = edges[i].second;
                 const bool onBoundary = [&]
                 {
                     for (label f : mesh.pointFaces()[a])
