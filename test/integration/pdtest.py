@@ -296,6 +296,16 @@ class PolyMeshData:
         np.add.at(mags, self.neighbour, m[:nI])
         return np.linalg.norm(total, axis=1) / mags
 
+    def cell_volumes(self):
+        """Per cell, by the divergence theorem over its faces: V = 1/3 sum S_f . x_f."""
+        S, C = self.face_geometry()
+        nI = len(self.neighbour)
+        flux = np.einsum("ij,ij->i", S, C) / 3.0
+        V = np.zeros(self.nCells)
+        np.add.at(V, self.owner, flux)
+        np.add.at(V, self.neighbour, -flux[:nI])
+        return V
+
     def total_volume(self):
         """Divergence theorem over the boundary faces: V = 1/3 sum S_f . x_f."""
         S, C = self.face_geometry()

@@ -208,7 +208,7 @@ class Dual(unittest.TestCase):
         inside = {k: holds_node(D, kept) for k, D in meshes.items()}
         self.assertTrue(inside["input"].all(), np.flatnonzero(~inside["input"])[:10])
         self.assertLess(inside["spatial"].mean(), 0.5)  # a different order: the check can fail
-        vi, vs = np.sort(cell_volumes(I)), np.sort(cell_volumes(S))
+        vi, vs = np.sort(I.cell_volumes()), np.sort(S.cell_volumes())
         self.assertLess(np.abs(vi - vs).max(), 1e-9 * vi.max())
         bandwidth = {k: np.abs(D.neighbour - D.owner[:len(D.neighbour)]).mean() for k, D in meshes.items()}
         self.assertLess(bandwidth["spatial"], 0.5 * bandwidth["input"], bandwidth)
@@ -252,16 +252,6 @@ def holds_node(D, nodes):
         np.maximum.at(hi, cells, D.points[values])
     tol = 1e-12
     return np.all((nodes >= lo - tol) & (nodes <= hi + tol), axis=1)
-
-
-def cell_volumes(D):
-    S, C = D.face_geometry()
-    nI = len(D.neighbour)
-    flux = np.einsum("ij,ij->i", S, C) / 3.0
-    V = np.zeros(D.nCells)
-    np.add.at(V, D.owner, flux)
-    np.add.at(V, D.neighbour, -flux[:nI])
-    return V
 
 
 def primal_edges(P):

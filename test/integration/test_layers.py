@@ -18,15 +18,18 @@ import pdtest as t
 LAYERS = 5  # flat walls: graded layers, first height 0.01, ratio 1.4 (the issue's 5 layers)
 GRADED = "{1,1,1,1,1}, {0.1,0.24,0.436,0.71,1}"
 
-FLAT = """// A unit box: %(layers)d graded layers of %(what)s on the floor (0.1 thick), tets above.
-DefineConstant[ size = 0.1 ];
+# The unit square floor (surface 1) both boxes stand on.
+UNIT_FLOOR = """DefineConstant[ size = 0.1 ];
 Mesh.RandomSeed = 19;
 lc = size;
 Point(1) = {0, 0, 0, lc}; Point(2) = {1, 0, 0, lc}; Point(3) = {1, 1, 0, lc}; Point(4) = {0, 1, 0, lc};
 Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
 Curve Loop(1) = {1, 2, 3, 4};
 Plane Surface(1) = {1};
-%(recombine)s
+"""
+
+FLAT = """// A unit box: %(layers)d graded layers of %(what)s on the floor (0.1 thick), tets above.
+""" + UNIT_FLOOR + """%(recombine)s
 layer[] = Extrude {0, 0, 0.1} { Surface{1}; Layers{ %(graded)s }; Recombine; };
 core[] = Extrude {0, 0, 0.9} { Surface{layer[0]}; };
 Physical Surface("floor") = {1};
@@ -83,14 +86,7 @@ Physical Volume("fluid") = {vol[], 5101};
 
 # Two bodies stacked (two regions, an interface at z = 1): the lower with 4 prism layers on its
 # floor, the upper with 4 on its ceiling, tets between.
-TWO_BODIES = """DefineConstant[ size = 0.1 ];
-Mesh.RandomSeed = 19;
-lc = size;
-Point(1) = {0, 0, 0, lc}; Point(2) = {1, 0, 0, lc}; Point(3) = {1, 1, 0, lc}; Point(4) = {0, 1, 0, lc};
-Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
-Curve Loop(1) = {1, 2, 3, 4};
-Plane Surface(1) = {1};
-floor[] = Extrude {0, 0, 0.1} { Surface{1}; Layers{4}; Recombine; };
+TWO_BODIES = UNIT_FLOOR + """floor[] = Extrude {0, 0, 0.1} { Surface{1}; Layers{4}; Recombine; };
 lower[] = Extrude {0, 0, 0.9} { Surface{floor[0]}; };
 upper[] = Extrude {0, 0, 0.9} { Surface{lower[0]}; };
 ceiling[] = Extrude {0, 0, 0.1} { Surface{upper[0]}; Layers{4}; Recombine; };
@@ -124,16 +120,6 @@ def primal_mesh(name, level):
         f.write(geo_text)
     return t.cached_gmsh("layers_%s_%s.msh" % (name, level), geo, "-setnumber", "size",
                          coarse if level == "coarse" else fine, "-format", "msh22")
-
-
-def cell_volumes(mesh):
-    S, C = mesh.face_geometry()
-    v = np.einsum("ij,ij->i", S, C) / 3.0
-    vol = np.zeros(mesh.nCells)
-    nI = len(mesh.neighbour)
-    np.add.at(vol, mesh.owner, v)
-    np.add.at(vol, mesh.neighbour, -v[:nI])
-    return vol
 
 
 def cell_points(mesh):
@@ -216,7 +202,7 @@ class Layers(unittest.TestCase):
         index = {tuple(x): i for i, x in enumerate(primal.points)}
         primal_of_dual_point = np.array([index.get(tuple(x), -1) for x in dual.points])
         by_corners = {frozenset(pcorners[c]): c for c in kept_primal}
-        pvol, dvol = cell_volumes(primal), cell_volumes(dual)
+        pvol, dvol = primal.cell_volumes(), dual.cell_volumes()
         matched = {}
         for d, pts in enumerate(cell_points(dual)):
             corners = frozenset(int(primal_of_dual_point[p]) for p in pts if primal_of_dual_point[p] >= 0)
@@ -328,7 +314,7 @@ class Layers(unittest.TestCase):
         zones = t.read_zones(os.path.join(case, "constant", "polyMesh"), "cellZones")
         self.assertEqual(sorted(zones), ["lower", "upper"])
         self.assertEqual(sum(len(z[0]) for z in zones.values()), dual.nCells)
-        vol = cell_volumes(dual)
+        vol = dual.cell_volumes()
         lower = float(vol[zones["lower"][0]].sum())
         upper = float(vol[zones["upper"][0]].sum())
         self.assertAlmostEqual(lower, 1.0, delta=1e-12)

@@ -50,16 +50,6 @@ def summary_dual_row(mesh):
     return r"dual\s+%d\s+%d\s+%d\s+%d" % (len(mesh.points), edge_count(mesh), mesh.nFaces, mesh.nCells)
 
 
-def cell_volumes(mesh):
-    S, C = mesh.face_geometry()
-    v = np.einsum("ij,ij->i", S, C) / 3.0
-    vol = np.zeros(mesh.nCells)
-    nI = len(mesh.neighbour)
-    np.add.at(vol, mesh.owner, v)
-    np.add.at(vol, mesh.neighbour, -v[:nI])
-    return vol
-
-
 def interface_area(mesh, cell_region):
     """Sum of |S| over the internal faces whose cells are in different regions."""
     S, _ = mesh.face_geometry()
@@ -114,7 +104,7 @@ class Regions(unittest.TestCase):
         dual, dual_region, _ = self.regions_of(case, names)
         # Every dual cell is closed, and the zones' volumes are the primal zones'.
         self.assertLess(dual.cell_openness().max(), 1e-12)
-        pv, dv = cell_volumes(primal), cell_volumes(dual)
+        pv, dv = primal.cell_volumes(), dual.cell_volumes()
         for i, n in enumerate(names):
             vp, vd = pv[primal_region == i].sum(), dv[dual_region == i].sum()
             self.assertLess(abs(vd - vp) / vp, 1e-12, "%s volume %r vs primal %r" % (n, vd, vp))
@@ -135,7 +125,7 @@ class Regions(unittest.TestCase):
         t.polyDual(primal_case, "-case", again, "-format", "ascii")
         redone, redone_region, _ = self.regions_of(again, names)
         self.assertEqual(redone.nCells, dual.nCells)
-        rv = cell_volumes(redone)
+        rv = redone.cell_volumes()
         for i in range(len(names)):
             self.assertLess(abs(rv[redone_region == i].sum() - dv[dual_region == i].sum()), 1e-12)
         return out
