@@ -483,14 +483,13 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
 }
 
 // The repair's final stage on the cells that still fail, on the finished mesh (where the
-// faces between regions are faces like any other) and on each region's own mesh; then the
-// report's figures anew. The kept cells' points stay where they are (the cells are the
-// primal's).
+// faces between regions are faces like any other; the caller knows some fail there) and on
+// each region's own mesh where some fail; then the report's figures anew. The kept cells'
+// points stay where they are (the cells are the primal's).
 void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualReport& report)
 {
     auto relax = [&](PolyMesh& mesh, const std::vector<label>& keptCells)
     {
-        if (assessCells(mesh, limits).nBad == 0) return;
         std::vector<PointFreedom> freedom = pointFreedoms(mesh);
         for (label c : keptCells)
             for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
@@ -499,7 +498,8 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
         report.relaxedSurfacePoints += relaxed.movedSurfacePoints;
     };
     relax(out.mesh, out.keptCells);
-    for (PolyMesh& region : out.regionMeshes) relax(region, {});
+    for (PolyMesh& region : out.regionMeshes)
+        if (assessCells(region, limits).nBad > 0) relax(region, {});
     const CellQuality quality = assessCells(out.mesh, limits);
     report.badCellsAfterRepair = quality.nBad;
     report.maxNonOrthogonality = quality.maxNonOrthogonality;
@@ -537,6 +537,7 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
     plain.keepIgnored = out.keepIgnored;
     PD_PROFILE("relax the dual as it comes");
     plainReport.badCellsBeforeRepair = assessCells(plain.mesh, options.limits).nBad;
+    // Not 0: a dual as it comes that passes is what the repair returns unchanged.
     relaxAndAssess(plain, options.limits, plainReport);
     if (plainReport.badCellsAfterRepair >= report.badCellsAfterRepair) return out;
     report = std::move(plainReport);

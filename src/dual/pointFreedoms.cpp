@@ -11,6 +11,15 @@
 namespace pd
 {
 
+std::vector<std::uint8_t> surfaceFaces(const PolyMesh& mesh)
+{
+    std::vector<std::uint8_t> surface(mesh.nFaces(), 0);
+    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f) surface[f] = 1;
+    for (const Zone& z : mesh.faceZones)
+        for (label f : z.labels) surface[f] = 1;
+    return surface;
+}
+
 namespace
 {
 
@@ -20,15 +29,6 @@ bool matchedPatch(const Patch& patch)
     const std::string_view type = patch.type;
     return type.starts_with("mapped") || type.starts_with("cyclic") ||
            type.starts_with("processor");
-}
-
-// The point's neighbours in face f (the vertices before and after it).
-std::pair<label, label> neighboursIn(const std::span<const label> face, label p)
-{
-    const std::size_t n = face.size();
-    for (std::size_t i = 0; i < n; ++i)
-        if (face[i] == p) return {face[(i + n - 1) % n], face[(i + 1) % n]};
-    return {NO_INDEX, NO_INDEX};
 }
 
 bool planarThrough(const std::span<const label> face, const std::vector<Vec3>& points,
@@ -52,9 +52,7 @@ struct Surfaces
 
 Surfaces surfacesOf(const PolyMesh& mesh)
 {
-    Surfaces s{std::vector<std::uint8_t>(mesh.nFaces(), 0),
-               std::vector<std::uint8_t>(mesh.nPoints(), 0)};
-    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f) s.face[f] = 1;
+    Surfaces s{surfaceFaces(mesh), std::vector<std::uint8_t>(mesh.nPoints(), 0)};
     for (const Patch& patch : mesh.patches)
         if (matchedPatch(patch))
             for (label f = patch.start; f < patch.start + patch.size; ++f)
@@ -64,7 +62,6 @@ Surfaces surfacesOf(const PolyMesh& mesh)
         std::vector<std::pair<label, label>> edges;
         for (label f : z.labels)
         {
-            s.face[f] = 1;
             const auto face = mesh.faces[f];
             for (std::size_t i = 0; i < face.size(); ++i)
             {
@@ -107,7 +104,7 @@ PointFreedom freedomOnSurfaces(const PolyMesh& mesh, const Surfaces& surfaces, l
         Vec3 centre, area;
         faceCentreAndArea(mesh.faces[f], mesh.points, centre, area);
         const Vec3 normal = normalised(area);
-        const auto [before, after] = neighboursIn(mesh.faces[f], p);
+        const auto [before, after] = neighboursInLoop(mesh.faces[f], p);
         const Vec3& x = mesh.points[p];
         if (!(mag(normal) > 0.5) || !planarThrough(mesh.faces[f], mesh.points, x, normal) ||
             !(dot(cross(mesh.points[after] - x, mesh.points[before] - x), normal) > 0))
@@ -132,11 +129,6 @@ std::vector<PointFreedom> pointFreedoms(const PolyMesh& mesh)
         freedom[p] = surfaces.pinned[p] ? PointFreedom{PointFreedom::fixed, {}}
                                         : freedomOnSurfaces(mesh, surfaces, p);
     return freedom;
-}
-
-std::vector<std::uint8_t> surfaceFaces(const PolyMesh& mesh)
-{
-    return surfacesOf(mesh).face;
 }
 
 } // namespace pd

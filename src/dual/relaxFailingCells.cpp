@@ -173,16 +173,11 @@ class PointMover
         for (label f : mesh_.pointFaces()[p])
         {
             if (!surfaceFace_[f]) continue;
-            const auto face = mesh_.faces[f];
-            const std::size_t n = face.size();
-            for (std::size_t i = 0; i < n; ++i)
-                if (face[i] == p)
-                {
-                    SurfaceCorner c{face[(i + n - 1) % n], face[(i + 1) % n], {}, 0};
-                    c.normal = cornerArea(p, c);
-                    c.minimum = 1e-6 * dot(c.normal, c.normal);
-                    corners_.push_back(c);
-                }
+            const auto [before, after] = neighboursInLoop(mesh_.faces[f], p);
+            SurfaceCorner c{before, after, {}, 0};
+            c.normal = cornerArea(p, c);
+            c.minimum = 1e-6 * dot(c.normal, c.normal);
+            corners_.push_back(c);
         }
     }
 
@@ -228,16 +223,9 @@ class PointMover
         double shortest = 1e300;
         for (label f : mesh_.pointFaces()[p])
         {
-            const auto face = mesh_.faces[f];
-            const label n = static_cast<label>(face.size());
-            for (label i = 0; i < n; ++i)
-                if (face[i] == p)
-                {
-                    shortest =
-                        std::min(shortest, mag(mesh_.points[face[(i + 1) % n]] - mesh_.points[p]));
-                    shortest = std::min(shortest,
-                                        mag(mesh_.points[face[(i + n - 1) % n]] - mesh_.points[p]));
-                }
+            const auto [before, after] = neighboursInLoop(mesh_.faces[f], p);
+            shortest = std::min(shortest, mag(mesh_.points[after] - mesh_.points[p]));
+            shortest = std::min(shortest, mag(mesh_.points[before] - mesh_.points[p]));
         }
         return shortest < 1e300 ? shortest : 0;
     }

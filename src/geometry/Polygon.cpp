@@ -66,4 +66,12 @@ void faceCentreAndArea(std::span<const label> loop, const std::vector<Vec3>& poi
     areaVector = 0.5 * sumN;
 }
 
+std::pair<label, label> neighboursInLoop(std::span<const label> loop, label p)
+{
+    const std::size_t n = loop.size();
+    for (std::size_t i = 0; i < n; ++i)
+        if (loop[i] == p) return {loop[(i + n - 1) % n], loop[(i + 1) % n]};
+    return {NO_INDEX, NO_INDEX};
+}
+
 } // namespace pd

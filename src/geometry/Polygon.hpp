@@ -6,6 +6,7 @@
 #include "core/Vec3.hpp"
 
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace pd
@@ -18,6 +19,9 @@ Vec3 newellNormal(std::span<const label> loop, const std::vector<Vec3>& points);
 // triangles directly; otherwise a fan about the vertex average, centre weighted by |n_i|.
 void faceCentreAndArea(std::span<const label> loop, const std::vector<Vec3>& points, Vec3& centre,
                        Vec3& areaVector);
+
+// The vertices before and after point p in a loop ({NO_INDEX, NO_INDEX} if p is not in it).
+std::pair<label, label> neighboursInLoop(std::span<const label> loop, label p);
 
 // Vertex average of a loop (thesis eq. A.1).
 Vec3 vertexAverage(std::span<const label> loop, const std::vector<Vec3>& points);
