@@ -1,5 +1,6 @@
 #include "check/checks.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 
 namespace pd::check
@@ -13,7 +14,7 @@ namespace
 std::vector<label> sharedRun(std::span<const label> face, std::span<const label> other)
 {
     const std::size_t n = face.size();
-    std::vector<char> shared(n);
+    Mask shared(n);
     std::size_t nShared = 0;
     for (std::size_t i = 0; i < n; ++i)
     {

@@ -1,5 +1,6 @@
 #include "check/checks.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 
 namespace pd::check
@@ -23,7 +24,7 @@ bool isPointManifold(label point, const std::vector<label>& facesAtPoint, const 
             static_cast<std::size_t>(std::find(face.begin(), face.end(), point) - face.begin());
         ends[i] = {face[(k + 1) % n], face[(k + n - 1) % n]};
     }
-    std::vector<char> reached(facesAtPoint.size(), 0);
+    Mask reached(facesAtPoint.size(), 0);
     std::vector<std::size_t> stack{0};
     reached[0] = 1;
     std::size_t nReached = 1;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -69,7 +70,7 @@ class Report
 // own outputs).
 label nInternalPointsIfSorted(const PolyMesh& mesh)
 {
-    std::vector<char> onBoundary(mesh.nPoints(), 0);
+    Mask onBoundary(mesh.nPoints(), 0);
     for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
         for (label v : mesh.faces[f]) onBoundary[v] = 1;
     label n = 0;

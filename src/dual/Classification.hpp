@@ -5,6 +5,7 @@
 // Structures (Master's thesis, 2014; ../shared/reference/).
 #include "mesh/PolyMesh.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -18,12 +19,12 @@ struct ClassificationOptions
     bool preserveBoundary = true; // split dual boundary faces at every non-coplanar edge
     // Points whose dual cell is split into several cells (multiCellPoints[p]): every boundary
     // edge at them splits and they are kept, so each boundary face around them is a dual face.
-    const std::vector<bool>* multiCellPoints = nullptr;
+    const Mask* multiCellPoints = nullptr;
     // Boundary points kept as dual points whatever their edges (empty = none).
-    const std::vector<std::uint8_t>* keepPoints = nullptr;
+    const Mask* keepPoints = nullptr;
     // (nBoundaryFaces or empty) boundary faces whose every side splits: with their points kept
     // (keepPoints), the dual faces on them are their kites (point, side midpoints, centre).
-    const std::vector<std::uint8_t>* kiteFaces = nullptr;
+    const Mask* kiteFaces = nullptr;
 };
 
 enum EdgeFlags : std::uint8_t
@@ -36,12 +37,10 @@ enum EdgeFlags : std::uint8_t
 struct Classification
 {
     std::vector<std::uint8_t> edgeFlags; // (nEdges) EdgeFlags bits
-    // Bytes, not std::vector<bool>: the loops filling them run in parallel.
-    std::vector<std::uint8_t>
-        featurePoint; // (nPoints) corners: feature lines end, branch, turn or 3+ patches
-    std::vector<std::uint8_t> keepPoint; // (nPoints) the primal point itself is a dual point
-    std::vector<std::uint8_t>
-        concaveEdge; // (nEdges) feature edges where the boundary is re-entrant
+    // Bytes, not Mask: the loops filling them run in parallel.
+    Mask featurePoint; // (nPoints) corners: feature lines end, branch, turn or 3+ patches
+    Mask keepPoint;    // (nPoints) the primal point itself is a dual point
+    Mask concaveEdge;  // (nEdges) feature edges where the boundary is re-entrant
     // The boundary addressing the classification reads and the dual's boundary faces reuse.
     labelCompactList pointBoundaryFaces; // (nPoints) boundary faces (mesh face ids) at each point
     labelCompactList boundaryFaceEdges; // (nBoundaryFaces) the edge of side i of each boundary face

@@ -141,8 +141,8 @@ inline void appendFace(FaceSet& out, const std::vector<label>& loop, label back,
 // Stage 1: the dual points (see DualPoints) from the central points in `in` (the cell centres
 // move into the dual's points: in.cellCentres is empty afterwards). insertFaceCentre:
 // (nInternalFaces, or empty) internal faces whose centre becomes a dual point.
-DualPoints numberDualPoints(const PolyMesh& primal, DualInputs& in,
-                            const std::vector<bool>& insertFaceCentre, DualReport& report);
+DualPoints numberDualPoints(const PolyMesh& primal, DualInputs& in, const Mask& insertFaceCentre,
+                            DualReport& report);
 
 // Stage 2, when no dual cell is split and no face centre inserted: every edge's ring is one
 // dual face between the dual cells of its two points, walked from the edge links alone. The

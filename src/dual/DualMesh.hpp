@@ -29,16 +29,16 @@ struct DualOptions
     // For duals built piecewise (regions, see buildRegionDual): primal points always kept as
     // dual points, and points whose dual cell is never split (empty = none). Both keep the
     // dual faces on a region interface the same from either side.
-    std::vector<std::uint8_t> keepPoints;
-    std::vector<std::uint8_t> noSplitPoints;
+    Mask keepPoints;
+    Mask noSplitPoints;
     // (nPoints or empty) points whose dual cell is built as one piece per primal cell around
     // the point from the start (the repair's last resort, see buildDualMesh): the regions of a
     // piecewise dual agree on it for their interface points.
-    std::vector<std::uint8_t> forceSplitPoints;
+    Mask forceSplitPoints;
     // (nBoundaryFaces or empty) boundary faces whose central point is the face's centroid
     // whatever the rule: a region interface's faces, so that both sides, and the repair on
     // either side, place their dual points alike.
-    std::vector<std::uint8_t> centroidBoundaryFaces;
+    Mask centroidBoundaryFaces;
     bool recordPointOrigins = false; // fill DualReport::pointOrigins and cellStart
     // (primal nFaces or empty) internal faces the dual must not cross: internal surfaces.
     // The dual cells of the points on them are split into the two sides (multi-cell points),
@@ -47,7 +47,7 @@ struct DualOptions
     // (nBoundaryFaces or empty) boundary faces facing cells kept as they are (-keep): every side
     // of them splits, so with their points in keepPoints the dual faces on them are their kites,
     // the pieces the kept side splits its faces into.
-    std::vector<std::uint8_t> kiteBoundaryFaces;
+    Mask kiteBoundaryFaces;
 };
 
 // Where a dual point comes from. cellCentre: a = primal cell; faceCentre: a = primal face

@@ -5,6 +5,7 @@
 // primitiveMeshTools and polyMeshTools, as src/check has them).
 #include "mesh/PolyMesh.hpp"
 
+#include "core/Mask.hpp"
 #include <cstdint>
 #include <vector>
 
@@ -19,7 +20,7 @@ struct QualityLimits
 
 struct CellQuality
 {
-    std::vector<bool> bad; // (nCells) violates a limit or has a non-positive volume/pyramid
+    Mask bad; // (nCells) violates a limit or has a non-positive volume/pyramid
     label nBad = 0;
     label nNegativePyramids = 0; // faces
     label nNonOrthogonal = 0;    // faces above the limit
@@ -59,7 +60,7 @@ struct PointFreedom
 std::vector<PointFreedom> pointFreedoms(const PolyMesh& mesh);
 
 // (nFaces) 1 for boundary and faceZone faces: the surfaces pointFreedoms keeps.
-std::vector<std::uint8_t> surfaceFaces(const PolyMesh& mesh);
+Mask surfaceFaces(const PolyMesh& mesh);
 
 // The repair's final stage, for the cells that still fail the limits: each point of such a
 // cell that may move (freedom: (nPoints), from pointFreedoms) moves by compass search, within

@@ -8,6 +8,7 @@
 #include "dual/DualMesh.hpp"
 #include "mesh/subsetRegion.hpp"
 
+#include "core/Mask.hpp"
 #include <cstdint>
 #include <unordered_set>
 #include <vector>
@@ -26,8 +27,7 @@ struct KeepShapes
 
 // (primal nCells) 1 for the cells of a kept shape (recognised topologically, as
 // recogniseCellShapes does); their counts by shape into report.
-std::vector<std::uint8_t> selectKeptCells(const PolyMesh& primal, const KeepShapes& keep,
-                                          DualReport& report);
+Mask selectKeptCells(const PolyMesh& primal, const KeepShapes& keep, DualReport& report);
 
 // An edge as a key, a < b the primal points.
 inline std::uint64_t edgeKey(label a, label b)
@@ -48,7 +48,7 @@ struct KeptCellsMesh
 
 // sub: the kept part; kitePatch: (sub nPatches) 1 for an interface patch facing the dual core;
 // interfaceEdges: the primal edges (edgeKey) of every face between a kept and a dualled cell.
-KeptCellsMesh keptCellsMesh(const RegionSubset& sub, const std::vector<std::uint8_t>& kitePatch,
+KeptCellsMesh keptCellsMesh(const RegionSubset& sub, const Mask& kitePatch,
                             const std::unordered_set<std::uint64_t>& interfaceEdges);
 
 } // namespace pd

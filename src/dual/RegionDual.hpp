@@ -12,6 +12,7 @@
 //                 "<a>_to_<b>" / "<b>_to_<a>" (kept only when asked for)
 #include "dual/DualMesh.hpp"
 
+#include "core/Mask.hpp"
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,7 +35,6 @@ std::vector<label> cellRegions(const PolyMesh& primal, std::vector<std::string>&
 // (see KeptCells.hpp); the dualled regions' faces to them are split into kites on both sides.
 RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cellRegion,
                            const std::vector<std::string>& names, const DualOptions& options,
-                           DualReport& report, bool keepRegionMeshes,
-                           const std::vector<std::uint8_t>& keptRegions = {});
+                           DualReport& report, bool keepRegionMeshes, const Mask& keptRegions = {});
 
 } // namespace pd

@@ -3,6 +3,7 @@
 #include "check/checks.hpp"
 #include "core/Threads.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -30,7 +31,7 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
         if (!(V[c] > 0)) q.bad[c] = true;
     const double cosLimit = std::cos(limits.maxNonOrthogonality * std::numbers::pi / 180.0);
     // Faces in parallel (each writes only its own flag), cells flagged serially afterwards.
-    std::vector<char> faceBad(nFaces, 0);
+    Mask faceBad(nFaces, 0);
     double minCos = 1, maxSkew = 0;
     label nPyr = 0, nOrtho = 0, nSkew = 0;
 #pragma omp parallel for schedule(static) reduction(min : minCos) reduction(max : maxSkew) reduction(+ : nPyr, nOrtho, nSkew) if (pd::worthThreads(nFaces))

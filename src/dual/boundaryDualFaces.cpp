@@ -1,5 +1,6 @@
 // boundaryDualFaces: per primal boundary point, the dual boundary faces around it, one per fan
 // of boundary faces between split edges.   sets: (nChunks) faces of each chunk of points
+#include "core/Mask.hpp"
 #include "dual/DualAssembly.hpp"
 
 namespace pd::assembly
@@ -27,7 +28,7 @@ struct BoundaryFanWalk
     FaceSet& out;
     std::vector<label> loop{}; // the face being walked
     std::vector<Corner> corners{};
-    std::vector<bool> visited{};
+    Mask visited{};
     // The point being walked, and whether its split edges cut its fan open.
     label p = 0;
     bool cutsFan = false;

@@ -10,6 +10,7 @@
 #include "mesh/Addressing.hpp"
 #include "mesh/orderFaces.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <numeric>
 #include <string>
@@ -41,9 +42,8 @@ std::vector<label> patchOfEachBoundaryFace(const PolyMesh& primal)
 // dual cell per sector, separated by the kites [p, mid(e1), centre(f), mid(e2)] of the primal
 // faces between sectors. The cell centres move into the dual's points (they are its first
 // nCells points), so in.cellCentres is empty afterwards.
-PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in,
-                      const std::vector<bool>& insertFaceCentre, const CellSplit& split,
-                      DualReport& report)
+PolyMesh assembleDual(const PolyMesh& primal, DualInputs& in, const Mask& insertFaceCentre,
+                      const CellSplit& split, DualReport& report)
 {
     using namespace assembly;
     PD_PROFILE("assemble dual");
@@ -154,7 +154,7 @@ std::vector<label> sectorsOfPoint(const PolyMesh& primal, const Classification& 
                     sets.unite(int(x), int(y));
         }
     std::vector<Vec3> normal(boundary.size());
-    std::vector<bool> concave(boundary.size(), false);
+    Mask concave(boundary.size(), false);
     for (std::size_t x = 0; x < boundary.size(); ++x)
     {
         Vec3 centre, area;
@@ -217,8 +217,8 @@ label pointOfDualCell(const CellSplit& split, label d)
 // aligned with pointCells[p], sector ids from 0), and flags for insertion the centres of the
 // primal faces between two sectors of a point (every such face is cut).
 template <class SectorsOf>
-void applySectors(const PolyMesh& primal, const std::vector<bool>& multiCell, SectorsOf&& sectorsOf,
-                  CellSplit& split, std::vector<bool>& insert)
+void applySectors(const PolyMesh& primal, const Mask& multiCell, SectorsOf&& sectorsOf,
+                  CellSplit& split, Mask& insert)
 {
     const label nPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
@@ -290,21 +290,21 @@ struct RepairState
     const DualOptions& options;
     DualInputs in;
     CellSplit split;
-    std::vector<bool> insert;                       // (nInternalFaces) face centres to insert
-    std::vector<bool> multiCell;                    // (nPoints) dual cell split into pieces
+    Mask insert;                                    // (nInternalFaces) face centres to insert
+    Mask multiCell;                                 // (nPoints) dual cell split into pieces
     std::vector<std::vector<label>> surfaceSectors; // (nPoints or empty) sides of a surface
-    std::vector<std::uint8_t> keepPoints;           // (nPoints or empty) kept as dual points
+    Mask keepPoints;                                // (nPoints or empty) kept as dual points
     // The repair's last resort: the dual cell of p as one piece per primal cell around p, each
     // piece {x in cell c : x nearer p than the cell's other vertices, in barycentric terms}.
     // With centroids for c's centre and its faces' centres, each piece of a tet is the affine
     // image of a cube's corner: convex, planar faces, valid whatever the shape of the cell it
     // replaces.
-    std::vector<bool> cornerSplit;  // (nPoints)
-    std::vector<bool> trueCentroid; // (nCells) cells around corner-split points
+    Mask cornerSplit;  // (nPoints)
+    Mask trueCentroid; // (nCells) cells around corner-split points
     std::vector<Vec3> centroidCentres, centroidBoundaryCentres; // made when first needed
-    std::vector<bool> pointHasConcaveEdge;                      // (nPoints)
+    Mask pointHasConcaveEdge;                                   // (nPoints)
     // (nPoints) repaired at all, split tried, refined, reported as unsplit.
-    std::vector<bool> repaired, triedSplit, refined, reportedUnsplit;
+    Mask repaired, triedSplit, refined, reportedUnsplit;
 
     RepairState(const PolyMesh& mesh, const DualOptions& dualOptions)
         : primal(mesh), options(dualOptions), split(unsplit(mesh.nPoints())),
@@ -421,7 +421,7 @@ void RepairState::splitFromTheStart(DualReport& report)
     if (options.cutFaces.empty() && !anyForced) return;
     if (!options.cutFaces.empty())
     {
-        std::vector<std::uint8_t> extension, onFreeEdge;
+        Mask extension, onFreeEdge;
         surfaceSectors = sectorsAlongCuts(primal, options.cutFaces, extension, onFreeEdge,
                                           report.unsplitCutPoints);
         for (label p = 0; p < nPoints; ++p) multiCell[p] = !surfaceSectors[p].empty();
@@ -495,12 +495,12 @@ bool RepairState::repairRound(const PolyMesh& dual, const CellQuality& quality, 
     // The central points as the last assembly used them (its first nCells points).
     in.cellCentres.assign(dual.points.begin(), dual.points.begin() + primal.nCells());
     bool changed = false, newSplits = false;
-    std::vector<bool> badPoint(nPoints, false);
+    Mask badPoint(nPoints, false);
     for (label d = 0; d < static_cast<label>(quality.bad.size()); ++d)
         if (quality.bad[d]) badPoint[pointOfDualCell(split, d)] = true;
     // Judged on the state the last assembly used, before this round's repairs change it: the
     // points whose refinement would add nothing.
-    std::vector<bool> refinementIsIdle(nPoints, false);
+    Mask refinementIsIdle(nPoints, false);
     for (label p = 0; p < nPoints; ++p)
         if (badPoint[p] && !cornerSplit[p] && !refined[p])
             refinementIsIdle[p] = !refinementChanges(p);
@@ -539,7 +539,7 @@ void reportRepairs(const RepairState& state, const CellQuality& quality, DualRep
         static_cast<label>(std::count(state.repaired.begin(), state.repaired.end(), true));
     for (label p = 0; p < nPoints; ++p)
         if (state.repaired[p])
-            report.repairSites.push_back({p, primal.points[p], state.multiCell[p]});
+            report.repairSites.push_back({p, primal.points[p], state.multiCell[p] != 0});
     // Re-entrant repairs and internal-surface sides are reported apart.
     report.splitCells = report.splitPieces = report.surfacePoints = 0;
     for (label p = 0; p < nPoints; ++p)
@@ -601,8 +601,8 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     // per-face table.
     const bool anyInsert =
         std::find(state.insert.begin(), state.insert.end(), true) != state.insert.end();
-    PolyMesh dual = assembleDual(primal, state.in, anyInsert ? state.insert : std::vector<bool>{},
-                                 state.split, report);
+    PolyMesh dual =
+        assembleDual(primal, state.in, anyInsert ? state.insert : Mask{}, state.split, report);
     if (options.recordPointOrigins) report.cellStart = state.split.cellStart;
     report.surfacePoints =
         static_cast<label>(std::count(state.multiCell.begin(), state.multiCell.end(), true));

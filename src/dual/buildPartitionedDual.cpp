@@ -6,6 +6,7 @@
 #include "geometry/Polygon.hpp"
 #include "mesh/orderFaces.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <map>
 #include <numeric>
@@ -144,9 +145,9 @@ struct Parts
     std::vector<label> cutZone;
     // (nInternalFaces) the faceZone of a surface with a free edge (left uncut), or NO_INDEX
     std::vector<label> leakyZoneOfFace;
-    std::vector<label> cellPart;        // (nCells) part of each cell
-    std::vector<label> partRegion;      // (nParts) region of each part
-    std::vector<std::uint8_t> partKept; // (nParts, or empty when none is) parts of kept cells
+    std::vector<label> cellPart;   // (nCells) part of each cell
+    std::vector<label> partRegion; // (nParts) region of each part
+    Mask partKept;                 // (nParts, or empty when none is) parts of kept cells
     bool anyCut = false, anyLeaky = false;
 };
 
@@ -176,7 +177,7 @@ void findCuttingSurfaces(const PolyMesh& primal, bool splitRegions, Parts& parts
             const label o = primal.owner[f], n = primal.neighbour[f];
             if (region[o] == region[n] && cutZone[f] == NO_INDEX) sets.unite(o, n);
         }
-        std::vector<bool> leaky(primal.faceZones.size(), false);
+        Mask leaky(primal.faceZones.size(), false);
         for (label f = 0; f < nInternal; ++f)
             if (cutZone[f] != NO_INDEX &&
                 sets.find(primal.owner[f]) == sets.find(primal.neighbour[f]))
@@ -225,7 +226,7 @@ void numberParts(UnionFind& sets, Parts& parts)
 }
 
 // Each region's kept cells (kept: (nCells)) as a part of their own, after the others.
-void addKeptParts(const std::vector<std::uint8_t>& kept, Parts& parts)
+void addKeptParts(const Mask& kept, Parts& parts)
 {
     std::vector<label> keptPartOfRegion(parts.regionNames.size(), NO_INDEX);
     parts.partKept.assign(parts.partRegion.size(), 0);
@@ -456,9 +457,7 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
         !partition.regions || primal.cellZones.empty() ||
         (primal.cellZones.size() == 1 &&
          static_cast<label>(primal.cellZones[0].labels.size()) == primal.nCells());
-    const std::vector<std::uint8_t> kept = partition.split
-                                               ? std::vector<std::uint8_t>{}
-                                               : selectKeptCells(primal, partition.keep, report);
+    const Mask kept = partition.split ? Mask{} : selectKeptCells(primal, partition.keep, report);
     if (primal.faceZones.empty() && oneRegion && kept.empty())
     {
         PartitionedDual out;

@@ -5,6 +5,7 @@
 #include "mesh/orderFaces.hpp"
 #include "mesh/subsetRegion.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <map>
 #include <stdexcept>
@@ -94,18 +95,18 @@ namespace
 // kept cells every point is kept: the kept faces' kites meet at it.
 struct InterfacePoints
 {
-    std::vector<std::uint8_t> onInterface; // (primal nPoints)
-    std::vector<std::uint8_t> keep;        // (primal nPoints)
+    Mask onInterface; // (primal nPoints)
+    Mask keep;        // (primal nPoints)
 };
 
 InterfacePoints interfacePoints(const PolyMesh& primal, const std::vector<label>& cellRegion,
-                                label nRegions, const std::vector<std::uint8_t>& keptRegions)
+                                label nRegions, const Mask& keptRegions)
 {
     const label nPrimalPoints = primal.nPoints();
     const label nInternal = primal.nInternalFaces();
     InterfacePoints out;
-    std::vector<std::uint8_t>& onInterface = out.onInterface;
-    std::vector<std::uint8_t>& keep = out.keep;
+    Mask& onInterface = out.onInterface;
+    Mask& keep = out.keep;
     onInterface.assign(nPrimalPoints, 0);
     keep.assign(nPrimalPoints, 0);
     std::vector<label> firstPair(nPrimalPoints, NO_INDEX);
@@ -134,9 +135,8 @@ InterfacePoints interfacePoints(const PolyMesh& primal, const std::vector<label>
 // The region's dual options: its interface points kept / never split alone, the forced ones
 // split, its interface faces' dual points on their centroids.
 DualOptions regionDualOptions(const DualOptions& options, const RegionSubset& sub,
-                              const InterfacePoints& iface,
-                              const std::vector<std::uint8_t>& forceSplit,
-                              const std::vector<std::uint8_t>& keptRegions)
+                              const InterfacePoints& iface, const Mask& forceSplit,
+                              const Mask& keptRegions)
 {
     DualOptions regionOptions = options;
     const label nSubPoints = sub.mesh.nPoints();
@@ -333,7 +333,7 @@ void addRegionZones(PolyMesh& m, const std::vector<label>& cellStart,
 // the kept side inserts their midpoints, as the core's dual has them.
 std::unordered_set<std::uint64_t> keptInterfaceEdges(const PolyMesh& primal,
                                                      const std::vector<label>& cellRegion,
-                                                     const std::vector<std::uint8_t>& keptRegions)
+                                                     const Mask& keptRegions)
 {
     std::unordered_set<std::uint64_t> edges;
     if (keptRegions.empty()) return edges;
@@ -350,10 +350,9 @@ std::unordered_set<std::uint64_t> keptInterfaceEdges(const PolyMesh& primal,
 }
 
 // (sub nPatches) the kept region's patches facing a dualled region.
-std::vector<std::uint8_t> kitePatches(const RegionSubset& sub,
-                                      const std::vector<std::uint8_t>& keptRegions)
+Mask kitePatches(const RegionSubset& sub, const Mask& keptRegions)
 {
-    std::vector<std::uint8_t> kite(sub.interfaceRegion.size(), 0);
+    Mask kite(sub.interfaceRegion.size(), 0);
     for (std::size_t i = 0; i < kite.size(); ++i)
         kite[i] = sub.interfaceRegion[i] != NO_INDEX && !keptRegions[sub.interfaceRegion[i]];
     return kite;
@@ -364,8 +363,7 @@ std::vector<std::uint8_t> kitePatches(const RegionSubset& sub,
 // unsplitBad: primal points a region could not repair alone.
 RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cellRegion,
                            const std::vector<std::string>& names, const DualOptions& options,
-                           const std::vector<std::uint8_t>& forceSplit,
-                           const std::vector<std::uint8_t>& keptRegions, DualReport& report,
+                           const Mask& forceSplit, const Mask& keptRegions, DualReport& report,
                            bool keepRegionMeshes, std::vector<label>& cellPoint,
                            std::vector<label>& unsplitBad)
 {
@@ -436,15 +434,14 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
 
 RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cellRegion,
                            const std::vector<std::string>& names, const DualOptions& options,
-                           DualReport& report, bool keepRegionMeshes,
-                           const std::vector<std::uint8_t>& keptRegions)
+                           DualReport& report, bool keepRegionMeshes, const Mask& keptRegions)
 {
     // A point on an interface is repaired on every side at once or not at all (its interface
     // faces must match): the points a region could not repair alone, and those of the joined
     // mesh's failing cells (a shared dual point placed by one side moves the other's cells), are
     // split into corner pieces in every region, and the regions built again.
     const DualReport before = report;
-    std::vector<std::uint8_t> forceSplit = options.forceSplitPoints;
+    Mask forceSplit = options.forceSplitPoints;
     forceSplit.resize(primal.nPoints(), 0);
     for (int pass = 0;; ++pass)
     {

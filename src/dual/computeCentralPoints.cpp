@@ -3,6 +3,7 @@
 #include "core/Threads.hpp"
 #include "geometry/Polygon.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <utility>
 
@@ -24,8 +25,7 @@ namespace
 constexpr double capCosine = 0.9;     // the boundary faces' normals within 26 deg
 constexpr double liftPerEdge = 0.204; // sqrt(2/3) / 4: a regular tet's centroid height per edge
 
-label liftCapTets(const PolyMesh& primal, const std::vector<char>& isTet,
-                  std::vector<Vec3>& cellCentres)
+label liftCapTets(const PolyMesh& primal, const Mask& isTet, std::vector<Vec3>& cellCentres)
 {
     const label nInternal = primal.nInternalFaces();
     const auto& points = primal.points;
@@ -89,7 +89,7 @@ label computeCentralPoints(const PolyMesh& primal, CentreRule rule, std::vector<
     // Tets (the cells on four points) directly from their vertices; other cells take
     // OpenFOAM's centroid, whose mesh-wide computation is only paid for when there are such
     // cells. The vertex order does not matter to the centre rules.
-    std::vector<char> isTet(nCells);
+    Mask isTet(nCells);
     label nOther = 0;
 #pragma omp parallel for schedule(static) reduction(+ : nOther) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)

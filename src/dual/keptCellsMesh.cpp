@@ -6,6 +6,7 @@
 #include "geometry/Polygon.hpp"
 #include "mesh/orderFaces.hpp"
 
+#include "core/Mask.hpp"
 #include <unordered_map>
 
 namespace pd
@@ -52,7 +53,7 @@ void appendFace(FaceSet& set, const std::vector<label>& loop, label back, label 
 
 } // namespace
 
-KeptCellsMesh keptCellsMesh(const RegionSubset& sub, const std::vector<std::uint8_t>& kitePatch,
+KeptCellsMesh keptCellsMesh(const RegionSubset& sub, const Mask& kitePatch,
                             const std::unordered_set<std::uint64_t>& interfaceEdges)
 {
     PD_PROFILE("kept cells' mesh");

@@ -2,6 +2,7 @@
 // [p, mid(e1), centre(f), mid(e2)] of its cut primal faces.   out: one face per chain of kites
 #include "dual/DualAssembly.hpp"
 
+#include "core/Mask.hpp"
 #include <tuple>
 
 namespace pd::assembly
@@ -56,7 +57,7 @@ void kitesAt(const PolyMesh& primal, const DualCellOf& dualCell, DualPoints& poi
 void chainKites(const std::vector<Kite>& kites, std::size_t g, std::size_t h, label pointId,
                 std::vector<label>& loop, FaceSet& out)
 {
-    std::vector<bool> done(h - g, false);
+    Mask done(h - g, false);
     auto isEnd = [&](label point)
     {
         for (std::size_t x = g; x < h; ++x)

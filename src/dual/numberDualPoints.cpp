@@ -3,6 +3,7 @@
 #include "dual/DualAssembly.hpp"
 #include "geometry/Polygon.hpp"
 
+#include "core/Mask.hpp"
 #include <numeric>
 
 namespace pd::assembly
@@ -27,8 +28,8 @@ void nonManifold(const std::string& what, label e, label a, label b)
 // Numbered first, placed second: the numbers fix the dual points' order (cell centres,
 // boundary face centres, split-edge midpoints, kept points, inserted face centres), which the
 // output's point order follows.
-DualPoints numberDualPoints(const PolyMesh& primal, DualInputs& in,
-                            const std::vector<bool>& insertFaceCentre, DualReport& report)
+DualPoints numberDualPoints(const PolyMesh& primal, DualInputs& in, const Mask& insertFaceCentre,
+                            DualReport& report)
 {
     const label nCells = primal.nCells();
     const label nPoints = primal.nPoints();

@@ -4,6 +4,7 @@
 
 #include "geometry/Polygon.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
 #include <string_view>
@@ -11,9 +12,9 @@
 namespace pd
 {
 
-std::vector<std::uint8_t> surfaceFaces(const PolyMesh& mesh)
+Mask surfaceFaces(const PolyMesh& mesh)
 {
-    std::vector<std::uint8_t> surface(mesh.nFaces(), 0);
+    Mask surface(mesh.nFaces(), 0);
     for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f) surface[f] = 1;
     for (const Zone& z : mesh.faceZones)
         for (label f : z.labels) surface[f] = 1;
@@ -47,12 +48,12 @@ bool planarThrough(const std::span<const label> face, const std::vector<Vec3>& p
 // patches, and the rims of faceZones inside the volume (a surface edge with one zone face).
 struct Surfaces
 {
-    std::vector<std::uint8_t> face, pinned;
+    Mask face, pinned;
 };
 
 Surfaces surfacesOf(const PolyMesh& mesh)
 {
-    Surfaces s{surfaceFaces(mesh), std::vector<std::uint8_t>(mesh.nPoints(), 0)};
+    Surfaces s{surfaceFaces(mesh), Mask(mesh.nPoints(), 0)};
     for (const Patch& patch : mesh.patches)
         if (matchedPatch(patch))
             for (label f = patch.start; f < patch.start + patch.size; ++f)

@@ -5,6 +5,7 @@
 #include "check/checks.hpp"
 #include "geometry/Polygon.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -276,7 +277,7 @@ class PointMover
     PolyMesh& mesh_;
     LocalGeometry& g_;
     const QualityLimits& limits_;
-    std::vector<std::uint8_t> surfaceFace_;
+    Mask surfaceFace_;
     std::vector<label> cells_, faces_;
     std::vector<SurfaceCorner> corners_;
 };
@@ -289,7 +290,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
     RelaxReport report;
     LocalGeometry g{mesh.faceCentres(), mesh.faceAreas(), mesh.cellCentres(), mesh.cellVolumes()};
     const label nFaces = mesh.nFaces();
-    std::vector<bool> moved(mesh.nPoints(), false);
+    Mask moved(mesh.nPoints(), false);
     PointMover mover(mesh, g, limits);
     for (int sweep = 0; sweep < maxSweeps; ++sweep)
     {
@@ -310,7 +311,11 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
         if (candidates.empty()) break;
         bool any = false;
         for (label p : candidates)
-            if (mover.relax(p, freedom[p])) any = moved[p] = true;
+            if (mover.relax(p, freedom[p]))
+            {
+                moved[p] = 1;
+                any = true;
+            }
         ++report.sweeps;
         if (!any) break;
     }

@@ -4,18 +4,18 @@
 #include "core/Profile.hpp"
 #include "mesh/cellShapes.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 
 namespace pd
 {
 
-std::vector<std::uint8_t> selectKeptCells(const PolyMesh& primal, const KeepShapes& keep,
-                                          DualReport& report)
+Mask selectKeptCells(const PolyMesh& primal, const KeepShapes& keep, DualReport& report)
 {
     if (!keep.any()) return {};
     // A mesh of tets only (the usual input) is told by its face counts, without recognising
     // shapes.
-    std::vector<std::uint8_t> nFaces(primal.nCells(), 0);
+    Mask nFaces(primal.nCells(), 0);
     for (label f = 0; f < primal.nFaces(); ++f)
     {
         nFaces[primal.owner[f]] += nFaces[primal.owner[f]] < 255;
@@ -25,7 +25,7 @@ std::vector<std::uint8_t> selectKeptCells(const PolyMesh& primal, const KeepShap
     if (std::none_of(nFaces.begin(), nFaces.end(), [](std::uint8_t n) { return n == 5 || n == 6; }))
         return {};
     PD_PROFILE("select kept cells");
-    std::vector<std::uint8_t> kept(primal.nCells(), 0);
+    Mask kept(primal.nCells(), 0);
     const CellShapes shapes = recogniseCellShapes(primal);
     for (label c = 0; c < primal.nCells(); ++c)
     {

@@ -346,7 +346,7 @@ std::vector<Zone> readZones(const std::string& path, const char* labelsKey)
                 if (key == labelsKey)
                     z.labels = std::move(values);
                 else
-                    z.flipMap.assign(values.begin(), values.end());
+                    for (const label v : values) z.flipMap.push_back(v != 0);
             }
             else
                 valueTokens(file);

@@ -4,6 +4,7 @@
 #include "io/TextCursor.hpp"
 #include "io/foamWord.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -743,7 +744,7 @@ class GmshReader
         const std::size_t p0 = points_.size();
         std::vector<std::uint64_t> tags(static_cast<std::size_t>(n));
         points_.resize(p0 + static_cast<std::size_t>(n));
-        std::vector<char> chunkOk(nChunks, 1);
+        Mask chunkOk(nChunks, 1);
 #pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
         {
@@ -997,7 +998,7 @@ class GmshReader
                             tags.counted ? base.tag : base.tag + at.cellAt.back());
         const std::vector<label>& tagToNode =
             tagToNode_.dense(); // misses fall back to the serial parser
-        std::vector<char> chunkOk(nChunks, 1);
+        Mask chunkOk(nChunks, 1);
 #pragma omp parallel for schedule(static, 1) if (nChunks > 1)
         for (int k = 0; k < nChunks; ++k)
             chunkOk[k] =

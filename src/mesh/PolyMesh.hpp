@@ -11,6 +11,7 @@
 #include "core/Label.hpp"
 #include "core/Vec3.hpp"
 
+#include "core/Mask.hpp"
 #include <memory>
 #include <string>
 #include <utility>
@@ -43,7 +44,7 @@ struct Zone
 {
     std::string name;
     std::vector<label> labels; // cell (cellZone) or face (faceZone) ids
-    std::vector<bool> flipMap; // faceZones only: one entry per face
+    Mask flipMap;              // faceZones only: one entry per face
     bool operator==(const Zone&) const = default;
 };
 

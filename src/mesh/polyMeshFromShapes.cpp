@@ -11,6 +11,7 @@
 #include "core/PackedId.hpp"
 #include "core/Threads.hpp"
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -399,10 +400,10 @@ inline std::pair<label, FaceKey> faceKeyOf(const label* loop, int n, label who)
 // Which surface elements take part in the matching: those whose points all survived the
 // compaction (an element on a point no cell uses lies on no face). A loop that is not a
 // triangle or a quad is an error.
-std::vector<bool> matchableElements(const ShapeMesh& shapes, const std::string& fileName)
+Mask matchableElements(const ShapeMesh& shapes, const std::string& fileName)
 {
     const label nElements = shapes.boundaryFaces.size();
-    std::vector<bool> elementValid(nElements, true);
+    Mask elementValid(nElements, true);
     for (label e = 0; e < nElements; ++e)
     {
         const auto loop = shapes.boundaryFaces[e];
@@ -423,7 +424,7 @@ struct FaceKeys
     RawVector<FaceKey> keys;
 };
 
-FaceKeys bucketFaceKeys(const ShapeMesh& shapes, const std::vector<bool>& elementValid)
+FaceKeys bucketFaceKeys(const ShapeMesh& shapes, const Mask& elementValid)
 {
     const label nCells = static_cast<label>(shapes.cellShape.size());
     const label nElements = shapes.boundaryFaces.size();
@@ -530,7 +531,7 @@ FaceMatch matchFaces(const ShapeMesh& shapes, std::span<const label> inputCell,
 {
     FaceMatch match;
     FaceKeys faceKeys;
-    std::vector<bool> elementValid;
+    Mask elementValid;
     {
         PD_PROFILE("face keys");
         match.slotStart = cellSlotStart(shapes);

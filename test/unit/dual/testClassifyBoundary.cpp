@@ -2,6 +2,7 @@
 #include "dual/Classification.hpp"
 #include "mesh/PolyMesh.hpp"
 
+#include "core/Mask.hpp"
 #include <gtest/gtest.h>
 
 using namespace pd;
@@ -74,7 +75,7 @@ TEST(classifyBoundary, multiCellPointsSplitEveryBoundaryEdgeAtThem)
     for (label q = 0; q < mesh.nPoints(); ++q)
         if (mesh.points[q].x == 0.5 && mesh.points[q].y == 0 && mesh.points[q].z == 0) p = q;
     ASSERT_NE(p, NO_INDEX);
-    std::vector<bool> multiCell(mesh.nPoints(), false);
+    Mask multiCell(mesh.nPoints(), false);
     const Classification plain = classifyBoundary(mesh, {});
     EXPECT_FALSE(plain.featurePoint[p]);
     multiCell[p] = true;
@@ -93,7 +94,7 @@ TEST(classifyBoundary, kiteFacesSplitEverySide)
 {
     const PolyMesh mesh = test::hexBlock(2);
     const label nInternal = mesh.nInternalFaces();
-    std::vector<std::uint8_t> kite(mesh.nBoundaryFaces(), 0), keep(mesh.nPoints(), 0);
+    Mask kite(mesh.nBoundaryFaces(), 0), keep(mesh.nPoints(), 0);
     for (label f = nInternal; f < mesh.nFaces(); ++f)
         if (mesh.patches[mesh.patchOfFace(f)].name == "z1")
         {

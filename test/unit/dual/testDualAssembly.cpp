@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/Mask.hpp"
 #include <algorithm>
 #include <numeric>
 
@@ -157,7 +158,7 @@ TEST(DualAssembly, kiteFacesSeparateThePiecesOfASplitPoint)
 {
     const PolyMesh primal = test::cubeOfSixTets();
     DualInputs in = inputsOf(primal);
-    const std::vector<bool> insert(primal.nInternalFaces(), true);
+    const Mask insert(primal.nInternalFaces(), true);
     DualReport report;
     DualPoints points = numberDualPoints(primal, in, insert, report);
     const std::size_t before = points.points.size();

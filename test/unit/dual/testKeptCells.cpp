@@ -4,6 +4,7 @@
 #include "dual/PartitionedDual.hpp"
 #include "mesh/subsetRegion.hpp"
 
+#include "core/Mask.hpp"
 #include <gtest/gtest.h>
 
 using namespace pd;
@@ -37,7 +38,7 @@ PolyMesh prismsUnderTets()
     return test::fromShapes(std::move(s));
 }
 
-label countKept(const std::vector<std::uint8_t>& kept)
+label countKept(const Mask& kept)
 {
     return static_cast<label>(std::count(kept.begin(), kept.end(), 1));
 }
@@ -48,7 +49,7 @@ TEST(selectKeptCells, byShape)
 {
     const PolyMesh m = prismsUnderTets();
     DualReport report;
-    const std::vector<std::uint8_t> kept = selectKeptCells(m, {true, true, false}, report);
+    const Mask kept = selectKeptCells(m, {true, true, false}, report);
     ASSERT_EQ(kept.size(), static_cast<std::size_t>(m.nCells()));
     EXPECT_EQ(countKept(kept), 2);
     EXPECT_EQ(report.keptPrisms, 2);
@@ -76,7 +77,7 @@ TEST(keptCellsMesh, interfaceFacesSplitIntoKites)
                 edges.insert(edgeKey(v[i], v[(i + 1) % v.size()]));
         }
     EXPECT_EQ(edges.size(), 5u); // the square's sides and its diagonal
-    std::vector<std::uint8_t> kitePatch(sub.interfaceRegion.size(), 0);
+    Mask kitePatch(sub.interfaceRegion.size(), 0);
     kitePatch.back() = 1; // the patch to the core
     const KeptCellsMesh kept = keptCellsMesh(sub, kitePatch, edges);
     const PolyMesh& k = kept.mesh;

@@ -2,6 +2,7 @@
 #include "dual/Sectors.hpp"
 #include "mesh/PolyMesh.hpp"
 
+#include "core/Mask.hpp"
 #include <cmath>
 #include <gtest/gtest.h>
 
@@ -12,10 +13,10 @@ using namespace pd;
 TEST(sectorsAlongCuts, dividingPlateSplitsItsPointsIntoTwoSides)
 {
     const PolyMesh block = test::hexBlock(2);
-    std::vector<std::uint8_t> cut(block.nFaces(), 0);
+    Mask cut(block.nFaces(), 0);
     for (label f = 0; f < block.nInternalFaces(); ++f)
         if (std::abs(block.faceCentres()[f].x - 0.5) < 1e-12) cut[f] = 1;
-    std::vector<std::uint8_t> extension, onFreeEdge;
+    Mask extension, onFreeEdge;
     label unsplit = 0;
     const std::vector<std::vector<label>> sides =
         sectorsAlongCuts(block, cut, extension, onFreeEdge, unsplit);
