@@ -3,12 +3,13 @@
 #include "dual/DualQuality.hpp"
 
 #include "check/checks.hpp"
+#include "core/Mask.hpp"
 #include "geometry/Polygon.hpp"
 
-#include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace pd
 {
@@ -26,34 +27,55 @@ struct LocalGeometry
 // How far a face is from the limits, in one figure to minimise: the larger of its
 // non-orthogonality in degrees and its skewness scaled so that the two limits coincide (so the
 // search neither trades one for the other up to its limit, nor stops just below it), and
-// beyond any angle when a pyramid is not positive.
-double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits, label f)
+// beyond any angle when a pyramid is not positive. A face below `floor` scores `floor`: its
+// callers need only the scores above a margin, and that spares most faces their arc cosine
+// and the walk round their points.
+struct ScoreFloor
+{
+    double degrees, cosine; // cosine: of the angle `degrees`, or above 1 where that is not > 0
+    explicit ScoreFloor(double d)
+        : degrees(d), cosine(d > 0 ? std::cos(d * std::numbers::pi / 180) : 2)
+    {
+    }
+};
+
+double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits, label f,
+                 const ScoreFloor& floor)
 {
     const label own = mesh.owner[f];
     const Vec3& S = g.faceAreas[f];
     const Vec3& xf = g.faceCentres[f];
     const Vec3 Cpf = xf - g.cellCentres[own];
-    double score = 0;
+    double score = floor.degrees;
     const double pyrOwn = dot(S, Cpf) / 3;
     if (!(pyrOwn > 1e-10 * std::abs(g.cellVolumes[own]))) score = 1000;
     Vec3 d;
-    if (f < mesh.nInternalFaces())
+    const bool internal = f < mesh.nInternalFaces();
+    if (internal)
     {
         const label nei = mesh.neighbour[f];
         const Vec3& Cn = g.cellCentres[nei];
         if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) score = 1000;
         d = Cn - g.cellCentres[own];
         const double cosine = dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
-        score = std::max(score, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
+        if (!(cosine > floor.cosine))
+            score =
+                std::max(score, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
     }
     else
     {
         const Vec3 n = normalised(S);
         d = n * dot(n, Cpf);
     }
-    const double skew = check::skewness(mesh.faces[f], mesh.points, xf, S, Cpf, d,
-                                        f < mesh.nInternalFaces() ? 0.2 : 0.4);
-    return std::max(score, skew / limits.maxSkewness * limits.maxNonOrthogonality);
+    // check::skewness is at most |sv| / (floorFactor |d|): past that bound only when it can
+    // score above the floor.
+    const double floorFactor = internal ? 0.2 : 0.4;
+    const auto scaled = [&](double skew)
+    { return skew / limits.maxSkewness * limits.maxNonOrthogonality; };
+    const Vec3 sv = Cpf - (dot(S, Cpf) / (dot(S, d) + ROOTVSMALL)) * d;
+    if (scaled(mag(sv) / (floorFactor * mag(d) + ROOTVSMALL)) <= score) return score;
+    const double skew = check::skewness(mesh.faces[f], mesh.points, xf, S, Cpf, d, floorFactor);
+    return std::max(score, scaled(skew));
 }
 
 bool failsLimits(double score, const QualityLimits& limits)
@@ -93,7 +115,8 @@ class PointMover
         double step = 0.1 * shortestEdgeAt(p);
         if (!(step > 0) || directions.empty()) return false;
         const double smallest = step / 64;
-        PatchScore current = score();
+        worstFacesFirst();
+        PatchScore current = *score();
         const Vec3 start = mesh_.points[p];
         // Done once every face it moves is below the limit with a degree to spare: a move never
         // lifts a face there above that (betterThan), so going on would only polish.
@@ -108,8 +131,8 @@ class PointMover
                 const Vec3 move = step * direction;
                 moveTo(p, here + move);
                 if (foldsSurface(p)) continue;
-                const PatchScore trial = score();
-                if (trial.betterThan(best)) best = trial, bestMove = move;
+                const std::optional<PatchScore> trial = score(&best);
+                if (trial && trial->betterThan(best)) best = *trial, bestMove = move;
             }
             if (best.betterThan(current))
             {
@@ -219,6 +242,16 @@ class PointMover
         faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
     }
 
+    // The patch's faces by their score, highest first: a trial that cannot win then shows it
+    // in its first faces (score's early exit).
+    void worstFacesFirst()
+    {
+        scored_.clear();
+        for (label f : faces_) scored_.push_back({faceScore(mesh_, g_, limits_, f, margin_), f});
+        std::sort(scored_.begin(), scored_.end(), std::greater<>());
+        for (std::size_t i = 0; i < faces_.size(); ++i) faces_[i] = scored_[i].second;
+    }
+
     double shortestEdgeAt(label p) const
     {
         double shortest = 1e300;
@@ -260,16 +293,22 @@ class PointMover
         g_.cellVolumes[c] = volume / 3;
     }
 
-    PatchScore score() const
+    // The patch's score; with `toBeat`, the search's best so far, nullopt as soon as the faces
+    // scored show that the patch cannot be betterThan it (the excess only grows face by face,
+    // the worst too), which spares most trials most of their faces.
+    std::optional<PatchScore> score(const PatchScore* toBeat = nullptr) const
     {
         PatchScore s;
         s.limit = limits_.maxNonOrthogonality;
-        const double margin = limits_.maxNonOrthogonality - 10;
+        const double margin = margin_.degrees;
+        const double excessBound = toBeat ? toBeat->excess * (1 - 1e-12) : 0;
+        const double worstBound = toBeat ? std::max(toBeat->worst, s.limit - 1) + 1e-9 : 0;
         for (label f : faces_)
         {
-            const double x = faceScore(mesh_, g_, limits_, f);
+            const double x = faceScore(mesh_, g_, limits_, f, margin_);
             s.worst = std::max(s.worst, x);
             if (x > margin) s.excess += (x - margin) * (x - margin);
+            if (toBeat && !(s.excess < excessBound && s.worst <= worstBound)) return std::nullopt;
         }
         return s;
     }
@@ -277,8 +316,10 @@ class PointMover
     PolyMesh& mesh_;
     LocalGeometry& g_;
     const QualityLimits& limits_;
+    const ScoreFloor margin_{limits_.maxNonOrthogonality - 10};
     Mask surfaceFace_;
     std::vector<label> cells_, faces_;
+    std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
 };
 
@@ -292,13 +333,19 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
     const label nFaces = mesh.nFaces();
     Mask moved(mesh.nPoints(), false);
     PointMover mover(mesh, g, limits);
+    const ScoreFloor atLimit(limits.maxNonOrthogonality);
+    Mask onFailingFace(mesh.nPoints(), 0);
     for (int sweep = 0; sweep < maxSweeps; ++sweep)
     {
-        // The points of the cells of the faces that fail, that may move.
+        // The points of the cells of the faces that fail, that may move; those of the failing
+        // faces themselves first, which turn the faces and mostly mend them, so that the others
+        // mostly find their patch mended and stop at once.
         std::vector<label> candidates;
+        std::fill(onFailingFace.begin(), onFailingFace.end(), 0);
         for (label f = 0; f < nFaces; ++f)
         {
-            if (!failsLimits(faceScore(mesh, g, limits, f), limits)) continue;
+            if (!failsLimits(faceScore(mesh, g, limits, f, atLimit), limits)) continue;
+            for (label p : mesh.faces[f]) onFailingFace[p] = 1;
             const label cells[2] = {mesh.owner[f],
                                     f < mesh.nInternalFaces() ? mesh.neighbour[f] : NO_INDEX};
             for (label c : cells)
@@ -308,6 +355,8 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
         }
         std::sort(candidates.begin(), candidates.end());
         candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+        std::stable_partition(candidates.begin(), candidates.end(),
+                              [&](label p) { return onFailingFace[p] != 0; });
         if (candidates.empty()) break;
         bool any = false;
         for (label p : candidates)
