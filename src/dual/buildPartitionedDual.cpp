@@ -512,7 +512,9 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
 // dual as it comes with only its failing cells' points relaxed: the splits and corner pieces
 // can leave more and worse cells than relaxation alone would (sliced_9_s3: 18 cells at up to 78
 // deg, where relaxation alone mends all 13 failing cells of the dual). The result with fewer
-// failing cells is kept.
+// failing cells is kept. Where the topological repair did not lower the count of failing
+// cells, relaxation alone goes first, and the repaired dual is relaxed only if that does not
+// mend them all: relaxing both cost sliced_9_s3 twice the time.
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition)
 {
@@ -524,20 +526,29 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
         out.keepIgnored = !selectKeptCells(primal, partition.keep, shapes).empty();
     }
     if (!options.repair || !options.relax || report.badCellsAfterRepair == 0) return out;
+    const auto relaxRepaired = [&]
     {
         PD_PROFILE("relax failing cells");
         relaxAndAssess(out, options.limits, report);
+    };
+    const bool repairDidNotHelp = report.badCellsAfterRepair >= report.badCellsBeforeRepair;
+    if (!repairDidNotHelp)
+    {
+        relaxRepaired();
+        if (report.badCellsAfterRepair == 0) return out;
     }
-    if (report.badCellsAfterRepair == 0) return out;
     DualOptions asItComes = options;
     asItComes.repair = false;
     DualReport plainReport = fresh;
     PartitionedDual plain = dualOfParts(primal, asItComes, plainReport, partition);
     plain.keepIgnored = out.keepIgnored;
-    PD_PROFILE("relax the dual as it comes");
-    plainReport.badCellsBeforeRepair = assessCells(plain.mesh, options.limits).nBad;
-    // Not 0: a dual as it comes that passes is what the repair returns unchanged.
-    relaxAndAssess(plain, options.limits, plainReport);
+    {
+        PD_PROFILE("relax the dual as it comes");
+        plainReport.badCellsBeforeRepair = assessCells(plain.mesh, options.limits).nBad;
+        // Not 0: a dual as it comes that passes is what the repair returns unchanged.
+        relaxAndAssess(plain, options.limits, plainReport);
+    }
+    if (repairDidNotHelp && plainReport.badCellsAfterRepair > 0) relaxRepaired();
     if (plainReport.badCellsAfterRepair >= report.badCellsAfterRepair) return out;
     report = std::move(plainReport);
     return plain;
