@@ -12,16 +12,19 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <omp.h>
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
 
 int main(int argc, char* argv[])
 {
-    pd::reexecWithRuntimeSettings(argv);
+    const bool tinyInput = !pd::reexecWithRuntimeSettings(argv);
     pd::capThreadsToUsableCores();
+    if (tinyInput && !std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
     std::string caseDir = ".", jsonFile;
     bool allGeometry = false, allTopology = false, writeSets = false;
     const pd::HelpText help{

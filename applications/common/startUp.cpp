@@ -52,23 +52,9 @@ const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 16 << 20) 
 namespace
 {
 
-// OpenMP's wait policy, set before libgomp reads its environment. glibc runs an executable's
-// .preinit_array before the constructors of any shared library (libgomp's reads OMP_* there),
-// so no re-execution is needed for it.
-void passiveWaitsUnlessChosen(int, char**, char**)
-{
-#ifndef PD_SANITIZED
-    if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT"))
-        setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-#endif
-}
-
-[[gnu::section(".preinit_array"),
-  gnu::used]] void (*const setPassiveWaits)(int, char**, char**) = &passiveWaitsUnlessChosen;
-
-// A regular file of at least this many bytes among the arguments, or a case whose polyMesh
-// faces file is (the input of polyDual or checkPolyMesh).
-bool namesBigInput(char** argv, std::uintmax_t bytes)
+// A regular file of at least this many bytes among the arguments, or a case or polyMesh
+// directory whose faces file is (the input of polyDual or checkPolyMesh).
+bool namesInputOf(char** argv, std::uintmax_t bytes)
 {
     std::error_code ignored;
     for (char** a = argv + 1; *a; ++a)
@@ -86,30 +72,39 @@ bool namesBigInput(char** argv, std::uintmax_t bytes)
 
 } // namespace
 
-void reexecWithRuntimeSettings(char** argv)
+bool reexecWithRuntimeSettings(char** argv)
 {
 #ifndef PD_SANITIZED
-    // The huge-page heap saves a few ms from about 20k tets on (5 ms of 105 at 40k tets, 2 MB
-    // of .msh); the re-execution costs about 2 ms of loading the program twice, which was most
-    // of a 300-tet part's time. So small inputs run as they start.
-    constexpr std::uintmax_t bigInputBytes = 1 << 20;
-    const char* given = std::getenv("GLIBC_TUNABLES");
-    if ((given && std::strstr(given, "glibc.malloc.hugetlb")) ||
-        !namesBigInput(argv, bigInputBytes))
-        return;
+    // A second start costs about 2 ms, most of a 300-tet part's run, and below this size
+    // (about 2000 tets of .msh) neither setting does anything: the run takes one thread.
+    constexpr std::uintmax_t tinyInputBytes = 128 << 10;
+    if (!namesInputOf(argv, tinyInputBytes)) return false;
+    bool changed = false;
     // glibc's huge-page tunable, appended to the user's other tunables.
+    const char* given = std::getenv("GLIBC_TUNABLES");
     const std::string tunables = given ? given : "";
-    const std::string value = (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
-    if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+    if (!given || !std::strstr(given, "glibc.malloc.hugetlb"))
+    {
+        const std::string value =
+            (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
+        changed |= setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0;
+    }
+    // Passive waits, unless the user chose a policy or libgomp's spin count.
+    const bool waitPolicy = !std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT") &&
+                            setenv("OMP_WAIT_POLICY", "PASSIVE", 1) == 0;
+    changed |= waitPolicy;
+    if (!changed) return true; // all set (or the exec happened)
     execv("/proc/self/exe", argv);
     // Still here: the exec failed; restore the environment and go on.
     if (given)
         setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
     else
         unsetenv("GLIBC_TUNABLES");
+    if (waitPolicy) unsetenv("OMP_WAIT_POLICY");
 #else
     (void)argv;
 #endif
+    return true;
 }
 
 } // namespace pd

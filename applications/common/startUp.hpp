@@ -7,21 +7,23 @@
 namespace pd
 {
 
-// OpenMP's wait policy: OMP_WAIT_POLICY=PASSIVE, unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is
-// set, so threads waiting at a barrier or for the next region sleep instead of spinning.
-// libgomp reads its environment when it is loaded, before main, so startUp.cpp sets it from
-// the executable's .preinit_array, which glibc runs before any library's constructor.
-// Spinning waits cost a busy machine most: a small mesh ran several times slower on 2 threads
-// than on one beside CPU hogs (bench/MEASUREMENTS.md, bench/BUSY.md).
-//
-// Re-executes the program (argv as given) once with glibc's tunable glibc.malloc.hugetlb=1
-// added to GLIBC_TUNABLES, which glibc reads only at process start, when an argument names an
-// input of 1 MB or more (a mesh file, or a case or polyMesh directory by its faces file) and
-// the tunable is not already set (to any value, which is also how a user opts out): the whole
-// heap, not just the biggest arrays, is advised into 2 MB pages (fewer page faults: figures
-// in bench/MEASUREMENTS.md). Below that size the second start costs more than the pages save.
-// Returns when there is nothing to set, or when the exec is not possible (or in sanitizer
-// builds); the run then simply goes on without it.
-void reexecWithRuntimeSettings(char** argv);
+// Re-executes the program (argv as given) once with the runtime settings that are read only
+// at process start, those the user has not set:
+//  - glibc's tunable glibc.malloc.hugetlb=1 added to GLIBC_TUNABLES, unless that tunable is
+//    already set (to any value, which is also how a user opts out): the whole heap, not just
+//    the biggest arrays, is advised into 2 MB pages (fewer page faults: figures in
+//    bench/MEASUREMENTS.md).
+//  - OMP_WAIT_POLICY=PASSIVE, unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set: OpenMP threads
+//    waiting at a barrier or for the next region sleep instead of spinning. libgomp reads its
+//    environment when it is loaded, before main, so setting it in main changes nothing.
+//    Spinning waits cost a busy machine most: a small mesh ran several times slower on 2
+//    threads than on one beside CPU hogs (bench/MEASUREMENTS.md, bench/BUSY.md).
+// Returns when nothing is left to set, or when the exec is not possible (or in sanitizer
+// builds); the run then simply goes on without them. A tiny input (no argument names a file,
+// or a case or polyMesh directory by its faces file, of 128 kB or more: about 2000 tets) is
+// run as it starts, on one thread, where the second start would cost more than it can save
+// (about 2 ms): returns false then, and the caller sets one thread unless OMP_NUM_THREADS
+// says otherwise.
+bool reexecWithRuntimeSettings(char** argv);
 
 } // namespace pd

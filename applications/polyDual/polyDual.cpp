@@ -88,6 +88,8 @@ struct Settings
     QualityLimits limits; // what the repair aims for, and what exit status 3 judges
     bool noDual = false, compress = false, quiet = false, noRepair = false, baffles = false;
     bool noRelax = false;
+    double qualityTarget = DualOptions{}.qualityTarget;
+    int qualitySweeps = DualOptions{}.qualitySweeps;
     std::string dolfynName, vtkFile;
     bool dolfynBinary = false;
     int decompose = -1; // -decompose N (0: N from system/decomposeParDict), -1: not asked
@@ -171,6 +173,17 @@ po::options_description visibleOptions(Settings& s)
         "noRelax", po::bool_switch(&s.noRelax),
         "repair without moving dual points: only face centres inserted and cells split (for "
         "studying those; by default the points of cells that still fail are then relaxed)")(
+        "qualityTarget",
+        po::value(&s.qualityTarget)
+            ->default_value(DualOptions{}.qualityTarget)
+            ->value_name("degrees"),
+        "the quality stage: the dual points of cells with a face above this non-orthogonality "
+        "are moved to lower it, never lifting another face above it or turning a cell invalid; "
+        "the boundary, interfaces and volume stay exact (0: off)")(
+        "qualitySweeps",
+        po::value(&s.qualitySweeps)->default_value(DualOptions{}.qualitySweeps)->value_name("N"),
+        "the quality stage's bound on its work: at most N sweeps over the faces above the "
+        "target (deterministic, unlike a time limit: the same output on any machine)")(
         "dolfyn", po::value(&s.dolfynName)->value_name("name"),
         "also write DOLFYN files <name>.dge (and <name>.vrt/.cel/.bnd/.inp for "
         "tet/pyramid/prism/hex meshes)")(
@@ -351,6 +364,8 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
     dualOptions.preserveBoundary = s.boundary == "preserve";
     dualOptions.repair = !s.noRepair;
     dualOptions.relax = !s.noRelax;
+    dualOptions.qualityTarget = s.qualityTarget;
+    dualOptions.qualitySweeps = s.qualitySweeps;
     {
         PartitionOptions partition;
         partition.regions = s.regionsMode != "ignore";
@@ -532,6 +547,12 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
     }
     if (dualReport.repairSites.size() > shown)
         fmt::print("    ... and {} more\n", dualReport.repairSites.size() - shown);
+    if (dualReport.qualityMovedPoints > 0)
+        fmt::print("  quality: {} dual points moved toward non-orthogonality {:g} deg: max "
+                   "non-orthogonality {:.2f} -> {:.2f} deg, max skewness {:.3f} -> {:.3f}\n",
+                   dualReport.qualityMovedPoints, s.qualityTarget,
+                   dualReport.maxNonOrthogonalityBeforeQuality, dualReport.maxNonOrthogonality,
+                   dualReport.maxSkewnessBeforeQuality, dualReport.maxSkewness);
     fmt::print("  max non-orthogonality {:.2f} deg, max skewness {:.3f}\n",
                dualReport.maxNonOrthogonality, dualReport.maxSkewness);
 }
@@ -668,8 +689,9 @@ int run(const Settings& s)
 
 int main(int argc, char** argv)
 {
-    reexecWithRuntimeSettings(argv);
+    const bool tinyInput = !reexecWithRuntimeSettings(argv);
     capThreadsToUsableCores();
+    if (tinyInput && !std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
     Settings settings;
     if (const std::optional<int> status = parseArguments(argc, argv, settings)) return *status;
     try

@@ -25,6 +25,12 @@ struct DualOptions
     bool repair = true; // repair cells that fail `limits` (barycentric refinement)
     bool relax = true; // ... then moving the points of cells that still fail (buildPartitionedDual)
     QualityLimits limits;
+    // The quality stage (buildPartitionedDual): the points of cells with a face above this
+    // non-orthogonality (degrees) moved to lower it; off at 0 or at the limit and above. 60:
+    // every mesh of test/cad at or below it, for a quarter more time on that corpus (65: a
+    // sixth; bench/QUALITY.md).
+    double qualityTarget = 60;
+    int qualitySweeps = 4;    // its bound: sweeps over the faces above the target
     int maxRepairRounds = 10; // most meshes need 1-2; the last resort ends the others
     // For duals built piecewise (regions, see buildRegionDual): primal points always kept as
     // dual points, and points whose dual cell is never split (empty = none). Both keep the
@@ -93,6 +99,9 @@ struct DualReport
     std::vector<RepairSite> repairSites;
     double maxNonOrthogonality = 0; // after repair, degrees
     double maxSkewness = 0;
+    double maxNonOrthogonalityBeforeQuality = 0; // ... before the quality stage
+    double maxSkewnessBeforeQuality = 0;
+    label qualityMovedPoints = 0;              // points the quality stage moved
     std::vector<DualPointOrigin> pointOrigins; // (dual nPoints) when recordPointOrigins
     std::vector<label> cellStart;   // (primal nPoints + 1) first dual cell of each point, likewise
     label unsplitCutPoints = 0;     // points on cut faces whose cell could not be split

@@ -485,24 +485,82 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
 // faces between regions are faces like any other; the caller knows some fail there) and on
 // each region's own mesh where some fail; then the report's figures anew. The kept cells'
 // points stay where they are (the cells are the primal's).
-void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualReport& report)
+// How relaxAndAssess moves points: toward `relaxTo`'s limits, judged by `limits`.
+struct RelaxRun
+{
+    const QualityLimits& relaxTo;
+    const QualityLimits& limits;
+    int maxSweeps = 8;
+    bool surfacePointsToo = true; // else the boundary's and faceZones' points stay
+    bool regionMeshesToo = true;  // the regions' own meshes, where some of their cells fail
+};
+
+void relaxAndAssess(PartitionedDual& out, const RelaxRun& run, DualReport& report)
 {
     auto relax = [&](PolyMesh& mesh, const std::vector<label>& keptCells)
     {
-        std::vector<PointFreedom> freedom = pointFreedoms(mesh);
+        std::vector<PointFreedom> freedom;
+        if (run.surfacePointsToo)
+            freedom = pointFreedoms(mesh);
+        else
+        {
+            // Without the surfaces' analysis: a point of a boundary or faceZone face stays.
+            freedom.assign(mesh.nPoints(), PointFreedom{});
+            const Mask surface = surfaceFaces(mesh);
+            for (label f = 0; f < mesh.nFaces(); ++f)
+                if (surface[f])
+                    for (label p : mesh.faces[f]) freedom[p].kind = PointFreedom::fixed;
+        }
         for (label c : keptCells)
             for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
-        const RelaxReport relaxed = relaxFailingCells(mesh, freedom, limits);
+        const RelaxReport relaxed = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps);
         report.relaxedPoints += relaxed.movedPoints;
         report.relaxedSurfacePoints += relaxed.movedSurfacePoints;
+        return relaxed.movedPoints;
     };
-    relax(out.mesh, out.keptCells);
-    for (PolyMesh& region : out.regionMeshes)
-        if (assessCells(region, limits).nBad > 0) relax(region, {});
-    const CellQuality quality = assessCells(out.mesh, limits);
+    const label moved = relax(out.mesh, out.keptCells);
+    if (run.regionMeshesToo)
+        for (PolyMesh& region : out.regionMeshes)
+            if (assessCells(region, run.relaxTo).nBad > 0) relax(region, {});
+    if (moved == 0 && !run.regionMeshesToo) return; // the report's figures stand
+    const CellQuality quality = assessCells(out.mesh, run.limits);
     report.badCellsAfterRepair = quality.nBad;
     report.maxNonOrthogonality = quality.maxNonOrthogonality;
     report.maxSkewness = quality.maxSkewness;
+}
+
+void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualReport& report)
+{
+    relaxAndAssess(out, RelaxRun{limits, limits}, report);
+}
+
+// The quality stage: the points of the cells with a face above the target moved as the
+// repair's relaxation moves them (relaxFailingCells, which never lifts a face above the worst
+// it found nor turns a pyramid), with the target as its limit. Valid cells stay valid. Only
+// the points inside the volume move: the boundary's (central points of its faces, which must
+// stay inside their triangles) and the interfaces' stay, and so do the regions' own meshes
+// (whose kept cells relaxAndAssess does not know).
+void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport& report)
+{
+    report.maxNonOrthogonalityBeforeQuality = report.maxNonOrthogonality;
+    report.maxSkewnessBeforeQuality = report.maxSkewness;
+    if (!options.relax || options.qualitySweeps < 1 || !(options.qualityTarget > 0) ||
+        !(options.qualityTarget < options.limits.maxNonOrthogonality) ||
+        !(report.maxNonOrthogonality > options.qualityTarget))
+        return;
+    PD_PROFILE("quality");
+    QualityLimits target = options.limits;
+    target.maxNonOrthogonality = options.qualityTarget;
+    // Skewness scaled as the repair scales it (its limit worth the angle limit), not to the
+    // target: the search lets a face rise to the worst score around it, which would otherwise
+    // let skewness rise past its limit beside a face between the target and the limit.
+    target.maxSkewness =
+        options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
+    const label relaxedBefore = report.relaxedPoints;
+    relaxAndAssess(out, RelaxRun{target, options.limits, options.qualitySweeps, false, false},
+                   report);
+    report.qualityMovedPoints = report.relaxedPoints - relaxedBefore;
+    report.relaxedPoints = relaxedBefore;
 }
 
 } // namespace
@@ -515,7 +573,10 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
 // failing cells is kept. Where the topological repair did not lower the count of failing
 // cells, relaxation alone goes first, and the repaired dual is relaxed only if that does not
 // mend them all: relaxing both cost sliced_9_s3 twice the time.
-PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
+namespace
+{
+
+PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition)
 {
     const DualReport fresh = report;
@@ -552,6 +613,16 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
     if (plainReport.badCellsAfterRepair >= report.badCellsAfterRepair) return out;
     report = std::move(plainReport);
     return plain;
+}
+
+} // namespace
+
+PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
+                                     DualReport& report, const PartitionOptions& partition)
+{
+    PartitionedDual out = validPartitionedDual(primal, options, report, partition);
+    improveQuality(out, options, report);
+    return out;
 }
 
 } // namespace pd

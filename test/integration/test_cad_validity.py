@@ -20,6 +20,8 @@ import sys
 import unittest
 import warnings
 
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 CAD = os.path.join(os.path.dirname(HERE), "cad")
 sys.path.insert(0, HERE)
@@ -110,6 +112,43 @@ class RelaxationAlone(unittest.TestCase):
     def test_a_stricter_limit_than_the_repair_meets(self):
         res = self.run_case(ExitStatus.MESH, "-maxNonOrthogonality", "20")
         self.assertLess(res["maxNonOrth"], 20)
+
+
+class QualityStage(unittest.TestCase):
+    """The quality stage (default -qualityTarget 60) moves the dual points inside the volume of
+    the cells with a face above the target: on fragments_5_s0 (bodies sharing faces), whose valid
+    dual peaks at 69.9 deg without it, checkMesh then finds no face above 60, still Mesh OK with
+    the volume exact; the topology is that of the run without the stage (-qualityTarget 0: the
+    same faces, point for point, and patches), which peaks above 65, so the figure is the
+    stage's doing."""
+
+    def run_case(self, mesh_id, name, *options):
+        rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
+        case = sweep.fresh(os.path.join(sweep.CASES, mesh_id, name))
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case] + list(options),
+                           capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stdout[-800:] + p.stderr[-500:])
+        res = {}
+        sweep.check_case(case, res, sweep.primal_volume(*sweep.read_msh22(rec["msh"]))[0])
+        self.assertEqual(res.get("verdict"), "Mesh OK", res)
+        self.assertLess(res["volumeError"], 1e-12)
+        return p.stdout, res, t.PolyMeshData(case)
+
+    def test_fragments_below_the_target(self):
+        out, res, mesh = self.run_case("fragments_5_s0", "quality")
+        off, off_res, off_mesh = self.run_case("fragments_5_s0", "quality_off", "-qualityTarget", "0")
+        self.assertGreater(off_res["maxNonOrth"], 65)
+        self.assertLessEqual(res["maxNonOrth"], 60.01)
+        self.assertLess(res["maxSkewness"], sweep.SKEW_LIMIT)
+        m = re.search(r"quality: (\d+) dual points moved toward non-orthogonality 60 deg: max "
+                      r"non-orthogonality ([\d.]+) -> ([\d.]+) deg", out)
+        self.assertIsNotNone(m, out)
+        self.assertAlmostEqual(float(m.group(2)), off_res["maxNonOrth"], delta=0.05)
+        self.assertNotIn("quality:", off)
+        self.assertEqual((mesh.nCells, mesh.nFaces, len(mesh.points)),
+                         (off_mesh.nCells, off_mesh.nFaces, len(off_mesh.points)))
+        self.assertEqual(mesh.patches, off_mesh.patches)
+        self.assertTrue(np.array_equal(mesh.values, off_mesh.values))
 
 
 sweep.add_mesh_tests(CadValidity, IDS)

@@ -240,7 +240,8 @@ class Layers(unittest.TestCase):
         # (a lower bound: some dual cells are hex-shaped too, e.g. the repair's corner pieces),
         # and, cell by cell, every kept cell with no point on the core is its primal cell's
         # faces exactly.
-        pure = len(kept_primal) * (layers - 1) // layers
+        of_shape = {"hexahedra": (6, 8), "prisms": (5, 6)}[shape]
+        pure = sum(1 for c in kept_primal if (pfaces[c], len(pcorners[c])) == of_shape) * (layers - 1) // layers
         counted = int(re.search(r"\n\s+%s:\s+(\d+)" % shape, report["text"]).group(1))
         self.assertGreaterEqual(counted, pure, report["text"][:3000])
         dfaces = cell_face_counts(dual)
