@@ -350,8 +350,10 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
                                     f < mesh.nInternalFaces() ? mesh.neighbour[f] : NO_INDEX};
             for (label c : cells)
                 if (c != NO_INDEX)
-                    for (label p : mesh.cellPoints()[c])
-                        if (freedom[p].kind != PointFreedom::fixed) candidates.push_back(p);
+                    // Through the cell's faces: cellPoints would be built for the whole mesh.
+                    for (label cf : mesh.cellFaces()[c])
+                        for (label p : mesh.faces[cf])
+                            if (freedom[p].kind != PointFreedom::fixed) candidates.push_back(p);
         }
         std::sort(candidates.begin(), candidates.end());
         candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
