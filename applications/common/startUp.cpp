@@ -54,7 +54,7 @@ namespace
 
 // A regular file of at least this many bytes among the arguments, or a case or polyMesh
 // directory whose faces file is (the input of polyDual or checkPolyMesh).
-bool namesInputOf(char** argv, std::uintmax_t bytes)
+[[maybe_unused]] bool namesInputOf(char** argv, std::uintmax_t bytes)
 {
     std::error_code ignored;
     for (char** a = argv + 1; *a; ++a)
