@@ -27,8 +27,8 @@ struct DualOptions
     QualityLimits limits;
     // The quality stage (buildPartitionedDual): the points of cells with a face above this
     // non-orthogonality (degrees) moved to lower it; off at 0 or at the limit and above. 60:
-    // every mesh of test/cad at or below it, for a quarter more time on that corpus (65: a
-    // sixth; bench/QUALITY.md).
+    // every mesh of test/cad but sliced_9_s3 at or below it, for about a tenth more time on
+    // that corpus (bench/QUALITY.md).
     double qualityTarget = 60;
     int qualitySweeps = 4;    // its bound: sweeps over the faces above the target
     int maxRepairRounds = 10; // most meshes need 1-2; the last resort ends the others

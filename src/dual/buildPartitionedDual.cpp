@@ -481,10 +481,6 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
     return dualOfSeveralParts(primal, options, report, partition, parts);
 }
 
-// The repair's final stage on the cells that still fail, on the finished mesh (where the
-// faces between regions are faces like any other; the caller knows some fail there) and on
-// each region's own mesh where some fail; then the report's figures anew. The kept cells'
-// points stay where they are (the cells are the primal's).
 // How relaxAndAssess moves points: toward `relaxTo`'s limits, judged by `limits`.
 struct RelaxRun
 {
@@ -495,6 +491,10 @@ struct RelaxRun
     bool regionMeshesToo = true;  // the regions' own meshes, where some of their cells fail
 };
 
+// The repair's final stage on the cells that still fail, on the finished mesh (where the
+// faces between regions are faces like any other; the caller knows some fail there) and on
+// each region's own mesh where some fail; then the report's figures anew. The kept cells'
+// points stay where they are (the cells are the primal's).
 void relaxAndAssess(PartitionedDual& out, const RelaxRun& run, DualReport& report)
 {
     auto relax = [&](PolyMesh& mesh, const std::vector<label>& keptCells)

@@ -24,12 +24,7 @@ struct LocalGeometry
     std::vector<double> cellVolumes;
 };
 
-// How far a face is from the limits, in one figure to minimise: the larger of its
-// non-orthogonality in degrees and its skewness scaled so that the two limits coincide (so the
-// search neither trades one for the other up to its limit, nor stops just below it), and
-// beyond any angle when a pyramid is not positive. A face below `floor` scores `floor`: its
-// callers need only the scores above a margin, and that spares most faces their arc cosine
-// and the walk round their points.
+// The floor below which faceScore does not tell scores apart.
 struct ScoreFloor
 {
     double degrees, cosine; // cosine: of the angle `degrees`, or above 1 where that is not > 0
@@ -39,6 +34,12 @@ struct ScoreFloor
     }
 };
 
+// How far a face is from the limits, in one figure to minimise: the larger of its
+// non-orthogonality in degrees and its skewness scaled so that the two limits coincide (so the
+// search neither trades one for the other up to its limit, nor stops just below it), and
+// beyond any angle when a pyramid is not positive. A face below `floor` scores `floor`: its
+// callers need only the scores above a margin, and that spares most faces their arc cosine
+// and the walk round their points.
 double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits, label f,
                  const ScoreFloor& floor)
 {
@@ -149,7 +150,6 @@ class PointMover
     }
 
   private:
-    // The compass's directions: the axes both ways, the plane's two axes, or the line's.
     // The compass's directions: the axes (of space, the plane, the line) both ways, and the
     // diagonals between them, which the search needs along a valley across the axes.
     static std::vector<Vec3> directionsFor(const PointFreedom& freedom)
