@@ -5,7 +5,6 @@
 #include "common/help.hpp"
 #include "common/startUp.hpp"
 #include "core/Error.hpp"
-#include "core/Threads.hpp"
 #include "io/foamMesh.hpp"
 
 #include <boost/program_options.hpp>
@@ -15,16 +14,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <omp.h>
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
 
 int main(int argc, char* argv[])
 {
-    const bool tinyInput = !pd::reexecWithRuntimeSettings(argv);
-    pd::capThreadsToUsableCores();
-    if (tinyInput && !std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
+    pd::applyRuntimeSettings(argv);
     std::string caseDir = ".", jsonFile;
     bool allGeometry = false, allTopology = false, writeSets = false;
     const pd::HelpText help{

@@ -10,7 +10,7 @@
 // "madvise", so nothing else uses them. The replacement operator new keeps malloc/free semantics
 // (operator delete is the default one, which calls free). Sanitizer builds keep the stock
 // allocator, whose new/delete bookkeeping they check. Once the programs re-execute with glibc's
-// huge-page tunable (reexecWithRuntimeSettings, below), glibc advises the whole heap itself; the
+// huge-page tunable (applyRuntimeSettings, below), glibc advises the whole heap itself; the
 // advice here remains for runs without it.
 //
 // glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
@@ -21,12 +21,15 @@
 // memory among the thresholds tried (bench/MEASUREMENTS.md).
 #include "common/startUp.hpp"
 
+#include "core/Threads.hpp"
+
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <malloc.h>
 #include <new>
+#include <omp.h>
 #include <string>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -70,8 +73,7 @@ namespace
     return false;
 }
 
-} // namespace
-
+// Returns false for a tiny input (run as it started), true otherwise.
 bool reexecWithRuntimeSettings(char** argv)
 {
 #ifndef PD_SANITIZED
@@ -105,6 +107,15 @@ bool reexecWithRuntimeSettings(char** argv)
     (void)argv;
 #endif
     return true;
+}
+
+} // namespace
+
+void applyRuntimeSettings(char** argv)
+{
+    const bool tinyInput = !reexecWithRuntimeSettings(argv);
+    capThreadsToUsableCores();
+    if (tinyInput && !std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
 }
 
 } // namespace pd

@@ -6,7 +6,6 @@
 #include "core/Error.hpp"
 #include "core/Profile.hpp"
 #include "core/Stopwatch.hpp"
-#include "core/Threads.hpp"
 #include "decompose/decomposeRequest.hpp"
 #include "decompose/writeDecomposedCase.hpp"
 #include "dual/DualMesh.hpp"
@@ -689,9 +688,7 @@ int run(const Settings& s)
 
 int main(int argc, char** argv)
 {
-    const bool tinyInput = !reexecWithRuntimeSettings(argv);
-    capThreadsToUsableCores();
-    if (tinyInput && !std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
+    applyRuntimeSettings(argv);
     Settings settings;
     if (const std::optional<int> status = parseArguments(argc, argv, settings)) return *status;
     try

@@ -59,6 +59,10 @@ struct PointFreedom
 // (nPoints) each point's freedom in `mesh`.
 std::vector<PointFreedom> pointFreedoms(const PolyMesh& mesh);
 
+// (nPoints) free for a point inside the volume, fixed for a point of a boundary or faceZone
+// face: pointFreedoms without the surfaces' analysis.
+std::vector<PointFreedom> interiorPointFreedoms(const PolyMesh& mesh);
+
 // (nFaces) 1 for boundary and faceZone faces: the surfaces pointFreedoms keeps.
 Mask surfaceFaces(const PolyMesh& mesh);
 

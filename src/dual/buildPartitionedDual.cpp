@@ -481,57 +481,56 @@ PartitionedDual dualOfParts(const PolyMesh& primal, const DualOptions& options, 
     return dualOfSeveralParts(primal, options, report, partition, parts);
 }
 
-// How relaxAndAssess moves points: toward `relaxTo`'s limits, judged by `limits`.
+// How relaxPoints moves points: toward `relaxTo`'s limits, for at most maxSweeps sweeps.
 struct RelaxRun
 {
     const QualityLimits& relaxTo;
-    const QualityLimits& limits;
     int maxSweeps = 8;
     bool surfacePointsToo = true; // else the boundary's and faceZones' points stay
     bool regionMeshesToo = true;  // the regions' own meshes, where some of their cells fail
 };
 
-// The repair's final stage on the cells that still fail, on the finished mesh (where the
-// faces between regions are faces like any other; the caller knows some fail there) and on
-// each region's own mesh where some fail; then the report's figures anew. The kept cells'
-// points stay where they are (the cells are the primal's).
-void relaxAndAssess(PartitionedDual& out, const RelaxRun& run, DualReport& report)
+// Relaxes the points of the cells that fail `run.relaxTo` on the finished mesh (where the
+// faces between regions are faces like any other) and, with regionMeshesToo, on each region's
+// own mesh where some fail. The kept cells' points stay where they are (the cells are the
+// primal's). Returns the points moved in the finished mesh and the regions' meshes.
+RelaxReport relaxPoints(PartitionedDual& out, const RelaxRun& run)
 {
+    RelaxReport moved;
     auto relax = [&](PolyMesh& mesh, const std::vector<label>& keptCells)
     {
-        std::vector<PointFreedom> freedom;
-        if (run.surfacePointsToo)
-            freedom = pointFreedoms(mesh);
-        else
-        {
-            // Without the surfaces' analysis: a point of a boundary or faceZone face stays.
-            freedom.assign(mesh.nPoints(), PointFreedom{});
-            const Mask surface = surfaceFaces(mesh);
-            for (label f = 0; f < mesh.nFaces(); ++f)
-                if (surface[f])
-                    for (label p : mesh.faces[f]) freedom[p].kind = PointFreedom::fixed;
-        }
+        std::vector<PointFreedom> freedom =
+            run.surfacePointsToo ? pointFreedoms(mesh) : interiorPointFreedoms(mesh);
         for (label c : keptCells)
             for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
         const RelaxReport relaxed = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps);
-        report.relaxedPoints += relaxed.movedPoints;
-        report.relaxedSurfacePoints += relaxed.movedSurfacePoints;
-        return relaxed.movedPoints;
+        moved.movedPoints += relaxed.movedPoints;
+        moved.movedSurfacePoints += relaxed.movedSurfacePoints;
     };
-    const label moved = relax(out.mesh, out.keptCells);
+    relax(out.mesh, out.keptCells);
     if (run.regionMeshesToo)
         for (PolyMesh& region : out.regionMeshes)
             if (assessCells(region, run.relaxTo).nBad > 0) relax(region, {});
-    if (moved == 0 && !run.regionMeshesToo) return; // the report's figures stand
-    const CellQuality quality = assessCells(out.mesh, run.limits);
+    return moved;
+}
+
+// The report's figures of the finished mesh, anew.
+void assessInto(const PolyMesh& mesh, const QualityLimits& limits, DualReport& report)
+{
+    const CellQuality quality = assessCells(mesh, limits);
     report.badCellsAfterRepair = quality.nBad;
     report.maxNonOrthogonality = quality.maxNonOrthogonality;
     report.maxSkewness = quality.maxSkewness;
 }
 
+// The repair's final stage on the cells that still fail (the caller knows some do), then the
+// report's figures anew.
 void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualReport& report)
 {
-    relaxAndAssess(out, RelaxRun{limits, limits}, report);
+    const RelaxReport moved = relaxPoints(out, RelaxRun{limits});
+    report.relaxedPoints += moved.movedPoints;
+    report.relaxedSurfacePoints += moved.movedSurfacePoints;
+    assessInto(out.mesh, limits, report);
 }
 
 // The quality stage: the points of the cells with a face above the target moved as the
@@ -556,11 +555,11 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     // let skewness rise past its limit beside a face between the target and the limit.
     target.maxSkewness =
         options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
-    const label relaxedBefore = report.relaxedPoints;
-    relaxAndAssess(out, RelaxRun{target, options.limits, options.qualitySweeps, false, false},
-                   report);
-    report.qualityMovedPoints = report.relaxedPoints - relaxedBefore;
-    report.relaxedPoints = relaxedBefore;
+    const RelaxReport moved =
+        relaxPoints(out, RelaxRun{target, options.qualitySweeps, false, false});
+    report.qualityMovedPoints = moved.movedPoints;
+    // Nothing moved: the figures, assessed on this mesh by the repair, stand.
+    if (moved.movedPoints > 0) assessInto(out.mesh, options.limits, report);
 }
 
 } // namespace

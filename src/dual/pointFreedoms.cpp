@@ -21,6 +21,16 @@ Mask surfaceFaces(const PolyMesh& mesh)
     return surface;
 }
 
+std::vector<PointFreedom> interiorPointFreedoms(const PolyMesh& mesh)
+{
+    std::vector<PointFreedom> freedom(mesh.nPoints());
+    const Mask surface = surfaceFaces(mesh);
+    for (label f = 0; f < mesh.nFaces(); ++f)
+        if (surface[f])
+            for (label p : mesh.faces[f]) freedom[p].kind = PointFreedom::fixed;
+    return freedom;
+}
+
 namespace
 {
 

@@ -116,8 +116,7 @@ class PointMover
         double step = 0.1 * shortestEdgeAt(p);
         if (!(step > 0) || directions.empty()) return false;
         const double smallest = step / 64;
-        worstFacesFirst();
-        PatchScore current = *score();
+        PatchScore current = sortWorstFacesFirst();
         const Vec3 start = mesh_.points[p];
         // Done once every face it moves is below the limit with a degree to spare: a move never
         // lifts a face there above that (betterThan), so going on would only polish.
@@ -132,7 +131,7 @@ class PointMover
                 const Vec3 move = step * direction;
                 moveTo(p, here + move);
                 if (foldsSurface(p)) continue;
-                const std::optional<PatchScore> trial = score(&best);
+                const std::optional<PatchScore> trial = score(best);
                 if (trial && trial->betterThan(best)) best = *trial, bestMove = move;
             }
             if (best.betterThan(current))
@@ -242,14 +241,30 @@ class PointMover
         faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
     }
 
-    // The patch's faces by their score, highest first: a trial that cannot win then shows it
-    // in its first faces (score's early exit).
-    void worstFacesFirst()
+    // Sorts the patch's faces by their score, highest first (a trial that cannot win then shows
+    // it in its first faces: score's early exit), and returns the patch's score, summed in that
+    // order as score() sums it.
+    PatchScore sortWorstFacesFirst()
     {
         scored_.clear();
         for (label f : faces_) scored_.push_back({faceScore(mesh_, g_, limits_, f, margin_), f});
         std::sort(scored_.begin(), scored_.end(), std::greater<>());
-        for (std::size_t i = 0; i < faces_.size(); ++i) faces_[i] = scored_[i].second;
+        PatchScore s;
+        s.limit = limits_.maxNonOrthogonality;
+        for (std::size_t i = 0; i < faces_.size(); ++i)
+        {
+            faces_[i] = scored_[i].second;
+            addFace(s, scored_[i].first);
+        }
+        return s;
+    }
+
+    void addFace(PatchScore& s, double faceScoreValue) const
+    {
+        const double margin = margin_.degrees;
+        s.worst = std::max(s.worst, faceScoreValue);
+        if (faceScoreValue > margin)
+            s.excess += (faceScoreValue - margin) * (faceScoreValue - margin);
     }
 
     double shortestEdgeAt(label p) const
@@ -293,22 +308,19 @@ class PointMover
         g_.cellVolumes[c] = volume / 3;
     }
 
-    // The patch's score; with `toBeat`, the search's best so far, nullopt as soon as the faces
-    // scored show that the patch cannot be betterThan it (the excess only grows face by face,
-    // the worst too), which spares most trials most of their faces.
-    std::optional<PatchScore> score(const PatchScore* toBeat = nullptr) const
+    // The patch's score after a trial move, or nullopt as soon as the faces scored show that it
+    // cannot be betterThan `toBeat`, the search's best so far (the excess only grows face by
+    // face, the worst too), which spares most trials most of their faces.
+    std::optional<PatchScore> score(const PatchScore& toBeat) const
     {
         PatchScore s;
         s.limit = limits_.maxNonOrthogonality;
-        const double margin = margin_.degrees;
-        const double excessBound = toBeat ? toBeat->excess * (1 - 1e-12) : 0;
-        const double worstBound = toBeat ? std::max(toBeat->worst, s.limit - 1) + 1e-9 : 0;
+        const double excessBound = toBeat.excess * (1 - 1e-12);
+        const double worstBound = std::max(toBeat.worst, s.limit - 1) + 1e-9;
         for (label f : faces_)
         {
-            const double x = faceScore(mesh_, g_, limits_, f, margin_);
-            s.worst = std::max(s.worst, x);
-            if (x > margin) s.excess += (x - margin) * (x - margin);
-            if (toBeat && !(s.excess < excessBound && s.worst <= worstBound)) return std::nullopt;
+            addFace(s, faceScore(mesh_, g_, limits_, f, margin_));
+            if (!(s.excess < excessBound && s.worst <= worstBound)) return std::nullopt;
         }
         return s;
     }
