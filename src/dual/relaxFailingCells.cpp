@@ -102,7 +102,8 @@ class PointMover
 {
   public:
     PointMover(PolyMesh& mesh, LocalGeometry& g, const QualityLimits& limits)
-        : mesh_(mesh), g_(g), limits_(limits), surfaceFace_(surfaceFaces(mesh))
+        : mesh_(mesh), g_(g), limits_(limits), surfaceFace_(surfaceFaces(mesh)),
+          faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0)
     {
     }
 
@@ -145,6 +146,7 @@ class PointMover
                 step /= 2;
             }
         }
+        refreshStale();
         return !(mesh_.points[p] == start);
     }
 
@@ -247,7 +249,7 @@ class PointMover
     PatchScore sortWorstFacesFirst()
     {
         scored_.clear();
-        for (label f : faces_) scored_.push_back({faceScore(mesh_, g_, limits_, f, margin_), f});
+        for (label f : faces_) scored_.push_back({scoreOf(f), f});
         std::sort(scored_.begin(), scored_.end(), std::greater<>());
         PatchScore s;
         s.limit = limits_.maxNonOrthogonality;
@@ -279,12 +281,48 @@ class PointMover
         return shortest < 1e300 ? shortest : 0;
     }
 
+    // The geometry a move changes (the faces round p, the cells of the patch) is marked stale
+    // and brought up to date only where a score reads it (scoreOf): most trials stop after a
+    // few faces. The same figures from the same points, whenever they are computed.
     void moveTo(label p, const Vec3& x)
     {
         mesh_.points[p] = x;
         for (label f : mesh_.pointFaces()[p])
-            faceCentreAndArea(mesh_.faces[f], mesh_.points, g_.faceCentres[f], g_.faceAreas[f]);
-        for (label c : cells_) cellGeometry(c);
+            if (!faceStale_[f]) faceStale_[f] = 1, staleFaces_.push_back(f);
+        for (label c : cells_)
+            if (!cellStale_[c]) cellStale_[c] = 1, staleCells_.push_back(c);
+    }
+
+    void refreshFace(label f)
+    {
+        if (!faceStale_[f]) return;
+        faceCentreAndArea(mesh_.faces[f], mesh_.points, g_.faceCentres[f], g_.faceAreas[f]);
+        faceStale_[f] = 0;
+    }
+
+    void refreshCell(label c)
+    {
+        if (!cellStale_[c]) return;
+        for (label f : mesh_.cellFaces()[c]) refreshFace(f);
+        cellGeometry(c);
+        cellStale_[c] = 0;
+    }
+
+    // Everything stale brought up to date: what the caller reads between points.
+    void refreshStale()
+    {
+        for (label f : staleFaces_) refreshFace(f);
+        for (label c : staleCells_) refreshCell(c);
+        staleFaces_.clear();
+        staleCells_.clear();
+    }
+
+    double scoreOf(label f)
+    {
+        refreshFace(f);
+        refreshCell(mesh_.owner[f]);
+        if (f < mesh_.nInternalFaces()) refreshCell(mesh_.neighbour[f]);
+        return faceScore(mesh_, g_, limits_, f, margin_);
     }
 
     // OpenFOAM's cell centre and volume (as computeCellGeometry, for one cell).
@@ -311,7 +349,7 @@ class PointMover
     // The patch's score after a trial move, or nullopt as soon as the faces scored show that it
     // cannot be betterThan `toBeat`, the search's best so far (the excess only grows face by
     // face, the worst too), which spares most trials most of their faces.
-    std::optional<PatchScore> score(const PatchScore& toBeat) const
+    std::optional<PatchScore> score(const PatchScore& toBeat)
     {
         PatchScore s;
         s.limit = limits_.maxNonOrthogonality;
@@ -319,7 +357,7 @@ class PointMover
         const double worstBound = std::max(toBeat.worst, s.limit - 1) + 1e-9;
         for (label f : faces_)
         {
-            addFace(s, faceScore(mesh_, g_, limits_, f, margin_));
+            addFace(s, scoreOf(f));
             if (!(s.excess < excessBound && s.worst <= worstBound)) return std::nullopt;
         }
         return s;
@@ -330,6 +368,8 @@ class PointMover
     const QualityLimits& limits_;
     const ScoreFloor margin_{limits_.maxNonOrthogonality - 10};
     Mask surfaceFace_;
+    Mask faceStale_, cellStale_;
+    std::vector<label> staleFaces_, staleCells_;
     std::vector<label> cells_, faces_;
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
