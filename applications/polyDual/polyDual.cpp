@@ -506,8 +506,7 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
         fmt::print("  internal surfaces: the cells of {} points split into the surfaces' "
                    "two sides\n",
                    dualReport.surfacePoints);
-    if (dualReport.badCellsBeforeRepair > 0 && dualReport.repairRounds == 0 &&
-        dualReport.repairedCells == 0)
+    if (dualReport.badCellsBeforeRepair > 0 && dualReport.relaxationAlone)
     {
         if (dualReport.badCellsAfterRepair == 0)
             fmt::print("  repaired {} cells that failed the quality limits by relaxation alone "

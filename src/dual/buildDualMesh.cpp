@@ -12,6 +12,7 @@
 
 #include "core/Mask.hpp"
 #include <algorithm>
+#include <memory>
 #include <numeric>
 #include <string>
 
@@ -593,19 +594,19 @@ void prepareInputs(const PolyMesh& primal, const DualOptions& options, DualInput
 //  - the last resort, the corner pieces (RepairState).
 PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualReport& report)
 {
-    RepairState state(primal, options);
-    prepareInputs(primal, options, state.in, report);
-    state.splitFromTheStart(report);
-    state.markConcavePoints();
+    auto state = std::make_unique<RepairState>(primal, options);
+    prepareInputs(primal, options, state->in, report);
+    state->splitFromTheStart(report);
+    state->markConcavePoints();
     // No face centres to insert (the usual first round): an empty list spares assembleDual a
     // per-face table.
     const bool anyInsert =
-        std::find(state.insert.begin(), state.insert.end(), true) != state.insert.end();
+        std::find(state->insert.begin(), state->insert.end(), true) != state->insert.end();
     PolyMesh dual =
-        assembleDual(primal, state.in, anyInsert ? state.insert : Mask{}, state.split, report);
-    if (options.recordPointOrigins) report.cellStart = state.split.cellStart;
+        assembleDual(primal, state->in, anyInsert ? state->insert : Mask{}, state->split, report);
+    if (options.recordPointOrigins) report.cellStart = state->split.cellStart;
     report.surfacePoints =
-        static_cast<label>(std::count(state.multiCell.begin(), state.multiCell.end(), true));
+        static_cast<label>(std::count(state->multiCell.begin(), state->multiCell.end(), true));
     if (!options.repair) return dual;
 
     // The primal's addressing is not needed to assess the dual: dropped here, it does not add
@@ -619,12 +620,26 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
     report.badCellsBeforeRepair = quality.nBad;
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {
-        if (!state.repairRound(dual, quality, round, report)) break;
-        dual = assembleDual(primal, state.in, state.insert, state.split, report);
-        quality = assessCells(dual, options.limits);
+        // Each round must lower the count of failing cells, or the repair stops with the dual
+        // before it: on test/cad, 13 of the 14 runs whose count rose or stood still at some
+        // round still failed at the end, with up to eight times the cells they started with
+        // (sliced_9_s3: 13 -> 106), and the relaxation after the repair mends them better.
+        auto stateBefore = std::make_unique<RepairState>(*state);
+        const DualReport reportBefore = report;
+        if (!state->repairRound(dual, quality, round, report)) break;
+        PolyMesh next = assembleDual(primal, state->in, state->insert, state->split, report);
+        CellQuality nextQuality = assessCells(next, options.limits);
+        if (nextQuality.nBad >= quality.nBad)
+        {
+            state = std::move(stateBefore);
+            report = reportBefore;
+            break;
+        }
+        dual = std::move(next);
+        quality = std::move(nextQuality);
         ++report.repairRounds;
     }
-    reportRepairs(state, quality, report);
+    reportRepairs(*state, quality, report);
     return dual;
 }
 

@@ -611,6 +611,7 @@ PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& 
     if (repairDidNotHelp && plainReport.badCellsAfterRepair > 0) relaxRepaired();
     if (plainReport.badCellsAfterRepair >= report.badCellsAfterRepair) return out;
     report = std::move(plainReport);
+    report.relaxationAlone = true;
     return plain;
 }
 
