@@ -345,6 +345,20 @@ if __name__ == "__main__":
 NETGEN_PYTHON = "/usr/bin/python3"  # Debian's python3-netgen
 
 
+def netgen_available():
+    """Whether NETGEN_PYTHON can import NETGEN's meshing module (python3-netgen installed)."""
+    global _netgen_available
+    if _netgen_available is None:
+        try:
+            _netgen_available = run([NETGEN_PYTHON, "-c", "import netgen.meshing"], check=False).returncode == 0
+        except OSError:
+            _netgen_available = False
+    return _netgen_available
+
+
+_netgen_available = None
+
+
 def cached_netgen(name, script, second_order=False):
     """Runs a netgen.csg script (which must define `geo`, a CSGeometry, and `maxh`) once per
     build tree; returns (vol, neu) paths of the .vol and neutral-format exports."""
@@ -364,9 +378,12 @@ def cached_netgen(name, script, second_order=False):
 
 def netgen_vol_sections(path):
     """Independent reading of a NETGEN .vol: dict with 'bcnames' {bcnr: name}, 'materials'
-    {nr: name}, 'surface_bc' (list of bcnr per surface element), 'volume_np' (nodes per element)."""
+    {nr: name}, 'surface_bc' (list of bcnr per surface element), 'volume_np' (nodes per element),
+    'volume_material' (material number per element), 'volume_nodes' (per element its 0-based
+    nodes, as NETGEN lists them) and 'points' (N,3)."""
     tokens = open(path).read().split("\n")
-    out = {"bcnames": {}, "materials": {}, "surface_bc": [], "volume_np": []}
+    out = {"bcnames": {}, "materials": {}, "surface_bc": [], "volume_np": [], "volume_material": [],
+           "volume_nodes": [], "points": np.zeros((0, 3))}
     i = 0
     while i < len(tokens):
         word = tokens[i].strip()
@@ -382,7 +399,14 @@ def netgen_vol_sections(path):
             i += 2 + n
         elif word == "volumeelements":
             n = int(tokens[i + 1])
-            out["volume_np"] = [int(line.split()[1]) for line in tokens[i + 2:i + 2 + n]]
+            rows = [[int(v) for v in line.split()] for line in tokens[i + 2:i + 2 + n]]
+            out["volume_np"] = [row[1] for row in rows]
+            out["volume_material"] = [row[0] for row in rows]
+            out["volume_nodes"] = [[v - 1 for v in row[2:2 + row[1]]] for row in rows]
+            i += 2 + n
+        elif word == "points":
+            n = int(tokens[i + 1])
+            out["points"] = np.array([line.split() for line in tokens[i + 2:i + 2 + n]], dtype=float).reshape(-1, 3)
             i += 2 + n
         else:
             i += 1
