@@ -6,7 +6,9 @@ normals of a sphere, two bodies with layers on the floor of one and the ceiling 
 pass through as they are and only the tet core becomes the dual. Judged by OpenFOAM's checkMesh
 and by invariants computed with the independent reader: exact volume, every kept cell's volume
 its primal cell's, the walls under the layers the primal's faces, the cell count, the layers
-away from the core still pure prisms / hexes, and -keep none the full dual of every cell."""
+away from the core still pure prisms / hexes, and -keep none the full dual of every cell.
+NETGEN's own layers too (python3-netgen's Mesh.BoundaryLayer, saved as .vol and .neu): prisms
+around a sphere, the same invariants, the volume the .vol's computed here from its elements."""
 import os
 import re
 import unittest
@@ -111,6 +113,103 @@ MESHES = {
 }
 
 
+# NETGEN's layers: a sphere (radius 0.25) in the unit box, meshed by NETGEN at NG_SIZES, three
+# layers grown on it by NETGEN (Mesh.BoundaryLayer), each its own material (a region).
+NG_SPHERE = """
+box = OrthoBrick(Pnt(0, 0, 0), Pnt(1, 1, 1)).bc('walls')
+sphere = Sphere(Pnt(0.5, 0.5, 0.5), 0.25).bc('sphere')
+geo = CSGeometry()
+geo.Add((box - sphere).mat('fluid'))
+"""
+NG_SIZES = {"coarse": "0.12", "fine": "0.09"}
+NG_DEPTHS = (0.03, 0.015, 0.005)  # three layers, 0.005, 0.01 and 0.015 thick from the wall
+
+# Loads the tet mesh `base`, grows layers on the faces named `wall`, saves `vol` and `neu`.
+# NETGEN 6.2.1905's BoundaryLayer(bc, height, bulk domain, material) makes one layer: it clones
+# the face's points, moves the old ones `height` into the bulk domain and fills the gap with
+# prisms (pyramids and tets where a point on an edge stays: the sphere has no edges). It grows
+# into the face's inner domain, against its triangles' normals: a hole's wall (the fluid its
+# outer domain) is turned first. Given a list of heights it overlaps its layers (each pass
+# re-attaches the cells outside the bulk to the new surface points), so one layer per call, the
+# bulk the previous layer's domain: each call moves the surface's points `depth` in, so the
+# depths decrease (layer1 by the core, layer3 on the wall). one_region: the layers' cells given
+# back to the fluid's domain.
+NETGEN_LAYERS = """import netgen.meshing as nm
+mesh = nm.Mesh()
+mesh.Load(%(base)r)
+walls = {}
+for f in range(1, mesh.GetNFaceDescriptors() + 1):
+    fd = mesh.FaceDescriptor(f)
+    if fd.bcname == %(wall)r:
+        if fd.domin == 0:
+            for i, vertices in [(i, list(e.vertices)) for i, e in enumerate(mesh.Elements2D()) if e.index == f]:
+                mesh.DeleteSurfaceElement(nm.ElementId2D(i))
+                mesh.Add(nm.Element2D(f, vertices[::-1]))
+            fd.domin, fd.domout = fd.domout, fd.domin
+        walls[fd.bc] = fd.domin
+mesh.Compress()
+for bc, bulk in sorted(walls.items()):
+    fluid = bulk
+    for k, depth in enumerate(%(depths)r):
+        layer = max(e.index for e in mesh.Elements3D()) + 1
+        mesh.BoundaryLayer(bc, depth, bulk, 'layer' + str(k + 1))
+        bulk = layer
+    if %(one_region)r:
+        for e in mesh.Elements3D():
+            e.index = fluid
+mesh.Save(%(vol)r)
+mesh.Export(%(neu)r, 'Neutral Format')
+"""
+
+
+def netgen_layer_mesh(level, one_region=False):
+    """NETGEN's sphere at `level` with its layers: (vol, neu), made once per build tree."""
+    maxh = NG_SIZES[level]
+    base, _ = t.cached_netgen("ng_sphere_%s" % maxh, NG_SPHERE + "maxh = %s\n" % maxh)
+    d = os.path.join(t.WORK, "meshes")
+    out = os.path.join(d, "ng_layers_sphere_%s%s" % (maxh, "_one_region" if one_region else ""))
+    vol, neu = out + ".vol", out + ".neu"
+    if not (os.path.exists(vol) and os.path.exists(neu)):
+        tmp = "%s.tmp%d" % (out, os.getpid())
+        program = NETGEN_LAYERS % {"base": base, "wall": "sphere", "depths": NG_DEPTHS, "one_region": one_region,
+                                   "vol": tmp + ".vol", "neu": tmp + ".neu"}
+        t.run([t.NETGEN_PYTHON, "-c", program], cwd=d)
+        os.replace(tmp + ".neu", neu)
+        os.replace(tmp + ".vol", vol)
+    return vol, neu
+
+
+# A face of each NETGEN volume element (by node count), one orientation per shape.
+NETGEN_FACES = {
+    4: [(0, 2, 1), (0, 1, 3), (1, 2, 3), (0, 3, 2)],
+    5: [(0, 3, 2, 1), (0, 1, 4), (1, 2, 4), (2, 3, 4), (3, 0, 4)],
+    6: [(0, 2, 1), (3, 4, 5), (0, 1, 4, 3), (1, 2, 5, 4), (2, 0, 3, 5)],
+    8: [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)],
+}
+
+
+def netgen_volume(sections):
+    """The volume of a first-order .vol from its points and elements (netgen_vol_sections), by the
+    divergence theorem over every element's faces, fanned about their vertex average (a warped
+    quad counts alike from its two cells); {node count: sign of the elements' volumes} beside it,
+    0 if the signs of one shape differ (a NETGEN element inside out)."""
+    P = sections["points"]
+    total, signs = 0.0, {}
+    for n, faces in NETGEN_FACES.items():
+        E = np.array([v for v in sections["volume_nodes"] if len(v) == n], dtype=np.int64).reshape(-1, n)
+        if not len(E):
+            continue
+        V = np.zeros(len(E))
+        for face in faces:
+            X = P[E[:, face]]
+            c = X.mean(axis=1)
+            for k in range(len(face)):
+                V += np.einsum("ij,ij->i", c, np.cross(X[:, k], X[:, (k + 1) % len(face)])) / 6
+        total += float(np.abs(V).sum())
+        signs[n] = 1 if (V > 0).all() else -1 if (V < 0).all() else 0
+    return total, signs
+
+
 def primal_mesh(name, level):
     geo_text, coarse, fine = MESHES[name][:3]
     d = os.path.join(t.WORK, "meshes")
@@ -151,6 +250,16 @@ def patch_faces(mesh, name):
     raise AssertionError("no patch " + name)
 
 
+def region_points(primal_case, primal, pcorners, exclude=()):
+    """{(region, point)} over the primal cells not in `exclude`: the dual cells those make, one per
+    point of each region (the regions: the cellZones of the -noDual case)."""
+    region = np.zeros(primal.nCells, dtype=int)
+    zones = t.read_zones(os.path.join(primal_case, "constant", "polyMesh"), "cellZones")
+    for r, (labels, _) in enumerate(zones.values()):
+        region[labels] = r
+    return {(region[c], p) for c in range(primal.nCells) if c not in exclude for p in pcorners[c]}
+
+
 def extra_cells(summary):
     """Cells the repair adds beyond one per point: split pieces beyond one per split point."""
     extra = 0
@@ -163,28 +272,14 @@ def extra_cells(summary):
     return extra
 
 
-class Layers(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.work = t.workdir("layers")
+class LayerChecks:
+    """The invariants of a mesh whose layers are kept, for the Gmsh and the NETGEN meshes."""
 
-    def convert(self, name, level, *options):
-        tag = "%s_%s%s" % (name, level, "".join(o.strip("-").replace(",", "") for o in options))
-        primal = os.path.join(self.work, tag + "_primal")
-        dual = os.path.join(self.work, tag + "_dual")
-        t.polyDual("-noDual", primal_mesh(name, level), "-case", primal, "-format", "ascii")
-        out = t.polyDual(primal_mesh(name, level), "-case", dual, "-format", "ascii", *options).stdout
-        return t.PolyMeshData(primal), t.PolyMeshData(dual), dual, out
-
-    def test_layers_kept(self):
-        for name in MESHES:
-            for level in ("coarse", "fine"):
-                with self.subTest(mesh=name, level=level):
-                    self.check_kept(name, level)
-
-    def check_kept(self, name, level):
-        walls, layers, shape = MESHES[name][3:]
-        primal, dual, case, out = self.convert(name, level)
+    def check_layers(self, primal_case, case, out, walls, layers, shape):
+        """The dual `case` (polyDual's stdout `out`) against its primal (-noDual) `primal_case`:
+        `walls` the patches under the layers, `layers` their number, `shape` checkMesh's name of
+        the kept cells."""
+        primal, dual = t.PolyMeshData(primal_case), t.PolyMeshData(case)
         report = t.checkMesh(case)
         self.assertTrue(report["ok"], report["text"][-3000:])
         # Volume exact.
@@ -217,15 +312,7 @@ class Layers(unittest.TestCase):
 
         # Cells: the kept ones plus one per point of the dualled cells of each region (a point
         # on a region interface has a dual cell on either side), + repair splits.
-        region = np.zeros(primal.nCells, dtype=int)
-        zones = t.read_zones(os.path.join(os.path.dirname(case), os.path.basename(case)[:-5] + "_primal",
-                                          "constant", "polyMesh"), "cellZones")
-        for r, (labels, _) in enumerate(zones.values()):
-            region[labels] = r
-        core_points = set()
-        for c in range(primal.nCells):
-            if c not in matched:
-                core_points |= {(region[c], p) for p in pcorners[c]}
+        core_points = region_points(primal_case, primal, pcorners, exclude=matched)
         self.assertEqual(dual.nCells, len(kept_primal) + len(core_points) + extra_cells(out))
 
         # The walls under the layers: exactly the primal's faces, with the same areas.
@@ -250,10 +337,36 @@ class Layers(unittest.TestCase):
         self.assertGreaterEqual(len(away), pure)
         for c in away:
             self.assertEqual(dfaces[matched[c]], pfaces[c], "kept cell %d away from the core" % c)
-        print("%s %s: Mesh OK., primal cells %d, kept %d (away from the core %d), output cells %d, %s %d (pure layers %d), "
+        print("%s: Mesh OK., primal cells %d, kept %d (away from the core %d), output cells %d, %s %d (pure layers %d), "
               "max non-orthogonality %.1f, max skewness %.2f, worst kept volume change %.1e"
-              % (name, level, primal.nCells, len(kept_primal), len(away), dual.nCells, shape, counted, pure,
+              % (os.path.basename(case), primal.nCells, len(kept_primal), len(away), dual.nCells, shape, counted, pure,
                  report["maxNonOrth"], report["maxSkewness"], worst), flush=True)
+        return primal, dual, matched
+
+
+class Layers(LayerChecks, unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.work = t.workdir("layers")
+
+    def convert(self, name, level, *options):
+        tag = "%s_%s%s" % (name, level, "".join(o.strip("-").replace(",", "") for o in options))
+        primal = os.path.join(self.work, tag + "_primal")
+        dual = os.path.join(self.work, tag + "_dual")
+        t.polyDual("-noDual", primal_mesh(name, level), "-case", primal, "-format", "ascii")
+        out = t.polyDual(primal_mesh(name, level), "-case", dual, "-format", "ascii", *options).stdout
+        return t.PolyMeshData(primal), t.PolyMeshData(dual), dual, out
+
+    def test_layers_kept(self):
+        for name in MESHES:
+            for level in ("coarse", "fine"):
+                with self.subTest(mesh=name, level=level):
+                    self.check_kept(name, level)
+
+    def check_kept(self, name, level):
+        walls, layers, shape = MESHES[name][3:]
+        _, _, case, out = self.convert(name, level)
+        self.check_layers(case[:-len("_dual")] + "_primal", case, out, walls, layers, shape)
 
     def test_openfoam_polymesh_with_prisms(self):
         # An OpenFOAM polyMesh as input (the primal written by -noDual): its prisms are kept too.
@@ -341,6 +454,81 @@ class Layers(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("-keep", p.stderr)
         self.assertIn("tet", p.stderr)
+
+
+
+@unittest.skipUnless(t.netgen_available(), "NETGEN's Python module (python3-netgen) not installed")
+class NetgenLayers(LayerChecks, unittest.TestCase):
+    """Layers NETGEN made (Mesh.BoundaryLayer) on a sphere, read from the .vol and the .neu."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.work = t.workdir("netgen_layers")
+
+    def convert(self, source, tag, *options):
+        primal = os.path.join(self.work, tag + "_primal")
+        dual = os.path.join(self.work, tag + "_dual")
+        t.polyDual("-noDual", source, "-case", primal, "-format", "ascii")
+        out = t.polyDual(source, "-case", dual, "-format", "ascii", *options).stdout
+        return primal, dual, out
+
+    def test_layers_kept(self):
+        for level in NG_SIZES:
+            with self.subTest(level=level):
+                vol, _ = netgen_layer_mesh(level)
+                sections = t.netgen_vol_sections(vol)
+                # NETGEN made the layers: a prism on every sphere triangle in each of the three
+                # layer domains, the rest tets.
+                layers = len(NG_DEPTHS)
+                self.assertEqual(sorted(sections["materials"].values()),
+                                 ["fluid"] + ["layer%d" % (k + 1) for k in range(layers)])
+                faces = sum(1 for bc in sections["surface_bc"] if sections["bcnames"][bc] == "sphere")
+                prisms = sections["volume_np"].count(6)
+                self.assertEqual(prisms, layers * faces)
+                self.assertEqual(sections["volume_np"].count(4), len(sections["volume_np"]) - prisms)
+                volume, signs = netgen_volume(sections)
+                self.assertNotIn(0, signs.values(), "a NETGEN element inside out")
+
+                primal_case, case, out = self.convert(vol, "sphere_" + level)
+                r = t.checkMesh(primal_case)
+                self.assertTrue(r["ok"], r["text"][-3000:])
+                self.assertEqual(r["cells"], len(sections["volume_np"]))
+                primal, dual, _ = self.check_layers(primal_case, case, out, ["sphere"], layers, "prisms")
+                # The kept cells are NETGEN's prisms, all of them; the volume is the .vol's.
+                self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids 0)" % (prisms, prisms), out)
+                self.assertLess(abs(primal.total_volume() / volume - 1), 1e-12)
+                self.assertLess(abs(dual.total_volume() / volume - 1), 1e-12)
+                # Every material a cellZone.
+                zones = t.read_zones(os.path.join(case, "constant", "polyMesh"), "cellZones")
+                self.assertEqual(sorted(zones), sorted(sections["materials"].values()))
+                self.assertEqual(sum(len(z[0]) for z in zones.values()), dual.nCells)
+
+    def test_keep_none_is_the_full_dual(self):
+        # -keep none: every cell dualled, one cell per primal point (the layers in the fluid's
+        # region: NETGEN's one region per layer, each one prism thin, is not dualled well yet).
+        vol, _ = netgen_layer_mesh("coarse", one_region=True)
+        primal_case, case, out = self.convert(vol, "sphere_none", "-keep", "none")
+        r = t.checkMesh(case)
+        self.assertTrue(r["ok"], r["text"][-3000:])
+        self.assertNotIn("kept cells", out)
+        self.assertIn("regions 1: fluid", out)
+        primal, dual = t.PolyMeshData(primal_case), t.PolyMeshData(case)
+        self.assertEqual(dual.nCells, len(primal.points) + extra_cells(out))
+        volume = netgen_volume(t.netgen_vol_sections(vol))[0]
+        self.assertLess(abs(dual.total_volume() / volume - 1), 1e-12)
+
+    def test_neutral_format_keeps_the_prisms(self):
+        # The neutral export has the prisms too (and the materials by number only).
+        vol, neu = netgen_layer_mesh("coarse")
+        sections = t.netgen_vol_sections(vol)
+        prisms = sections["volume_np"].count(6)
+        _, case, out = self.convert(neu, "sphere_neu")
+        self.assertIn("input: NETGEN neutral", out)
+        self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids 0)" % (prisms, prisms), out)
+        r = t.checkMesh(case)
+        self.assertTrue(r["ok"], r["text"][-3000:])
+        # 6 decimals in the neutral file: the volume agrees to about 1e-6.
+        self.assertAlmostEqual(t.PolyMeshData(case).total_volume(), netgen_volume(sections)[0], delta=1e-5)
 
 
 if __name__ == "__main__":
