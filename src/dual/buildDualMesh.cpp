@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <string>
 
 namespace pd
@@ -618,26 +619,50 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         return assessCells(dual, options.limits);
     }();
     report.badCellsBeforeRepair = quality.nBad;
+    // The count of failing cells may rise before it falls (a thin layer of prisms on a curved
+    // wall went 152, 152, 520, 124, 0: refinement, then the corner pieces of its neighbours),
+    // so each stage of the schedule (repairPoint: refinement in rounds 0 and 1, then corner
+    // pieces) has its chance. The rounds stop once a round of corner pieces finds no fewer than
+    // the fewest so far, and the dual with the fewest is kept, the earliest of equals:
+    // sliced_9_s3's region 1 went 13, 13, 65, 95 (and on to 106 in 7 rounds): kept as it came,
+    // and relaxed after.
+    struct Snapshot
+    {
+        PolyMesh dual;
+        CellQuality quality;
+        std::unique_ptr<RepairState> state;
+        DualReport report;
+    };
+    std::optional<Snapshot> best; // the fewest failing so far, where not the current dual
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {
-        // Each round must lower the count of failing cells, or the repair stops with the dual
-        // before it: on test/cad, 13 of the 14 runs whose count rose or stood still at some
-        // round still failed at the end, with up to eight times the cells they started with
-        // (sliced_9_s3: 13 -> 106), and the relaxation after the repair mends them better.
-        auto stateBefore = std::make_unique<RepairState>(*state);
-        const DualReport reportBefore = report;
+        std::unique_ptr<RepairState> stateBefore;
+        DualReport reportBefore;
+        if (!best)
+        {
+            stateBefore = std::make_unique<RepairState>(*state);
+            reportBefore = report;
+        }
         if (!state->repairRound(dual, quality, round, report)) break;
         PolyMesh next = assembleDual(primal, state->in, state->insert, state->split, report);
         CellQuality nextQuality = assessCells(next, options.limits);
-        if (nextQuality.nBad >= quality.nBad)
-        {
-            state = std::move(stateBefore);
-            report = reportBefore;
-            break;
-        }
+        ++report.repairRounds;
+        const bool noFewer = nextQuality.nBad >= (best ? best->quality.nBad : quality.nBad);
+        if (!best && noFewer)
+            best = Snapshot{std::move(dual), std::move(quality), std::move(stateBefore),
+                            std::move(reportBefore)};
+        else if (best && !noFewer)
+            best.reset();
         dual = std::move(next);
         quality = std::move(nextQuality);
-        ++report.repairRounds;
+        if (noFewer && round >= 2) break;
+    }
+    if (best && best->quality.nBad <= quality.nBad)
+    {
+        dual = std::move(best->dual);
+        quality = std::move(best->quality);
+        state = std::move(best->state);
+        report = std::move(best->report);
     }
     reportRepairs(*state, quality, report);
     return dual;

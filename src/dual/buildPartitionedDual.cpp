@@ -533,8 +533,8 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
     assessInto(out.mesh, limits, report);
 }
 
-// The quality stage: the points of the cells with a face above the target moved as the
-// repair's relaxation moves them (relaxFailingCells, which never lifts a face above the worst
+// The quality stage, on a valid dual: the points of the cells with a face above the target moved as
+// the repair's relaxation moves them (relaxFailingCells, which never lifts a face above the worst
 // it found nor turns a pyramid), with the target as its limit. Valid cells stay valid. Only
 // the points inside the volume move: the boundary's (central points of its faces, which must
 // stay inside their triangles) and the interfaces' stay, and so do the regions' own meshes
@@ -543,7 +543,10 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
 {
     report.maxNonOrthogonalityBeforeQuality = report.maxNonOrthogonality;
     report.maxSkewnessBeforeQuality = report.maxSkewness;
-    if (!options.relax || options.qualitySweeps < 1 || !(options.qualityTarget > 0) ||
+    // Validity first: on a dual whose cells still fail, the faces above the limit would
+    // dominate the search (a NETGEN prism shell dualled whole went from 147 to 174 deg).
+    if (report.badCellsAfterRepair > 0 || !options.relax || options.qualitySweeps < 1 ||
+        !(options.qualityTarget > 0) ||
         !(options.qualityTarget < options.limits.maxNonOrthogonality) ||
         !(report.maxNonOrthogonality > options.qualityTarget))
         return;
