@@ -12,9 +12,7 @@
 
 #include "core/Mask.hpp"
 #include <algorithm>
-#include <memory>
 #include <numeric>
-#include <optional>
 #include <string>
 
 namespace pd
@@ -595,19 +593,19 @@ void prepareInputs(const PolyMesh& primal, const DualOptions& options, DualInput
 //  - the last resort, the corner pieces (RepairState).
 PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualReport& report)
 {
-    auto state = std::make_unique<RepairState>(primal, options);
-    prepareInputs(primal, options, state->in, report);
-    state->splitFromTheStart(report);
-    state->markConcavePoints();
+    RepairState state(primal, options);
+    prepareInputs(primal, options, state.in, report);
+    state.splitFromTheStart(report);
+    state.markConcavePoints();
     // No face centres to insert (the usual first round): an empty list spares assembleDual a
     // per-face table.
     const bool anyInsert =
-        std::find(state->insert.begin(), state->insert.end(), true) != state->insert.end();
+        std::find(state.insert.begin(), state.insert.end(), true) != state.insert.end();
     PolyMesh dual =
-        assembleDual(primal, state->in, anyInsert ? state->insert : Mask{}, state->split, report);
-    if (options.recordPointOrigins) report.cellStart = state->split.cellStart;
+        assembleDual(primal, state.in, anyInsert ? state.insert : Mask{}, state.split, report);
+    if (options.recordPointOrigins) report.cellStart = state.split.cellStart;
     report.surfacePoints =
-        static_cast<label>(std::count(state->multiCell.begin(), state->multiCell.end(), true));
+        static_cast<label>(std::count(state.multiCell.begin(), state.multiCell.end(), true));
     if (!options.repair) return dual;
 
     // The primal's addressing is not needed to assess the dual: dropped here, it does not add
@@ -619,52 +617,14 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         return assessCells(dual, options.limits);
     }();
     report.badCellsBeforeRepair = quality.nBad;
-    // The count of failing cells may rise before it falls (a thin layer of prisms on a curved
-    // wall went 152, 152, 520, 124, 0: refinement, then the corner pieces of its neighbours),
-    // so each stage of the schedule (repairPoint: refinement in rounds 0 and 1, then corner
-    // pieces) has its chance. The rounds stop once a round of corner pieces finds no fewer than
-    // the fewest so far, and the dual with the fewest is kept, the earliest of equals:
-    // sliced_9_s3's region 1 went 13, 13, 65, 95 (and on to 106 in 7 rounds): kept as it came,
-    // and relaxed after.
-    struct Snapshot
-    {
-        PolyMesh dual;
-        CellQuality quality;
-        std::unique_ptr<RepairState> state;
-        DualReport report;
-    };
-    std::optional<Snapshot> best; // the fewest failing so far, where not the current dual
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {
-        std::unique_ptr<RepairState> stateBefore;
-        DualReport reportBefore;
-        if (!best)
-        {
-            stateBefore = std::make_unique<RepairState>(*state);
-            reportBefore = report;
-        }
-        if (!state->repairRound(dual, quality, round, report)) break;
-        PolyMesh next = assembleDual(primal, state->in, state->insert, state->split, report);
-        CellQuality nextQuality = assessCells(next, options.limits);
+        if (!state.repairRound(dual, quality, round, report)) break;
+        dual = assembleDual(primal, state.in, state.insert, state.split, report);
+        quality = assessCells(dual, options.limits);
         ++report.repairRounds;
-        const bool noFewer = nextQuality.nBad >= (best ? best->quality.nBad : quality.nBad);
-        if (!best && noFewer)
-            best = Snapshot{std::move(dual), std::move(quality), std::move(stateBefore),
-                            std::move(reportBefore)};
-        else if (best && !noFewer)
-            best.reset();
-        dual = std::move(next);
-        quality = std::move(nextQuality);
-        if (noFewer && round >= 2) break;
     }
-    if (best && best->quality.nBad <= quality.nBad)
-    {
-        dual = std::move(best->dual);
-        quality = std::move(best->quality);
-        state = std::move(best->state);
-        report = std::move(best->report);
-    }
-    reportRepairs(*state, quality, report);
+    reportRepairs(state, quality, report);
     return dual;
 }
 

@@ -8,7 +8,6 @@
 #include "core/Mask.hpp"
 #include <algorithm>
 #include <map>
-#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -444,10 +443,6 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
     const DualReport before = report;
     Mask forceSplit = options.forceSplitPoints;
     forceSplit.resize(primal.nPoints(), 0);
-    // The second pass is kept only where it fails less than the first (on sliced_9_s3 the
-    // forced corner pieces left 125 cells failing where the first pass left 13).
-    std::optional<RegionDual> firstPass;
-    DualReport firstReport;
     for (int pass = 0;; ++pass)
     {
         report = before;
@@ -462,12 +457,7 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
         report.badCellsAfterRepair = quality.nBad;
         report.maxNonOrthogonality = quality.maxNonOrthogonality;
         report.maxSkewness = quality.maxSkewness;
-        if (pass == 1)
-        {
-            if (quality.nBad < firstReport.badCellsAfterRepair) return out;
-            report = std::move(firstReport);
-            return std::move(*firstPass);
-        }
+        if (pass == 1) return out;
         bool more = false;
         auto force = [&](label p)
         {
@@ -477,8 +467,6 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
         for (label c = 0; c < out.merged.nCells(); ++c)
             if (quality.bad[c] && cellPoint[c] != NO_INDEX) force(cellPoint[c]);
         if (!more) return out;
-        firstPass = std::move(out);
-        firstReport = report;
     }
 }
 

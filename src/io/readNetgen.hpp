@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace pd
 {
@@ -17,8 +18,31 @@ struct NetgenInfo
 {
     label higherOrderElements = 0; // elements read by their corner nodes only
     label pointsRead = 0;
-    label tetsReoriented = 0; // NETGEN's tets are left-handed in Gmsh's numbering
+    label tetsReoriented = 0; // tets, prisms and pyramids: left-handed in Gmsh's numbering
 };
+
+// NETGEN numbers its tets, prisms and pyramids with the opposite handedness to Gmsh's (their
+// signed volumes are negative): mirrored here in place (the corners of the first face, or the
+// base, in the other order), silently, as NETGEN's own loader does; true if it did. Hexes are
+// left to the generic re-orientation, which notes what it turns.
+inline bool mirrorNetgenHandedness(CellShape shape, label* nodes)
+{
+    switch (shape)
+    {
+    case CellShape::tet:
+        std::swap(nodes[1], nodes[2]);
+        return true;
+    case CellShape::prism:
+        std::swap(nodes[1], nodes[2]);
+        std::swap(nodes[4], nodes[5]);
+        return true;
+    case CellShape::pyramid:
+        std::swap(nodes[1], nodes[3]);
+        return true;
+    default:
+        return false;
+    }
+}
 
 ShapeMesh readNetgenVol(const std::string& path, NetgenInfo& info);
 ShapeMesh readNetgenNeutral(const std::string& path, NetgenInfo& info);

@@ -61,11 +61,7 @@ class NeutralReader
             for (int k = 0; k < n - 1; ++k) nodes[k] = node(values[k + 1], nPoints);
             const int corners = shapeVertexCount(*shape);
             if (n - 1 != corners) ++info_.higherOrderElements;
-            if (*shape == CellShape::tet)
-            {
-                std::swap(nodes[1], nodes[2]); // NETGEN's tets are left-handed in Gmsh's numbering
-                ++info_.tetsReoriented;
-            }
+            if (mirrorNetgenHandedness(*shape, nodes)) ++info_.tetsReoriented;
             mesh.cellShape.push_back(*shape);
             mesh.cellVertices.appendRow(nodes, nodes + corners);
             material.push_back(static_cast<int>(values[0]));

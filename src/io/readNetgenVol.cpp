@@ -170,11 +170,7 @@ class VolReader
             for (int k = 0; k < np; ++k) nodes[k] = node("volume element node number");
             const int corners = shapeVertexCount(*shape);
             if (np != corners) ++info_.higherOrderElements;
-            if (*shape == CellShape::tet)
-            {
-                std::swap(nodes[1], nodes[2]);
-                ++info_.tetsReoriented;
-            }
+            if (mirrorNetgenHandedness(*shape, nodes)) ++info_.tetsReoriented;
             cellShape_.push_back(*shape);
             cellVertices_.appendRow(nodes, nodes + corners);
             cellMaterial_.push_back(material);
@@ -261,8 +257,10 @@ class VolReader
         mesh.boundaryPatch.reserve(boundaryBc_.size());
         for (int bc : boundaryBc_) mesh.boundaryPatch.push_back(nameIndex[bcToName[bc]]);
 
-        // Regions: named materials when the file names them, else numbered domains when there
-        // are several (a single unnamed domain needs no zone).
+        // Regions: named materials when the file names them (materials with one name merge,
+        // as the bc numbers of a patch do: NETGEN's BoundaryLayer makes a material per call,
+        // often all under one name), else numbered domains when there are several (a single
+        // unnamed domain needs no zone). Ordered by their lowest material number.
         std::map<int, label> regionIndex;
         for (int m : cellMaterial_) regionIndex.try_emplace(m, 0);
         const bool zones = !materialNames_.empty() || regionIndex.size() > 1;
@@ -270,13 +268,17 @@ class VolReader
         mesh.cellRegion.assign(nCells, NO_INDEX);
         if (zones)
         {
+            std::map<std::string, label> regionOfName;
             for (auto& [m, index] : regionIndex)
             {
-                index = static_cast<label>(mesh.regionNames.size());
                 const auto it = materialNames_.find(m);
-                mesh.regionNames.push_back(it != materialNames_.end() && !it->second.empty()
-                                               ? foamWord(it->second)
-                                               : "domain" + std::to_string(m));
+                const std::string name = it != materialNames_.end() && !it->second.empty()
+                                             ? foamWord(it->second)
+                                             : "domain" + std::to_string(m);
+                const auto [named, added] =
+                    regionOfName.try_emplace(name, static_cast<label>(mesh.regionNames.size()));
+                if (added) mesh.regionNames.push_back(name);
+                index = named->second;
             }
             for (label c = 0; c < nCells; ++c) mesh.cellRegion[c] = regionIndex[cellMaterial_[c]];
         }

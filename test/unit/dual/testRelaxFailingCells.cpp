@@ -72,6 +72,16 @@ TEST(pointFreedoms, ofAHexBlock)
     }
 }
 
+// Without the surfaces' analysis: the block's interior point is free, every point of a
+// boundary face fixed.
+TEST(interiorPointFreedoms, ofAHexBlock)
+{
+    const PolyMesh m = test::hexBlock(2);
+    const std::vector<PointFreedom> freedom = interiorPointFreedoms(m);
+    EXPECT_EQ(countOf(freedom, PointFreedom::free), 1);
+    EXPECT_EQ(countOf(freedom, PointFreedom::fixed), 26);
+}
+
 // A faceZone's points on it keep to it as the boundary's do; the points of its rim inside the
 // volume (a free edge) stay, or the surface would change.
 TEST(pointFreedoms, pinsTheRimOfAnInternalSurface)

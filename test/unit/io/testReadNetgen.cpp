@@ -121,6 +121,57 @@ TEST(ReadNetgen, NeutralPatchesByNumber)
     EXPECT_EQ(report.conversion.invertedCellsFixed, 0);
 }
 
+// Two prisms stacked (z 0-1, 1-2), as NETGEN's BoundaryLayer writes them: left-handed in
+// Gmsh's numbering, a material per layer, both named "layer".
+const char* twoPrismLayersVol = R"(mesh3d
+dimension
+3
+surfaceelements
+8
+ 1 1 1 0 3 1 2 3
+ 1 1 2 0 3 7 8 9
+ 1 1 1 0 4 1 2 5 4
+ 1 1 1 0 4 2 3 6 5
+ 1 1 1 0 4 3 1 4 6
+ 1 1 2 0 4 4 5 8 7
+ 1 1 2 0 4 5 6 9 8
+ 1 1 2 0 4 6 4 7 9
+volumeelements
+2
+1 6 1 3 2 4 6 5
+2 6 4 6 5 7 9 8
+points
+9
+0 0 0
+1 0 0
+0 1 0
+0 0 1
+1 0 1
+0 1 1
+0 0 2
+1 0 2
+0 1 2
+materials
+2
+1 layer
+2 layer
+endmesh
+)";
+
+// NETGEN's prisms are mirrored as its tets are (no inverted element to note), and materials
+// with one name are one region, as bc numbers with one name are one patch.
+TEST(ReadNetgen, VolPrismLayersOneRegionPerName)
+{
+    InputReport report;
+    const PolyMesh m = readMesh(writeFile("layers.vol", twoPrismLayersVol), report);
+    EXPECT_EQ(m.nCells(), 2);
+    EXPECT_EQ(report.conversion.invertedCellsFixed, 0);
+    ASSERT_EQ(m.cellZones.size(), 1u);
+    EXPECT_EQ(m.cellZones[0].name, "layer");
+    EXPECT_EQ(m.cellZones[0].labels.size(), 2u);
+    EXPECT_NEAR(m.totalVolume(), 1.0, 1e-14);
+}
+
 long errorLine(const std::string& name, const std::string& text)
 {
     InputReport report;
