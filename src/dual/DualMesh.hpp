@@ -90,7 +90,7 @@ struct DualReport
     label splitPieces = 0;         // dual cells those became
     label insertedFaceCentres = 0; // primal face centres made dual points
     int repairRounds = 0;
-    bool relaxationAlone = false;  // the dual as it comes, its failing cells' points relaxed
+    bool relaxationAlone = false; // the dual as it comes, its failing cells' points relaxed
     struct RepairSite
     {
         label point; // primal point whose dual cell was repaired
