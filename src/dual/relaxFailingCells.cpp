@@ -4,6 +4,8 @@
 
 #include "check/checks.hpp"
 #include "core/Mask.hpp"
+#include "core/Profile.hpp"
+#include "core/Threads.hpp"
 #include "geometry/Polygon.hpp"
 
 #include <algorithm>
@@ -18,11 +20,7 @@ namespace
 {
 
 // The mesh's geometry as the search changes it, point by point.
-struct LocalGeometry
-{
-    std::vector<Vec3> faceCentres, faceAreas, cellCentres;
-    std::vector<double> cellVolumes;
-};
+using LocalGeometry = PolyMesh::Geometry;
 
 // The floor below which faceScore does not tell scores apart.
 struct ScoreFloor
@@ -381,12 +379,13 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
                               const QualityLimits& limits, int maxSweeps)
 {
     RelaxReport report;
-    LocalGeometry g{mesh.faceCentres(), mesh.faceAreas(), mesh.cellCentres(), mesh.cellVolumes()};
+    LocalGeometry g = mesh.takeGeometry();
     const label nFaces = mesh.nFaces();
     Mask moved(mesh.nPoints(), false);
     PointMover mover(mesh, g, limits);
     const ScoreFloor atLimit(limits.maxNonOrthogonality);
     Mask onFailingFace(mesh.nPoints(), 0);
+    Mask failing(nFaces, 0);
     for (int sweep = 0; sweep < maxSweeps; ++sweep)
     {
         // The points of the cells of the faces that fail, that may move; those of the failing
@@ -394,9 +393,17 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
         // mostly find their patch mended and stop at once.
         std::vector<label> candidates;
         std::fill(onFailingFace.begin(), onFailingFace.end(), 0);
+        {
+            PD_PROFILE("find failing faces");
+            // Each face's score is read-only work: in parallel, the flags gathered in order.
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
+            for (label f = 0; f < nFaces; ++f)
+                failing[f] = failsLimits(faceScore(mesh, g, limits, f, atLimit), limits);
+        }
+        mesh.cellFaces(); // built before it is read below (not inside the parallel loop)
         for (label f = 0; f < nFaces; ++f)
         {
-            if (!failsLimits(faceScore(mesh, g, limits, f, atLimit), limits)) continue;
+            if (!failing[f]) continue;
             for (label p : mesh.faces[f]) onFailingFace[p] = 1;
             const label cells[2] = {mesh.owner[f],
                                     f < mesh.nInternalFaces() ? mesh.neighbour[f] : NO_INDEX};
@@ -413,6 +420,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
                               [&](label p) { return onFailingFace[p] != 0; });
         if (candidates.empty()) break;
         bool any = false;
+        PD_PROFILE("move points");
         for (label p : candidates)
             if (mover.relax(p, freedom[p]))
             {

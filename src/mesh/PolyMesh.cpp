@@ -227,6 +227,19 @@ const std::vector<double>& PolyMesh::cellVolumes() const
     return *derived().cellVolumes;
 }
 
+PolyMesh::Geometry PolyMesh::takeGeometry()
+{
+    cellVolumes(); // all four computed
+    Derived& d = derived();
+    Geometry g{std::move(*d.faceCentres), std::move(*d.faceAreas), std::move(*d.cellCentres),
+               std::move(*d.cellVolumes)};
+    d.faceCentres.reset();
+    d.faceAreas.reset();
+    d.cellCentres.reset();
+    d.cellVolumes.reset();
+    return g;
+}
+
 double PolyMesh::totalVolume() const
 {
     double v = 0;

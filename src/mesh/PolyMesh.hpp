@@ -102,6 +102,15 @@ class PolyMesh
     const std::vector<Vec3>& cellCentres() const;   // (nCells)
     const std::vector<double>& cellVolumes() const; // (nCells)
     double totalVolume() const;
+    // The four above, moved out of the cache (computed first where they are not there): for
+    // a caller that changes them as it moves points (and clears the cache after), without a
+    // second copy of the biggest arrays.
+    struct Geometry
+    {
+        std::vector<Vec3> faceCentres, faceAreas, cellCentres;
+        std::vector<double> cellVolumes;
+    };
+    Geometry takeGeometry();
 
     // Sets the cellPoints cache from a source that already knows it (a mesh made from element
     // shapes): each row sorted and unique, exactly what cellPoints() would build.
