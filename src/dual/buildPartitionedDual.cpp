@@ -1,5 +1,7 @@
 #include "dual/PartitionedDual.hpp"
 
+#include "core/Assert.hpp"
+
 #include "core/Profile.hpp"
 #include "core/UnionFind.hpp"
 #include "dual/RegionDual.hpp"
@@ -508,6 +510,9 @@ RelaxReport relaxPoints(PartitionedDual& out, const RelaxRun& run)
         moved.movedSurfacePoints += relaxed.movedSurfacePoints;
     };
     relax(out.mesh, out.keptCells);
+    // The regions' own meshes are those of -regions split, which ignores -keep: no kept cells
+    // to hold there.
+    PD_ASSERT(out.regionMeshes.empty() || out.keptCells.empty());
     if (run.regionMeshesToo)
         for (PolyMesh& region : out.regionMeshes)
             if (assessCells(region, run.relaxTo).nBad > 0) relax(region, {});
