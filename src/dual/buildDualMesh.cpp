@@ -617,20 +617,12 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         return assessCells(dual, options.limits);
     }();
     report.badCellsBeforeRepair = quality.nBad;
-    // The count of failing cells may rise before it falls (a thin NETGEN prism shell dualled
-    // whole: 152, 152, 520, 124, 0), but once a round of corner pieces (from round 2 on) leaves
-    // no fewer than the fewest so far, the rounds after it only spread them (sliced_9_s3's
-    // region 1: 13, 13, 65, 95, then on to 106 in 7 rounds): they stop there. The relaxation
-    // and the region passes after the repair take the dual from there, as from the last round.
-    label fewest = quality.nBad;
     for (int round = 0; round < options.maxRepairRounds && quality.nBad > 0; ++round)
     {
         if (!state.repairRound(dual, quality, round, report)) break;
         dual = assembleDual(primal, state.in, state.insert, state.split, report);
         quality = assessCells(dual, options.limits);
         ++report.repairRounds;
-        if (round >= 2 && quality.nBad >= fewest) break;
-        fewest = std::min(fewest, quality.nBad);
     }
     reportRepairs(state, quality, report);
     return dual;
