@@ -4,8 +4,9 @@ from the lift signal's dominant frequency after the start-up transient and the m
 OpenFOAM's forceCoeffs output; plots with gnuplot; the velocity magnitude at the last time,
 sampled with VTK (no OpenGL needed) and drawn with gnuplot; results.md.
 
-Usage: analyse.py [-o DIR] CASE [CASE ...]    (cases named poly<N>k or hex<N>k)
-Prints one line per case:  RESULT <poly|hex> cells=<n> St=<x> Cd=<x>
+Usage: analyse.py [-o DIR] CASE [CASE ...]    (cases named poly<N>k, layers<N>k, layersdual<N>k or
+                                              hex<N>k)
+Prints one line per case:  RESULT <poly|layers|layersdual|hex> cells=<n> St=<x> Cd=<x>
 Needs Debian's python3 with numpy and python3-vtk9 (vtk only for the velocity picture)."""
 import glob
 import math
@@ -22,6 +23,7 @@ L, H = 0.1, 0.05         # channel (m)
 XC, YC = 0.025, 0.025    # cylinder centre
 ST_UNCONFINED = 0.196    # Re = 195, unconfined (Williamson 1996 fit)
 ST_RANGE = (0.196, 0.235)  # unconfined .. 16 % blockage upper estimate (see README.md)
+KINDS = ("poly", "layers", "layersdual", "hex")  # mesh kinds by name prefix, in table order
 
 
 def read_coefficients(case):
@@ -103,9 +105,9 @@ def analyse_signal(t, cd, cl):
 
 
 def mesh_info(case):
-    """cells (from log.checkMesh), kind (poly|hex) and slab thickness (from the name and files)."""
+    """name, kind (poly|layers|hex, from the name) and cells (from log.checkMesh)."""
     name = os.path.basename(os.path.normpath(case))
-    kind = "hex" if name.startswith("hex") else "poly"
+    kind = max((k for k in KINDS if name.startswith(k)), key=len, default="poly")
     cells = None
     log = os.path.join(case, "log.checkMesh")
     if os.path.exists(log):
@@ -217,15 +219,22 @@ unset multiplot
 
 
 def plot_study(rows, out, log):
-    """St and Cd against cell count, poly beside hex."""
+    """St and Cd against cell count, poly beside layers and hex."""
     dat = {}
-    for kind in ("poly", "hex"):
+    for kind in KINDS:
         path = os.path.join(os.path.dirname(out), ".%s.tmp" % kind)
         with open(path, "w") as f:
             for r in rows:
                 if r["kind"] == kind and r["cells"]:
                     f.write("%d %s %s\n" % (r["cells"], r["St"], r["Cd"]))
         dat[kind] = path
+    style = {"poly": "with linespoints pt 7 lw 2 title 'poly (polyDual)'",
+             "layers": "with linespoints pt 9 ps 1.5 lw 2 title 'layers (prisms kept, core dualled)'",
+             "layersdual": "with points pt 11 ps 1.5 title 'layersdual (the same, prisms dualled)'",
+             "hex": "with points pt 5 ps 1.8 title 'hex (extruded quads)'"}
+    present = [k for k in KINDS if any(r["kind"] == k and r["cells"] for r in rows)]
+    series = lambda col: ", \\\n     ".join("'%s' using ($1/1000):($%d) %s" % (dat[k], col, style[k])
+                                           for k in present)
     gnuplot("""set terminal TERMINAL
 set output '%(out)s'
 set multiplot layout 1,2 title 'Cylinder at Re = 195, 16 %% blockage: Strouhal number and mean drag against mesh size'
@@ -236,15 +245,13 @@ set key bottom right
 set ylabel 'St = f d / U'
 set object 1 rect from graph 0, first %(lo)g to graph 1, first %(hi)g fc rgb '#e8e8e8' fs solid 1.0 noborder behind
 set label 1 'literature range (README)' at graph 0.03, first %(hi)g - 0.002 tc rgb 'gray40'
-plot [*:*][%(lo)g - 0.01:%(hi)g + 0.01] '%(poly)s' using ($1/1000):($2) with linespoints pt 7 lw 2 title 'poly (polyDual)', \\
-     '%(hex)s' using ($1/1000):($2) with points pt 5 ps 1.8 title 'hex (extruded quads)'
+plot [*:*][%(lo)g - 0.01:%(hi)g + 0.01] %(st)s
 unset object 1
 unset label 1
 set ylabel 'mean C_d'
-plot '%(poly)s' using ($1/1000):($3) with linespoints pt 7 lw 2 title 'poly (polyDual)', \\
-     '%(hex)s' using ($1/1000):($3) with points pt 5 ps 1.8 title 'hex (extruded quads)'
+plot %(cd)s
 unset multiplot
-""" % dict(out=out, poly=dat["poly"], hex=dat["hex"], lo=ST_RANGE[0], hi=ST_RANGE[1]), log, 1100, 480)
+""" % dict(out=out, st=series(2), cd=series(3), lo=ST_RANGE[0], hi=ST_RANGE[1]), log, 1100, 480)
     for p in dat.values():
         os.remove(p)
 
@@ -296,7 +303,7 @@ def main(argv):
         r = analyse_signal(t, cd, cl)
         r.update(name=name, kind=kind, cells=cells, case=case)
         rows.append(r)
-    rows.sort(key=lambda r: (r["kind"] != "poly", r["cells"] or 0))
+    rows.sort(key=lambda r: (KINDS.index(r["kind"]), r["cells"] or 0))
     results = ["RESULT %s cells=%s St=%s Cd=%s" % (r["kind"], r["cells"], fmt(r["St"]), fmt(r["Cd"]))
                for r in rows]
 
@@ -304,9 +311,9 @@ def main(argv):
     study = len(rows) > 1
     if study:
         plot_study(rows, os.path.join(outdir, "strouhal.png"), log)
-    # velocity: the finest poly mesh and the finest hex mesh
+    # velocity: the finest mesh of each kind
     shown = []
-    for kind in ("poly", "hex"):
+    for kind in KINDS:
         mine = [r for r in rows if r["kind"] == kind]
         if mine:
             r = max(mine, key=lambda r: r["cells"] or 0)
@@ -316,18 +323,19 @@ def main(argv):
     if shown:
         plot_velocity(shown, os.path.join(outdir, "velocity.png"), log)
 
-    # finest poly against hex
-    polys = [r for r in rows if r["kind"] == "poly" and not math.isnan(r["St"])]
-    hexes = [r for r in rows if r["kind"] == "hex" and not math.isnan(r["St"])]
+    # finest poly (and finest layers) mesh against hex
+    measured = {k: [r for r in rows if r["kind"] == k and not math.isnan(r["St"])] for k in KINDS}
+    hexes = measured["hex"]
     verdict = []
-    if polys and hexes:
-        p, h = max(polys, key=lambda r: r["cells"]), max(hexes, key=lambda r: r["cells"])
-        dev = (p["St"] - h["St"]) / h["St"]
-        verdict.append("Finest poly mesh (%s cells) against the hex reference (%s cells): St %.4f vs "
-                       "%.4f, %+.2f %% (%s the 2 %% asked for)."
-                       % (p["cells"], h["cells"], p["St"], h["St"], 100 * dev,
-                          "within" if abs(dev) <= 0.02 else "NOT within"))
-    for r in polys + hexes:
+    for kind in ("poly", "layers"):
+        if measured[kind] and hexes:
+            p, h = max(measured[kind], key=lambda r: r["cells"]), max(hexes, key=lambda r: r["cells"])
+            dev = (p["St"] - h["St"]) / h["St"]
+            verdict.append("Finest %s mesh (%s cells) against the hex reference (%s cells): St %.4f vs "
+                           "%.4f, %+.2f %% (%s the 2 %% asked for)."
+                           % (kind, p["cells"], h["cells"], p["St"], h["St"], 100 * dev,
+                              "within" if abs(dev) <= 0.02 else "NOT within"))
+    for r in [r for k in KINDS for r in measured[k]]:
         inside = ST_RANGE[0] <= r["St"] <= ST_RANGE[1]
         verdict.append("%s: St %.4f is %s the literature range %.3f-%.3f." % (
             r["name"], r["St"], "inside" if inside else "OUTSIDE", *ST_RANGE))
