@@ -241,7 +241,7 @@ set multiplot layout 1,2 title 'Cylinder at Re = 195, 16 %% blockage: Strouhal n
 set grid
 set xlabel 'cells'
 set format x '%%.0fk'
-set key bottom right
+set key below maxrows 2
 set ylabel 'St = f d / U'
 set object 1 rect from graph 0, first %(lo)g to graph 1, first %(hi)g fc rgb '#e8e8e8' fs solid 1.0 noborder behind
 set label 1 'literature range (README)' at graph 0.03, first %(hi)g - 0.002 tc rgb 'gray40'
@@ -251,7 +251,7 @@ unset label 1
 set ylabel 'mean C_d'
 plot %(cd)s
 unset multiplot
-""" % dict(out=out, st=series(2), cd=series(3), lo=ST_RANGE[0], hi=ST_RANGE[1]), log, 1100, 480)
+""" % dict(out=out, st=series(2), cd=series(3), lo=ST_RANGE[0], hi=ST_RANGE[1]), log, 1100, 540)
     for p in dat.values():
         os.remove(p)
 

@@ -71,7 +71,7 @@ Physical Surface("outlet") = {out[3]};
 Physical Surface("sides") = {out[2], out[4]};
 If (bl)
     // the layers: from the core's wall at rCore inwards (its normals point into the hole) to r,
-    // the thickest layer first (cumulative heights, absolute); per extruded surface bl[] holds
+    // the thickest layer first (cumulative heights, absolute); per extruded surface layer[] holds
     // its top (the cylinder wall), its volume and its 4 lateral surfaces, from its boundary
     // curves in order: the arc at z = 0, a radial plane, the arc at z = t, a radial plane
     one[] = {}; hs[] = {};
