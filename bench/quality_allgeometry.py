@@ -37,7 +37,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
-POLYDUAL = "/work/cadbin29/polyDual"
+POLYDUAL = os.path.join(os.environ.get("POLYDUAL_BIN", os.path.join(ROOT, "build")), "polyDual")  # POLYDUAL_BIN=DIR
 OPENFOAM_BASHRC = "/usr/share/openfoam/etc/bashrc"  # OpenFOAM v1912 (Debian)
 GMSH = "gmsh"
 THREADS = "1"  # OMP_NUM_THREADS for polyDual
@@ -557,12 +557,17 @@ def machine():
 
 
 def main():
+    global JSON_OUT, MD_OUT
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--part", default="AB", help="A (cube), B (corpus) or AB (default)")
     ap.add_argument("--levels", default=None, help="Part B: only these size levels, e.g. 0,3 (default: all)")
     ap.add_argument("--markdown-only", action="store_true", help="rewrite MD_OUT from JSON_OUT, run nothing")
     ap.add_argument("--findings", default=None, help="a Markdown file whose text becomes the closing section")
+    ap.add_argument("--json", default=None, help="raw results (default %s)" % JSON_OUT)
+    ap.add_argument("--out", default=None, help="the tables (default %s)" % MD_OUT)
     args = ap.parse_args()
+    JSON_OUT = args.json or JSON_OUT
+    MD_OUT = args.out or MD_OUT
 
     if args.markdown_only:
         doc = json.load(open(JSON_OUT))

@@ -72,7 +72,13 @@ Mask surfaceFaces(const PolyMesh& mesh);
 // (non-orthogonality, with failing pyramids and skewness worse than any angle), point by point
 // in id order (deterministic), for at most maxSweeps sweeps over the failing cells. The
 // boundary, the faceZones' surfaces and so the volume stay exact.
+// With keepFacesSound, a move is also refused where it makes a face fail checkMesh
+// -allGeometry's face-tet test (a triangle of the face's decomposition round its centre, with
+// a cell centre, not positive) where it passed, or lowers a face's flatness (its area over the
+// sum of those triangles' areas: 1 flat, near 0 folded) below the lower of 0.8 and its own
+// flatness before: the quality stage, which must not trade a degree for a folded face.
 RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
-                              const QualityLimits& limits, int maxSweeps = 8);
+                              const QualityLimits& limits, int maxSweeps = 8,
+                              bool keepFacesSound = false);
 
 } // namespace pd

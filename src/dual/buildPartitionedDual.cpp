@@ -490,6 +490,7 @@ struct RelaxRun
     int maxSweeps = 8;
     bool surfacePointsToo = true; // else the boundary's and faceZones' points stay
     bool regionMeshesToo = true;  // the regions' own meshes, where some of their cells fail
+    bool keepFacesSound = false;  // no new face-tet failures or warped faces (relaxFailingCells)
 };
 
 // Relaxes the points of the cells that fail `run.relaxTo` on the finished mesh (where the
@@ -505,7 +506,8 @@ RelaxReport relaxPoints(PartitionedDual& out, const RelaxRun& run)
             run.surfacePointsToo ? pointFreedoms(mesh) : interiorPointFreedoms(mesh);
         for (label c : keptCells)
             for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
-        const RelaxReport relaxed = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps);
+        const RelaxReport relaxed =
+            relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps, run.keepFacesSound);
         moved.movedPoints += relaxed.movedPoints;
         moved.movedSurfacePoints += relaxed.movedSurfacePoints;
     };
@@ -564,7 +566,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     target.maxSkewness =
         options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
     const RelaxReport moved =
-        relaxPoints(out, RelaxRun{target, options.qualitySweeps, false, false});
+        relaxPoints(out, RelaxRun{target, options.qualitySweeps, false, false, true});
     report.qualityMovedPoints = moved.movedPoints;
     // Nothing moved: the figures, assessed on this mesh by the repair, stand.
     if (moved.movedPoints > 0) assessInto(out.mesh, options.limits, report);

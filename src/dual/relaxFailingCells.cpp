@@ -99,9 +99,10 @@ struct PatchScore
 class PointMover
 {
   public:
-    PointMover(PolyMesh& mesh, LocalGeometry& g, const QualityLimits& limits)
-        : mesh_(mesh), g_(g), limits_(limits), surfaceFace_(surfaceFaces(mesh)),
-          faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0)
+    PointMover(PolyMesh& mesh, LocalGeometry& g, const QualityLimits& limits, bool keepFacesSound)
+        : mesh_(mesh), g_(g), limits_(limits), keepFacesSound_(keepFacesSound),
+          surfaceFace_(surfaceFaces(mesh)), faceStale_(mesh.nFaces(), 0),
+          cellStale_(mesh.nCells(), 0)
     {
     }
 
@@ -116,6 +117,7 @@ class PointMover
         if (!(step > 0) || directions.empty()) return false;
         const double smallest = step / 64;
         PatchScore current = sortWorstFacesFirst();
+        if (keepFacesSound_) recordSoundness();
         const Vec3 start = mesh_.points[p];
         // Done once every face it moves is below the limit with a degree to spare: a move never
         // lifts a face there above that (betterThan), so going on would only polish.
@@ -131,7 +133,8 @@ class PointMover
                 moveTo(p, here + move);
                 if (foldsSurface(p)) continue;
                 const std::optional<PatchScore> trial = score(best);
-                if (trial && trial->betterThan(best)) best = *trial, bestMove = move;
+                if (trial && trial->betterThan(best) && (!keepFacesSound_ || facesStaySound()))
+                    best = *trial, bestMove = move;
             }
             if (best.betterThan(current))
             {
@@ -267,6 +270,60 @@ class PointMover
             s.excess += (faceScoreValue - margin) * (faceScoreValue - margin);
     }
 
+    // Whether a face passes the face-tet test, and its flatness (the face's geometry and its
+    // cells' centres up to date).
+    struct Soundness
+    {
+        bool tetsPositive;
+        double flatness;
+    };
+
+    Soundness soundnessOf(label f) const
+    {
+        const Vec3& xf = g_.faceCentres[f];
+        const Vec3 towardOwner = xf - g_.cellCentres[mesh_.owner[f]];
+        const bool internal = f < mesh_.nInternalFaces();
+        const Vec3 towardNeighbour = internal ? g_.cellCentres[mesh_.neighbour[f]] - xf : Vec3{};
+        const auto face = mesh_.faces[f];
+        bool positive = true;
+        double sumOfAreas = 0;
+        for (std::size_t i = 0; i < face.size(); ++i)
+        {
+            const Vec3& a = mesh_.points[face[i]];
+            const Vec3& b = mesh_.points[face[(i + 1) % face.size()]];
+            const Vec3 triangle = cross(a - xf, b - xf);
+            sumOfAreas += mag(triangle);
+            if (!(dot(triangle, towardOwner) > 0)) positive = false;
+            if (internal && !(dot(triangle, towardNeighbour) > 0)) positive = false;
+        }
+        // The triangles' cross products are twice their areas; so is nothing else here.
+        const double flatness = sumOfAreas > 0 ? 2 * mag(g_.faceAreas[f]) / sumOfAreas : 0;
+        return {positive, flatness};
+    }
+
+    void recordSoundness()
+    {
+        soundBefore_.clear();
+        for (label f : faces_) soundBefore_.push_back(soundnessOf(f));
+    }
+
+    bool facesStaySound()
+    {
+        constexpr double warpedBelow = 0.8;
+        for (std::size_t i = 0; i < faces_.size(); ++i)
+        {
+            const label f = faces_[i];
+            refreshFace(f);
+            refreshCell(mesh_.owner[f]);
+            if (f < mesh_.nInternalFaces()) refreshCell(mesh_.neighbour[f]);
+            const Soundness now = soundnessOf(f);
+            const Soundness& before = soundBefore_[i];
+            if (before.tetsPositive && !now.tetsPositive) return false;
+            if (now.flatness < std::min(before.flatness, warpedBelow)) return false;
+        }
+        return true;
+    }
+
     double shortestEdgeAt(label p) const
     {
         double shortest = 1e300;
@@ -364,6 +421,7 @@ class PointMover
     PolyMesh& mesh_;
     LocalGeometry& g_;
     const QualityLimits& limits_;
+    const bool keepFacesSound_;
     const ScoreFloor margin_{limits_.maxNonOrthogonality - 10};
     Mask surfaceFace_;
     Mask faceStale_, cellStale_;
@@ -371,18 +429,19 @@ class PointMover
     std::vector<label> cells_, faces_;
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
+    std::vector<Soundness> soundBefore_; // (faces_) at the start of the point's search
 };
 
 } // namespace
 
 RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
-                              const QualityLimits& limits, int maxSweeps)
+                              const QualityLimits& limits, int maxSweeps, bool keepFacesSound)
 {
     RelaxReport report;
     LocalGeometry g = mesh.takeGeometry();
     const label nFaces = mesh.nFaces();
     Mask moved(mesh.nPoints(), false);
-    PointMover mover(mesh, g, limits);
+    PointMover mover(mesh, g, limits, keepFacesSound);
     const ScoreFloor atLimit(limits.maxNonOrthogonality);
     Mask onFailingFace(mesh.nPoints(), 0);
     Mask failing(nFaces, 0);
