@@ -150,6 +150,35 @@ class QualityStage(unittest.TestCase):
         self.assertEqual(mesh.patches, off_mesh.patches)
         self.assertTrue(np.array_equal(mesh.values, off_mesh.values))
 
+    @staticmethod
+    def flatness(mesh):
+        """(nFaces) |area| over the sum of the areas of the face's triangles round its centre
+        (OpenFOAM's centre and area): 1 flat, near 0 folded into a bow-tie."""
+        S, C = mesh.face_geometry()
+        sizes = np.diff(mesh.offsets)
+        fid = np.repeat(np.arange(mesh.nFaces), sizes)
+        local = np.arange(len(mesh.values)) - np.repeat(mesh.offsets[:-1], sizes)
+        nxt = np.where(local + 1 < np.repeat(sizes, sizes), np.arange(len(mesh.values)) + 1,
+                       np.repeat(mesh.offsets[:-1], sizes))
+        a, b = mesh.points[mesh.values], mesh.points[mesh.values[nxt]]
+        sum_of_areas = np.zeros(mesh.nFaces)
+        np.add.at(sum_of_areas, fid, 0.5 * np.linalg.norm(np.cross(a - C[fid], b - C[fid]), axis=1))
+        return np.linalg.norm(S, axis=1) / sum_of_areas
+
+    def test_no_face_folded(self):
+        """The stage's moves keep every face at least as flat as it was or as 0.8, checkMesh
+        -allGeometry's bound for warped faces: without that rule fragments_4_s0's flattest face
+        went from 0.68 to 0.0006, a bow-tie, and fragments_5_s0's from 0.28 to 0.0005."""
+        for mesh_id in ("fragments_4_s0", "fragments_5_s0"):
+            out, res, mesh = self.run_case(mesh_id, "quality")
+            off, off_res, off_mesh = self.run_case(mesh_id, "quality_off", "-qualityTarget", "0")
+            self.assertRegex(out, r"quality: [1-9]\d* dual points moved")
+            self.assertTrue(np.array_equal(mesh.values, off_mesh.values))
+            after, before = self.flatness(mesh), self.flatness(off_mesh)
+            worse = np.flatnonzero(after < np.minimum(before, 0.8) - 1e-6)
+            self.assertEqual(len(worse), 0, "%s: faces %s flatness %s, before %s" % (
+                mesh_id, worse[:5], after[worse[:5]], before[worse[:5]]))
+
 
 sweep.add_mesh_tests(CadValidity, IDS)
 
