@@ -1,20 +1,16 @@
+// assessCells: every cell of a dual against the repair's limits (the figures checkMesh counts).
 #include "dual/DualQuality.hpp"
 
 #include "check/checks.hpp"
+#include "core/Mask.hpp"
 #include "core/Threads.hpp"
 
-#include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace pd
 {
-
-namespace
-{
-
-} // namespace
 
 CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
 {
