@@ -177,8 +177,9 @@ po::options_description visibleOptions(Settings& s)
             ->default_value(DualOptions{}.qualityTarget)
             ->value_name("degrees"),
         "the quality stage: the dual points of cells with a face above this non-orthogonality "
-        "are moved to lower it, never lifting another face above it or turning a cell invalid; "
-        "the boundary, interfaces and volume stay exact (0: off)")(
+        "are moved to lower it, never lifting a face above the worst around it, folding or "
+        "warping a face or turning a cell invalid; the boundary, interfaces and volume stay "
+        "exact (0: off; 35: lower maxima, about 1.6x the time on test/cad)")(
         "qualitySweeps",
         po::value(&s.qualitySweeps)->default_value(DualOptions{}.qualitySweeps)->value_name("N"),
         "the quality stage's bound on its work: at most N sweeps over the faces above the "
