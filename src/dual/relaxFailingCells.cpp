@@ -296,7 +296,7 @@ class PointMover
             if (!(dot(triangle, towardOwner) > 0)) positive = false;
             if (internal && !(dot(triangle, towardNeighbour) > 0)) positive = false;
         }
-        // The triangles' cross products are twice their areas; so is nothing else here.
+        // The cross products are twice the triangles' areas; faceAreas holds the area itself.
         const double flatness = sumOfAreas > 0 ? 2 * mag(g_.faceAreas[f]) / sumOfAreas : 0;
         return {positive, flatness};
     }
