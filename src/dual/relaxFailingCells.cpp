@@ -313,9 +313,7 @@ class PointMover
         for (std::size_t i = 0; i < faces_.size(); ++i)
         {
             const label f = faces_[i];
-            refreshFace(f);
-            refreshCell(mesh_.owner[f]);
-            if (f < mesh_.nInternalFaces()) refreshCell(mesh_.neighbour[f]);
+            refreshAround(f);
             const Soundness now = soundnessOf(f);
             const Soundness& before = soundBefore_[i];
             if (before.tetsPositive && !now.tetsPositive) return false;
@@ -372,11 +370,17 @@ class PointMover
         staleCells_.clear();
     }
 
-    double scoreOf(label f)
+    // What a face's score and soundness read: its geometry and its cells'.
+    void refreshAround(label f)
     {
         refreshFace(f);
         refreshCell(mesh_.owner[f]);
         if (f < mesh_.nInternalFaces()) refreshCell(mesh_.neighbour[f]);
+    }
+
+    double scoreOf(label f)
+    {
+        refreshAround(f);
         return faceScore(mesh_, g_, limits_, f, margin_);
     }
 
@@ -459,7 +463,6 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
             for (label f = 0; f < nFaces; ++f)
                 failing[f] = failsLimits(faceScore(mesh, g, limits, f, atLimit), limits);
         }
-        mesh.cellFaces(); // built before it is read below (not inside the parallel loop)
         for (label f = 0; f < nFaces; ++f)
         {
             if (!failing[f]) continue;
