@@ -275,6 +275,15 @@ def extra_cells(summary):
 class LayerChecks:
     """The invariants of a mesh whose layers are kept, for the Gmsh and the NETGEN meshes."""
 
+    def convert(self, source, tag, *options):
+        """`source` as it is (-noDual) and dualled with `options`, into self.work: the two cases
+        and polyDual's stdout."""
+        primal = os.path.join(self.work, tag + "_primal")
+        dual = os.path.join(self.work, tag + "_dual")
+        t.polyDual("-noDual", source, "-case", primal, "-format", "ascii")
+        out = t.polyDual(source, "-case", dual, "-format", "ascii", *options).stdout
+        return primal, dual, out
+
     def check_layers(self, primal_case, case, out, walls, layers, shape):
         """The dual `case` (polyDual's stdout `out`) against its primal (-noDual) `primal_case`:
         `walls` the patches under the layers, `layers` their number, `shape` checkMesh's name of
@@ -349,12 +358,9 @@ class Layers(LayerChecks, unittest.TestCase):
     def setUpClass(cls):
         cls.work = t.workdir("layers")
 
-    def convert(self, name, level, *options):
+    def convert_mesh(self, name, level, *options):
         tag = "%s_%s%s" % (name, level, "".join(o.strip("-").replace(",", "") for o in options))
-        primal = os.path.join(self.work, tag + "_primal")
-        dual = os.path.join(self.work, tag + "_dual")
-        t.polyDual("-noDual", primal_mesh(name, level), "-case", primal, "-format", "ascii")
-        out = t.polyDual(primal_mesh(name, level), "-case", dual, "-format", "ascii", *options).stdout
+        primal, dual, out = self.convert(primal_mesh(name, level), tag, *options)
         return t.PolyMeshData(primal), t.PolyMeshData(dual), dual, out
 
     def test_layers_kept(self):
@@ -365,7 +371,7 @@ class Layers(LayerChecks, unittest.TestCase):
 
     def check_kept(self, name, level):
         walls, layers, shape = MESHES[name][3:]
-        _, _, case, out = self.convert(name, level)
+        _, _, case, out = self.convert_mesh(name, level)
         self.check_layers(case[:-len("_dual")] + "_primal", case, out, walls, layers, shape)
 
     def test_openfoam_polymesh_with_prisms(self):
@@ -387,7 +393,7 @@ class Layers(LayerChecks, unittest.TestCase):
         # -keep none: every cell dualled, one cell per primal point, as before the option.
         for name in ("prisms_flat", "hexes_flat"):
             with self.subTest(mesh=name):
-                primal, dual, case, out = self.convert(name, "coarse", "-keep", "none")
+                primal, dual, case, out = self.convert_mesh(name, "coarse", "-keep", "none")
                 self.assertTrue(t.checkMesh(case)["ok"])
                 self.assertNotIn("kept cells", out)
                 self.assertEqual(dual.nCells, len(primal.points) + extra_cells(out))
@@ -424,7 +430,7 @@ class Layers(LayerChecks, unittest.TestCase):
 
     def test_regions_keep_their_kept_cells(self):
         # Two bodies: every kept cell stays in its region's cellZone; the interface is a faceZone.
-        primal, dual, case, out = self.convert("two_bodies", "coarse")
+        primal, dual, case, out = self.convert_mesh("two_bodies", "coarse")
         zones = t.read_zones(os.path.join(case, "constant", "polyMesh"), "cellZones")
         self.assertEqual(sorted(zones), ["lower", "upper"])
         self.assertEqual(sum(len(z[0]) for z in zones.values()), dual.nCells)
@@ -464,13 +470,6 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.work = t.workdir("netgen_layers")
-
-    def convert(self, source, tag, *options):
-        primal = os.path.join(self.work, tag + "_primal")
-        dual = os.path.join(self.work, tag + "_dual")
-        t.polyDual("-noDual", source, "-case", primal, "-format", "ascii")
-        out = t.polyDual(source, "-case", dual, "-format", "ascii", *options).stdout
-        return primal, dual, out
 
     def test_layers_kept(self):
         for level in NG_SIZES:
