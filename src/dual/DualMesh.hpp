@@ -32,6 +32,10 @@ struct DualOptions
     double qualityTarget = 60;
     int qualitySweeps = 4;    // its bound: sweeps over the faces above the target
     int maxRepairRounds = 10; // most meshes need 1-2; the last resort ends the others
+    // Stop the repair's rounds as soon as one leaves more failing cells than the dual as it
+    // came (DualReport::repairDiverged), and the region passes with them: the caller then
+    // tries relaxation alone before the whole repair (buildPartitionedDual).
+    bool stopWhenRepairDiverges = false;
     // For duals built piecewise (regions, see buildRegionDual): primal points always kept as
     // dual points, and points whose dual cell is never split (empty = none). Both keep the
     // dual faces on a region interface the same from either side.
@@ -91,6 +95,7 @@ struct DualReport
     label insertedFaceCentres = 0; // primal face centres made dual points
     int repairRounds = 0;
     bool relaxationAlone = false; // the dual as it comes, its failing cells' points relaxed
+    bool repairDiverged = false;  // stopped at a round with more failing cells than at first
     struct RepairSite
     {
         label point; // primal point whose dual cell was repaired

@@ -623,6 +623,11 @@ PolyMesh buildDualMesh(const PolyMesh& primal, const DualOptions& options, DualR
         dual = assembleDual(primal, state.in, state.insert, state.split, report);
         quality = assessCells(dual, options.limits);
         ++report.repairRounds;
+        if (options.stopWhenRepairDiverges && quality.nBad > report.badCellsBeforeRepair)
+        {
+            report.repairDiverged = true;
+            break;
+        }
     }
     reportRepairs(state, quality, report);
     return dual;

@@ -13,6 +13,7 @@
 #include <map>
 #include <numeric>
 #include <omp.h>
+#include <optional>
 
 namespace pd
 {
@@ -581,21 +582,73 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
 // deg, where relaxation alone mends all 13 failing cells of the dual). The result with fewer
 // failing cells is kept. Where the topological repair did not lower the count of failing
 // cells, relaxation alone goes first, and the repaired dual is relaxed only if that does not
-// mend them all: relaxing both cost sliced_9_s3 twice the time.
+// mend them all: relaxing both cost sliced_9_s3 twice the time. And where a repair round
+// leaves more failing cells than the dual had as it came, the repair stops there and
+// relaxation alone is tried before the rounds go on: sliced_9_s3's region went 13, 13, 65,
+// 95, ... 106 failing cells over 7 rounds and a second region pass (60 % of its time), all
+// thrown away; a NETGEN prism shell dualled whole goes 152, 152, 520, 124, 0, and relaxation
+// alone cannot mend it.
 namespace
 {
+
+// The dual as it comes, its failing cells' points relaxed (relaxationAlone when that mends
+// them all).
+struct RelaxedAsItComes
+{
+    PartitionedDual dual;
+    DualReport report;
+};
+
+RelaxedAsItComes relaxedAsItComes(const PolyMesh& primal, const DualOptions& options,
+                                  const DualReport& fresh, const PartitionOptions& partition,
+                                  bool keepIgnored)
+{
+    DualOptions asItComes = options;
+    asItComes.repair = false;
+    RelaxedAsItComes plain{{}, fresh};
+    plain.dual = dualOfParts(primal, asItComes, plain.report, partition);
+    plain.dual.keepIgnored = keepIgnored;
+    PD_PROFILE("relax the dual as it comes");
+    plain.report.badCellsBeforeRepair = assessCells(plain.dual.mesh, options.limits).nBad;
+    // Not 0: a dual as it comes that passes is what the repair returns unchanged.
+    relaxAndAssess(plain.dual, options.limits, plain.report);
+    plain.report.relaxationAlone = true;
+    return plain;
+}
 
 PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition)
 {
     const DualReport fresh = report;
-    PartitionedDual out = dualOfParts(primal, options, report, partition);
+    DualOptions firstTry = options;
+    firstTry.stopWhenRepairDiverges = options.repair && options.relax;
+    PartitionedDual out = dualOfParts(primal, firstTry, report, partition);
     if (partition.split && partition.keep.any())
     {
         DualReport shapes;
         out.keepIgnored = !selectKeptCells(primal, partition.keep, shapes).empty();
     }
     if (!options.repair || !options.relax || report.badCellsAfterRepair == 0) return out;
+    std::optional<RelaxedAsItComes> plain;
+    const auto relaxPlain = [&]
+    {
+        if (!plain) plain = relaxedAsItComes(primal, options, fresh, partition, out.keepIgnored);
+        return plain->report.badCellsAfterRepair;
+    };
+    const auto takePlain = [&]
+    {
+        report = std::move(plain->report);
+        return std::move(plain->dual);
+    };
+    if (report.repairDiverged)
+    {
+        if (relaxPlain() == 0) return takePlain();
+        const bool keepIgnored = out.keepIgnored;
+        report = fresh;
+        out = dualOfParts(primal, options, report, partition);
+        out.keepIgnored = keepIgnored;
+        if (report.badCellsAfterRepair == 0) return out;
+    }
     const auto relaxRepaired = [&]
     {
         PD_PROFILE("relax failing cells");
@@ -607,22 +660,10 @@ PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& 
         relaxRepaired();
         if (report.badCellsAfterRepair == 0) return out;
     }
-    DualOptions asItComes = options;
-    asItComes.repair = false;
-    DualReport plainReport = fresh;
-    PartitionedDual plain = dualOfParts(primal, asItComes, plainReport, partition);
-    plain.keepIgnored = out.keepIgnored;
-    {
-        PD_PROFILE("relax the dual as it comes");
-        plainReport.badCellsBeforeRepair = assessCells(plain.mesh, options.limits).nBad;
-        // Not 0: a dual as it comes that passes is what the repair returns unchanged.
-        relaxAndAssess(plain, options.limits, plainReport);
-    }
-    if (repairDidNotHelp && plainReport.badCellsAfterRepair > 0) relaxRepaired();
-    if (plainReport.badCellsAfterRepair >= report.badCellsAfterRepair) return out;
-    report = std::move(plainReport);
-    report.relaxationAlone = true;
-    return plain;
+    relaxPlain();
+    if (repairDidNotHelp && plain->report.badCellsAfterRepair > 0) relaxRepaired();
+    if (plain->report.badCellsAfterRepair >= report.badCellsAfterRepair) return out;
+    return takePlain();
 }
 
 } // namespace

@@ -75,6 +75,7 @@ void addReport(DualReport& total, const DualReport& r, const std::vector<label>&
     total.cornerPieces += r.cornerPieces;
     total.unsplitCutPoints += r.unsplitCutPoints;
     total.repairRounds = std::max(total.repairRounds, r.repairRounds);
+    total.repairDiverged = total.repairDiverged || r.repairDiverged;
     for (DualReport::RepairSite site : r.repairSites)
     {
         site.point = pointMap[site.point];
@@ -457,7 +458,7 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
         report.badCellsAfterRepair = quality.nBad;
         report.maxNonOrthogonality = quality.maxNonOrthogonality;
         report.maxSkewness = quality.maxSkewness;
-        if (pass == 1) return out;
+        if (pass == 1 || report.repairDiverged) return out;
         bool more = false;
         auto force = [&](label p)
         {
