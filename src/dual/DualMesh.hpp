@@ -105,6 +105,14 @@ struct DualReport
     std::vector<RepairSite> repairSites;
     double maxNonOrthogonality = 0; // after repair, degrees
     double maxSkewness = 0;
+    // The figures above (cells failing after repair, worst non-orthogonality and skewness)
+    // from an assessment of the mesh as it now is.
+    void setFigures(const CellQuality& quality)
+    {
+        badCellsAfterRepair = quality.nBad;
+        maxNonOrthogonality = quality.maxNonOrthogonality;
+        maxSkewness = quality.maxSkewness;
+    }
     double maxNonOrthogonalityBeforeQuality = 0; // ... before the quality stage
     double maxSkewnessBeforeQuality = 0;
     label qualityMovedPoints = 0;              // points the quality stage moved

@@ -557,9 +557,7 @@ void reportRepairs(const RepairState& state, const CellQuality& quality, DualRep
     }
     report.insertedFaceCentres =
         static_cast<label>(std::count(state.insert.begin(), state.insert.end(), true));
-    report.badCellsAfterRepair = quality.nBad;
-    report.maxNonOrthogonality = quality.maxNonOrthogonality;
-    report.maxSkewness = quality.maxSkewness;
+    report.setFigures(quality);
 }
 
 // The first assembly's inputs: the edge links (made first, they come with the edges: one sort

@@ -525,10 +525,7 @@ RelaxReport relaxPoints(PartitionedDual& out, const RelaxRun& run)
 // The report's figures of the finished mesh, anew.
 void assessInto(const PolyMesh& mesh, const QualityLimits& limits, DualReport& report)
 {
-    const CellQuality quality = assessCells(mesh, limits);
-    report.badCellsAfterRepair = quality.nBad;
-    report.maxNonOrthogonality = quality.maxNonOrthogonality;
-    report.maxSkewness = quality.maxSkewness;
+    report.setFigures(assessCells(mesh, limits));
 }
 
 // The repair's final stage on the cells that still fail (the caller knows some do), then the

@@ -455,9 +455,7 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
         // The joined mesh's figures are the honest ones (its shared points are placed once).
         PD_ASSERT(static_cast<label>(cellPoint.size()) == out.merged.nCells());
         const CellQuality quality = assessCells(out.merged, options.limits);
-        report.badCellsAfterRepair = quality.nBad;
-        report.maxNonOrthogonality = quality.maxNonOrthogonality;
-        report.maxSkewness = quality.maxSkewness;
+        report.setFigures(quality);
         if (pass == 1 || report.repairDiverged) return out;
         bool more = false;
         auto force = [&](label p)
