@@ -119,29 +119,28 @@ class PointMover
         PatchScore current = sortWorstFacesFirst();
         if (keepFacesSound_) recordSoundness();
         const Vec3 start = mesh_.points[p];
+        std::size_t lastDirection = 0;
         // Done once every face it moves is below the limit with a degree to spare: a move never
         // lifts a face there above that (betterThan), so going on would only polish.
         for (int iteration = 0; iteration < 200 && step > smallest && !current.clearOfLimit();
              ++iteration)
         {
             const Vec3 here = mesh_.points[p];
-            Vec3 bestMove;
-            PatchScore best = current;
-            for (const Vec3& direction : directions)
+            bool improved = false;
+            for (std::size_t k = 0; k < directions.size() && !improved; ++k)
             {
-                const Vec3 move = step * direction;
-                moveTo(p, here + move);
+                const std::size_t d = (lastDirection + k) % directions.size();
+                moveTo(p, here + step * directions[d]);
                 if (foldsSurface(p)) continue;
-                const std::optional<PatchScore> trial = score(best);
-                if (trial && trial->betterThan(best) && (!keepFacesSound_ || facesStaySound()))
-                    best = *trial, bestMove = move;
+                const std::optional<PatchScore> trial = score(current);
+                if (trial && trial->betterThan(current) && (!keepFacesSound_ || facesStaySound()))
+                {
+                    current = *trial;
+                    lastDirection = d;
+                    improved = true;
+                }
             }
-            if (best.betterThan(current))
-            {
-                moveTo(p, here + bestMove);
-                current = best;
-            }
-            else
+            if (!improved)
             {
                 moveTo(p, here);
                 step /= 2;
