@@ -511,8 +511,12 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
     {
         if (dualReport.badCellsAfterRepair == 0)
             fmt::print("  repaired {} cells that failed the quality limits by relaxation alone "
-                       "(the cells stay one per primal point); 0 cells still fail\n",
-                       dualReport.badCellsBeforeRepair);
+                       "(the cells stay one per primal point{}); 0 cells still fail\n",
+                       dualReport.badCellsBeforeRepair,
+                       dualReport.repairDiverged ? "; the topological repair stopped at a round "
+                                                   "that left more cells failing than the dual "
+                                                   "as it came"
+                                                 : "");
         else
             fmt::print("  {} cells failed the quality limits: relaxed, and kept so (the cells "
                        "stay one per primal point; the topological repair left more failing); "

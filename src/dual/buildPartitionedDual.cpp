@@ -639,7 +639,11 @@ PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& 
     };
     if (report.repairDiverged)
     {
-        if (relaxPlain() == 0) return takePlain();
+        if (relaxPlain() == 0)
+        {
+            plain->report.repairDiverged = true;
+            return takePlain();
+        }
         const bool keepIgnored = out.keepIgnored;
         report = fresh;
         out = dualOfParts(primal, options, report, partition);

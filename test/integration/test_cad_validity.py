@@ -93,6 +93,7 @@ class RelaxationAlone(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stdout[-800:] + p.stderr[-500:])
         self.assertRegex(p.stdout, r"repaired \d+ cells that failed the quality limits by relaxation alone")
         self.assertRegex(p.stdout, r"relaxed: [1-9]\d* dual points")
+        self.last_stdout = p.stdout
         res = {}
         sweep.check_case(case, res, sweep.primal_volume(*sweep.read_msh22(rec["msh"]))[0])
         self.assertEqual(res.get("verdict"), "Mesh OK", res)
@@ -106,6 +107,10 @@ class RelaxationAlone(unittest.TestCase):
 
     def test_sliced_part_whose_repair_fails(self):
         res = self.run_case("sliced_9_s3")
+        # Its region 1's rounds go 13, 13, 65, ...: the repair stops at the third, where relaxation
+        # alone, tried before the rounds go on, mends every cell.
+        self.assertIn("the topological repair stopped at a round that left more cells failing",
+                      self.last_stdout)
         self.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT)
         self.assertLess(res["maxSkewness"], sweep.SKEW_LIMIT)
 
