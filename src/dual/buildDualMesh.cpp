@@ -432,7 +432,12 @@ void RepairState::splitFromTheStart(DualReport& report)
     }
     bool unused = false;
     for (label p = 0; anyForced && p < nPoints; ++p)
-        if (options.forceSplitPoints[p]) splitIntoCorners(p, unused);
+        if (options.forceSplitPoints[p])
+        {
+            // A forced split is this point's repair (decided by the region passes).
+            repaired[p] = true;
+            splitIntoCorners(p, unused);
+        }
     applySectors(
         primal, multiCell, [&](label p) { return sectorsFor(p); }, split, insert);
     reclassify();

@@ -444,6 +444,7 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
     const DualReport before = report;
     Mask forceSplit = options.forceSplitPoints;
     forceSplit.resize(primal.nPoints(), 0);
+    label failingAsItCame = 0;
     for (int pass = 0;; ++pass)
     {
         report = before;
@@ -452,6 +453,10 @@ RegionDual buildRegionDual(const PolyMesh& primal, const std::vector<label>& cel
             joinRegionDuals(primal, cellRegion, names, options, forceSplit, keptRegions, report,
                             keepRegionMeshes, cellPoint, unsplitBad);
         if (!options.repair) return out;
+        // The cells that failed are those of the first pass's first assemblies: the second
+        // pass starts from the forced splits.
+        if (pass == 0) failingAsItCame = report.badCellsBeforeRepair;
+        report.badCellsBeforeRepair = failingAsItCame;
         // The joined mesh's figures are the honest ones (its shared points are placed once).
         PD_ASSERT(static_cast<label>(cellPoint.size()) == out.merged.nCells());
         const CellQuality quality = assessCells(out.merged, options.limits);
