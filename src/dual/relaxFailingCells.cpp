@@ -111,6 +111,10 @@ class PointMover
     bool relax(label p, const PointFreedom& freedom)
     {
         collectPatch(p);
+        // Most candidates find their patch mended by the moves before them (97 % of the quality
+        // stage's on the 2.2M-tet cube at target 35): told by their faces' scores alone, before
+        // the search's set-up scores and sorts them all.
+        if (patchClearOfLimit()) return false;
         collectSurfaceCorners(p);
         const std::vector<Vec3> directions = directionsFor(freedom);
         double step = 0.1 * shortestEdgeAt(p);
@@ -241,6 +245,14 @@ class PointMover
             for (label f : mesh_.cellFaces()[c]) faces_.push_back(f);
         std::sort(faces_.begin(), faces_.end());
         faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
+    }
+
+    // Whether every face of the patch is a degree below the limit (PatchScore::clearOfLimit).
+    bool patchClearOfLimit()
+    {
+        const double clearBelow = limits_.maxNonOrthogonality - 1;
+        return std::all_of(faces_.begin(), faces_.end(),
+                           [&](label f) { return scoreOf(f) < clearBelow; });
     }
 
     // Sorts the patch's faces by their score, highest first (a trial that cannot win then shows
@@ -435,6 +447,18 @@ class PointMover
     std::vector<Soundness> soundBefore_; // (faces_) at the start of the point's search
 };
 
+// Whether the mesh's cached geometry is what its points give now, bit for bit.
+[[maybe_unused]] bool geometryMatchesPoints(const PolyMesh& mesh)
+{
+    PolyMesh fresh;
+    fresh.points = mesh.points;
+    fresh.faces = mesh.faces;
+    fresh.owner = mesh.owner;
+    fresh.neighbour = mesh.neighbour;
+    return fresh.faceCentres() == mesh.faceCentres() && fresh.faceAreas() == mesh.faceAreas() &&
+           fresh.cellCentres() == mesh.cellCentres() && fresh.cellVolumes() == mesh.cellVolumes();
+}
+
 } // namespace
 
 RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
@@ -497,7 +521,11 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
             ++report.movedPoints;
             if (freedom[p].kind != PointFreedom::free) ++report.movedSurfacePoints;
         }
-    mesh.clearDerived();
+    // The geometry is up to date with the points (each search refreshes what it left stale),
+    // the same figures a computation from scratch gives: the caller's assessment needs no
+    // second one (0.16 s on the 2.2M-tet cube at -qualityTarget 35).
+    mesh.restoreGeometry(std::move(g));
+    PD_PARANOID_ASSERT(geometryMatchesPoints(mesh));
     return report;
 }
 

@@ -240,6 +240,19 @@ PolyMesh::Geometry PolyMesh::takeGeometry()
     return g;
 }
 
+void PolyMesh::restoreGeometry(Geometry geometry)
+{
+    PD_ASSERT(static_cast<label>(geometry.faceCentres.size()) == nFaces() &&
+              static_cast<label>(geometry.faceAreas.size()) == nFaces() &&
+              static_cast<label>(geometry.cellCentres.size()) == nCells() &&
+              static_cast<label>(geometry.cellVolumes.size()) == nCells());
+    Derived& d = derived();
+    d.faceCentres = std::move(geometry.faceCentres);
+    d.faceAreas = std::move(geometry.faceAreas);
+    d.cellCentres = std::move(geometry.cellCentres);
+    d.cellVolumes = std::move(geometry.cellVolumes);
+}
+
 double PolyMesh::totalVolume() const
 {
     double v = 0;

@@ -111,6 +111,9 @@ class PolyMesh
         std::vector<double> cellVolumes;
     };
     Geometry takeGeometry();
+    // Puts back geometry taken and kept up to date with the points by the caller (the
+    // topology's caches stay: moving points does not change them).
+    void restoreGeometry(Geometry geometry);
 
     // Sets the cellPoints cache from a source that already knows it (a mesh made from element
     // shapes): each row sorted and unique, exactly what cellPoints() would build.
