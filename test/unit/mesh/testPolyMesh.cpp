@@ -3,6 +3,7 @@
 #include "mesh/Addressing.hpp"
 #include "mesh/PolyMesh.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 using namespace pd;
@@ -103,4 +104,31 @@ TEST(PolyMesh, patchOfFace)
     for (label pi = 0; pi < static_cast<label>(m.patches.size()); ++pi)
         for (label f = m.patches[pi].start; f < m.patches[pi].start + m.patches[pi].size; ++f)
             EXPECT_EQ(m.patchOfFace(f), pi);
+}
+
+// A caller that moves points keeps the geometry it took up to date and hands it back: the
+// getters return it as it was given, and the topology's caches stay built.
+TEST(PolyMesh, restoreGeometryKeepsTopologyCaches)
+{
+    PolyMesh m = test::hexBlock(2);
+    const labelCompactList* pointFacesBefore = &m.pointFaces();
+    PolyMesh::Geometry g = m.takeGeometry();
+    const auto middle = std::find(m.points.begin(), m.points.end(), Vec3{0.5, 0.5, 0.5});
+    ASSERT_NE(middle, m.points.end());
+    *middle += Vec3{0.1, -0.05, 0.02};
+    PolyMesh moved;
+    moved.points = m.points;
+    moved.faces = m.faces;
+    moved.owner = m.owner;
+    moved.neighbour = m.neighbour;
+    g.faceCentres = moved.faceCentres();
+    g.faceAreas = moved.faceAreas();
+    g.cellCentres = moved.cellCentres();
+    g.cellVolumes = moved.cellVolumes();
+    m.restoreGeometry(std::move(g));
+    EXPECT_EQ(&m.pointFaces(), pointFacesBefore);
+    EXPECT_EQ(m.faceCentres(), moved.faceCentres());
+    EXPECT_EQ(m.cellVolumes(), moved.cellVolumes());
+    EXPECT_NE(m.cellCentres()[0], test::hexBlock(2).cellCentres()[0]);
+    EXPECT_NEAR(m.totalVolume(), 1.0, 1e-14);
 }
