@@ -150,7 +150,7 @@ def parse_polydual(text):
     r["regions"] = int(m.group(1)) if m else None
     r["faceZones"] = re.findall(r"faceZone (\S+): (\d+) faces", text)
     r["summaryLines"] = [line.strip() for line in text.splitlines()
-                         if re.search(r"repair|still fail|warning|cap tets|internal surfaces|split the cell|refined the cell|\.\.\. and \d+ more", line)]
+                         if re.search(r"repair|still fail|warning|cap tets|internal surfaces|last resort|split the cell|refined the cell|\.\.\. and \d+ more", line)]
     r["repairSites"] = [(w, int(p), float(x), float(y), float(z)) for w, p, x, y, z in
                         re.findall(r"(split|refined) the cell of point (\d+) at \(([-\d.e+]+) ([-\d.e+]+) ([-\d.e+]+)\)", text)]
     return r

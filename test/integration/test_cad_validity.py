@@ -52,6 +52,12 @@ class CadValidity(unittest.TestCase):
         self.assertLess(res["volumeError"], sweep.VOLUME_TOL, "%s: volume error" % where)
         vtu = os.path.join(res["case"], "postProcessing", "polyDual", "failingCells.vtu")
         self.assertFalse(os.path.exists(vtu), "%s: failingCells.vtu written on success" % where)
+        # The summary counts as repaired every point the region passes split into corner pieces
+        # (it once said "repaired 0 cells (all cells within the quality limits)" beside them).
+        for line in res.get("summaryLines", []):
+            m = re.match(r"last resort: the cells of (\d+) points", line)
+            if m:
+                self.assertGreaterEqual(res.get("repaired", 0), int(m.group(1)), "%s: %s" % (where, res["summaryLines"]))
 
 
 class ExitStatus(unittest.TestCase):
