@@ -77,8 +77,19 @@ Mask surfaceFaces(const PolyMesh& mesh);
 // a cell centre, not positive) where it passed, or lowers a face's flatness (its area over the
 // sum of those triangles' areas: 1 flat, near 0 folded) below the lower of 0.8 and its own
 // flatness before: the quality stage, which must not trade a degree for a folded face.
+// Each step of a point's search tries the compass's directions and takes the best move
+// (CompassStep::best), or the first that lowers the score, trying the last one taken first
+// (firstBetter: fewer trials, a sixth less time on sliced_9_s3, 37 % less on NETGEN's
+// box-with-cylinder layers; but on seed 19's swept_8_s0 it left 2 cells inverted where the
+// best mends them all: the caller runs the best where the first leaves cells failing).
+enum class CompassStep : std::uint8_t
+{
+    best,
+    firstBetter
+};
 RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
                               const QualityLimits& limits, int maxSweeps = 8,
-                              bool keepFacesSound = false);
+                              bool keepFacesSound = false,
+                              CompassStep compassStep = CompassStep::best);
 
 } // namespace pd

@@ -492,6 +492,11 @@ struct RelaxRun
     bool surfacePointsToo = true; // else the boundary's and faceZones' points stay
     bool regionMeshesToo = true;  // the regions' own meshes, where some of their cells fail
     bool keepFacesSound = false;  // no new face-tet failures or warped faces (relaxFailingCells)
+    // The search takes the first better direction (fewer trials); where that leaves cells
+    // failing, the points go back and the search that takes the best direction runs too, and
+    // the one that leaves fewer failing is kept (seed 19's swept_8_s0: 2 cells left inverted
+    // by the first, none by the best).
+    bool bestWhereCellsStillFail = true;
 };
 
 // Relaxes the points of the cells that fail `run.relaxTo` on the finished mesh (where the
@@ -507,8 +512,25 @@ RelaxReport relaxPoints(PartitionedDual& out, const RelaxRun& run)
             run.surfacePointsToo ? pointFreedoms(mesh) : interiorPointFreedoms(mesh);
         for (label c : keptCells)
             for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
-        const RelaxReport relaxed =
-            relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps, run.keepFacesSound);
+        std::vector<Vec3> start = run.bestWhereCellsStillFail ? mesh.points : std::vector<Vec3>{};
+        RelaxReport relaxed = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
+                                                run.keepFacesSound, CompassStep::firstBetter);
+        const label failingAfterFirst =
+            run.bestWhereCellsStillFail ? assessCells(mesh, run.relaxTo).nBad : 0;
+        if (failingAfterFirst > 0)
+        {
+            std::swap(mesh.points, start); // start: where the first search left them
+            mesh.clearDerived();
+            const RelaxReport first = relaxed;
+            relaxed = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
+                                        run.keepFacesSound, CompassStep::best);
+            if (assessCells(mesh, run.relaxTo).nBad > failingAfterFirst)
+            {
+                mesh.points = std::move(start);
+                mesh.clearDerived();
+                relaxed = first;
+            }
+        }
         moved.movedPoints += relaxed.movedPoints;
         moved.movedSurfacePoints += relaxed.movedSurfacePoints;
     };
@@ -564,7 +586,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     target.maxSkewness =
         options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
     const RelaxReport moved =
-        relaxPoints(out, RelaxRun{target, options.qualitySweeps, false, false, true});
+        relaxPoints(out, RelaxRun{target, options.qualitySweeps, false, false, true, false});
     report.qualityMovedPoints = moved.movedPoints;
     // Nothing moved: the figures, assessed on this mesh by the repair, stand.
     if (moved.movedPoints > 0) assessInto(out.mesh, options.limits, report);

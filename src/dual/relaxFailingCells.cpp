@@ -99,10 +99,11 @@ struct PatchScore
 class PointMover
 {
   public:
-    PointMover(PolyMesh& mesh, LocalGeometry& g, const QualityLimits& limits, bool keepFacesSound)
+    PointMover(PolyMesh& mesh, LocalGeometry& g, const QualityLimits& limits, bool keepFacesSound,
+               bool firstImprovement)
         : mesh_(mesh), g_(g), limits_(limits), keepFacesSound_(keepFacesSound),
-          surfaceFace_(surfaceFaces(mesh)), faceStale_(mesh.nFaces(), 0),
-          cellStale_(mesh.nCells(), 0)
+          firstImprovement_(firstImprovement), surfaceFace_(surfaceFaces(mesh)),
+          faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0)
     {
     }
 
@@ -130,20 +131,10 @@ class PointMover
              ++iteration)
         {
             const Vec3 here = mesh_.points[p];
-            bool improved = false;
-            for (std::size_t k = 0; k < directions.size() && !improved; ++k)
-            {
-                const std::size_t d = (lastDirection + k) % directions.size();
-                moveTo(p, here + step * directions[d]);
-                if (foldsSurface(p)) continue;
-                const std::optional<PatchScore> trial = score(current);
-                if (trial && trial->betterThan(current) && (!keepFacesSound_ || facesStaySound()))
-                {
-                    current = *trial;
-                    lastDirection = d;
-                    improved = true;
-                }
-            }
+            const bool improved =
+                firstImprovement_
+                    ? stepToFirstBetter(p, here, step, directions, lastDirection, current)
+                    : stepToBest(p, here, step, directions, current);
             if (!improved)
             {
                 moveTo(p, here);
@@ -155,6 +146,50 @@ class PointMover
     }
 
   private:
+    // One compass step from `here`: the first direction (from the last one taken on) whose move
+    // is better than `current`, taken. True if one was.
+    bool stepToFirstBetter(label p, const Vec3& here, double step,
+                           const std::vector<Vec3>& directions, std::size_t& lastDirection,
+                           PatchScore& current)
+    {
+        for (std::size_t k = 0; k < directions.size(); ++k)
+        {
+            const std::size_t d = (lastDirection + k) % directions.size();
+            moveTo(p, here + step * directions[d]);
+            if (foldsSurface(p)) continue;
+            const std::optional<PatchScore> trial = score(current);
+            if (trial && trial->betterThan(current) && (!keepFacesSound_ || facesStaySound()))
+            {
+                current = *trial;
+                lastDirection = d;
+                return true;
+            }
+        }
+        return false;
+    }
+
+    // One compass step from `here`: every direction tried, the best move taken if it is better
+    // than `current`. True if it was.
+    bool stepToBest(label p, const Vec3& here, double step, const std::vector<Vec3>& directions,
+                    PatchScore& current)
+    {
+        Vec3 bestMove;
+        PatchScore best = current;
+        for (const Vec3& direction : directions)
+        {
+            const Vec3 move = step * direction;
+            moveTo(p, here + move);
+            if (foldsSurface(p)) continue;
+            const std::optional<PatchScore> trial = score(best);
+            if (trial && trial->betterThan(best) && (!keepFacesSound_ || facesStaySound()))
+                best = *trial, bestMove = move;
+        }
+        if (!best.betterThan(current)) return false;
+        moveTo(p, here + bestMove);
+        current = best;
+        return true;
+    }
+
     // The compass's directions: the axes (of space, the plane, the line) both ways, and the
     // diagonals between them, which the search needs along a valley across the axes.
     static std::vector<Vec3> directionsFor(const PointFreedom& freedom)
@@ -437,6 +472,7 @@ class PointMover
     LocalGeometry& g_;
     const QualityLimits& limits_;
     const bool keepFacesSound_;
+    const bool firstImprovement_; // else the best of all directions, at each step
     const ScoreFloor margin_{limits_.maxNonOrthogonality - 10};
     Mask surfaceFace_;
     Mask faceStale_, cellStale_;
@@ -450,11 +486,7 @@ class PointMover
 // Whether the mesh's cached geometry is what its points give now, bit for bit.
 [[maybe_unused]] bool geometryMatchesPoints(const PolyMesh& mesh)
 {
-    PolyMesh fresh;
-    fresh.points = mesh.points;
-    fresh.faces = mesh.faces;
-    fresh.owner = mesh.owner;
-    fresh.neighbour = mesh.neighbour;
+    const PolyMesh fresh = mesh.copyWithoutCaches();
     return fresh.faceCentres() == mesh.faceCentres() && fresh.faceAreas() == mesh.faceAreas() &&
            fresh.cellCentres() == mesh.cellCentres() && fresh.cellVolumes() == mesh.cellVolumes();
 }
@@ -462,13 +494,14 @@ class PointMover
 } // namespace
 
 RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
-                              const QualityLimits& limits, int maxSweeps, bool keepFacesSound)
+                              const QualityLimits& limits, int maxSweeps, bool keepFacesSound,
+                              CompassStep compassStep)
 {
     RelaxReport report;
     LocalGeometry g = mesh.takeGeometry();
     const label nFaces = mesh.nFaces();
     Mask moved(mesh.nPoints(), false);
-    PointMover mover(mesh, g, limits, keepFacesSound);
+    PointMover mover(mesh, g, limits, keepFacesSound, compassStep == CompassStep::firstBetter);
     const ScoreFloor atLimit(limits.maxNonOrthogonality);
     Mask onFailingFace(mesh.nPoints(), 0);
     Mask failing(nFaces, 0);

@@ -240,6 +240,19 @@ PolyMesh::Geometry PolyMesh::takeGeometry()
     return g;
 }
 
+PolyMesh PolyMesh::copyWithoutCaches() const
+{
+    PolyMesh copy;
+    copy.points = points;
+    copy.faces = faces;
+    copy.owner = owner;
+    copy.neighbour = neighbour;
+    copy.patches = patches;
+    copy.cellZones = cellZones;
+    copy.faceZones = faceZones;
+    return copy;
+}
+
 void PolyMesh::restoreGeometry(Geometry geometry)
 {
     PD_ASSERT(static_cast<label>(geometry.faceCentres.size()) == nFaces() &&

@@ -73,6 +73,9 @@ class PolyMesh
     PolyMesh& operator=(PolyMesh&&) noexcept;
     PolyMesh(const PolyMesh&) = delete;
     PolyMesh& operator=(const PolyMesh&) = delete;
+    // A copy of the mesh itself (the primary arrays, patches and zones), without its caches:
+    // copies are rare and explicit.
+    PolyMesh copyWithoutCaches() const;
 
     label nPoints() const { return static_cast<label>(points.size()); }
     label nFaces() const { return faces.size(); }

@@ -67,15 +67,16 @@ def slice_ids():
     return [mm.mesh_id(p, lv) for p in parts.part_ids() for lv in (0, 1, 2) if in_slice(mm.mesh_id(p, lv))]
 
 
-def mesh_records(ids, cases):
-    """The manifest records of the meshes `ids` (made if missing), keyed by mesh id ('_failed':
-    the parts Gmsh could not mesh); the polyDual cases go under WORK/cad/<cases>, apart from a
-    concurrent sweep's. For the unittest modules that check the slice."""
+def mesh_records(ids, cases, seed=parts.BASE_SEED):
+    """The manifest records of the meshes `ids` (made if missing) of the parts drawn with base
+    seed `seed`, keyed by mesh id ('_failed': the parts Gmsh could not mesh); the polyDual cases
+    go under WORK/cad/<cases>, apart from a concurrent sweep's. For the unittest modules that
+    check the slice."""
     global CASES
     CASES = os.path.join(mm.WORK, cases)
     partids = sorted({i.rsplit("_s", 1)[0] for i in ids})
     levels = sorted({int(i.rsplit("_s", 1)[1]) for i in ids})
-    manifest = mm.ensure(partids, jobs=2, levels=levels, log=lambda *a: None, write_manifest=False)
+    manifest = mm.ensure(partids, seed=seed, jobs=2, levels=levels, log=lambda *a: None, write_manifest=False)
     recs = {r["mesh"]: r for r in manifest["meshes"]}
     recs["_failed"] = manifest["failed"]
     return recs

@@ -125,6 +125,25 @@ class RelaxationAlone(unittest.TestCase):
         self.assertLess(res["maxNonOrth"], 20)
 
 
+class SearchFallback(unittest.TestCase):
+    """The repair's relaxation takes, at each step of a point's search, the first direction that
+    lowers the score; where that leaves cells failing, the search that takes the best direction
+    runs from the same points. On swept_8_s0 of a fresh draw of the generator (base seed 19, never
+    used to develop the repair) the first alone leaves 2 cells inverted (157 deg); with the
+    fallback checkMesh finds the mesh OK."""
+
+    def test_fresh_draw_swept_part(self):
+        mesh_id = "swept_8_s0"
+        rec = sweep.mesh_records([mesh_id], "validity-cases-seed19", seed=19).get(mesh_id)
+        self.assertIsNotNone(rec, "seed 19's %s was not meshed" % mesh_id)
+        res = sweep.run_polydual(rec, locate=False)
+        self.assertEqual(res.get("exit"), 0, res.get("stderr", "")[-300:])
+        self.assertEqual(res.get("verdict"), "Mesh OK", res.get("failedChecks"))
+        self.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT)
+        self.assertLess(res.get("maxSkewness") or 0, sweep.SKEW_LIMIT)
+        self.assertLess(res["volumeError"], sweep.VOLUME_TOL)
+
+
 class QualityStage(unittest.TestCase):
     """The quality stage (default -qualityTarget 60) moves the dual points inside the volume of
     the cells with a face above the target: on fragments_5_s0 (bodies sharing faces), whose valid

@@ -116,11 +116,8 @@ TEST(PolyMesh, restoreGeometryKeepsTopologyCaches)
     const auto middle = std::find(m.points.begin(), m.points.end(), Vec3{0.5, 0.5, 0.5});
     ASSERT_NE(middle, m.points.end());
     *middle += Vec3{0.1, -0.05, 0.02};
-    PolyMesh moved;
-    moved.points = m.points;
-    moved.faces = m.faces;
-    moved.owner = m.owner;
-    moved.neighbour = m.neighbour;
+    const PolyMesh moved = m.copyWithoutCaches();
+    EXPECT_EQ(moved.patches, m.patches);
     g.faceCentres = moved.faceCentres();
     g.faceAreas = moved.faceAreas();
     g.cellCentres = moved.cellCentres();
