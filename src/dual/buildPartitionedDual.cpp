@@ -499,49 +499,70 @@ struct RelaxRun
     bool bestWhereCellsStillFail = true;
 };
 
+// What relaxPoints did: the points moved in the finished mesh and the regions' meshes, and,
+// with bestWhereCellsStillFail, the finished mesh's cells assessed against `relaxTo` as it
+// leaves them (the assessment that chose between the two searches, not made again).
+struct RelaxedPoints
+{
+    RelaxReport moved;
+    std::optional<CellQuality> finishedMesh;
+};
+
+// Relaxes the points of the cells that fail `run.relaxTo` on `mesh`, whose `keptCells` keep
+// their points (the cells are the primal's); `after`, with bestWhereCellsStillFail, the cells
+// as it leaves them.
+RelaxReport relaxMesh(PolyMesh& mesh, const std::vector<label>& keptCells, const RelaxRun& run,
+                      std::optional<CellQuality>& after)
+{
+    std::vector<PointFreedom> freedom =
+        run.surfacePointsToo ? pointFreedoms(mesh) : interiorPointFreedoms(mesh);
+    for (label c : keptCells)
+        for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
+    std::vector<Vec3> start = run.bestWhereCellsStillFail ? mesh.points : std::vector<Vec3>{};
+    const RelaxReport first = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
+                                                run.keepFacesSound, CompassStep::firstBetter);
+    if (!run.bestWhereCellsStillFail) return first;
+    after = assessCells(mesh, run.relaxTo);
+    if (after->nBad == 0) return first;
+    std::swap(mesh.points, start); // start: where the first search left them
+    mesh.clearDerived();
+    const RelaxReport best = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
+                                               run.keepFacesSound, CompassStep::best);
+    CellQuality afterBest = assessCells(mesh, run.relaxTo);
+    if (afterBest.nBad <= after->nBad)
+    {
+        after = std::move(afterBest);
+        return best;
+    }
+    mesh.points = std::move(start);
+    mesh.clearDerived();
+    return first;
+}
+
 // Relaxes the points of the cells that fail `run.relaxTo` on the finished mesh (where the
 // faces between regions are faces like any other) and, with regionMeshesToo, on each region's
 // own mesh where some fail. The kept cells' points stay where they are (the cells are the
-// primal's). Returns the points moved in the finished mesh and the regions' meshes.
-RelaxReport relaxPoints(PartitionedDual& out, const RelaxRun& run)
+// primal's).
+RelaxedPoints relaxPoints(PartitionedDual& out, const RelaxRun& run)
 {
-    RelaxReport moved;
-    auto relax = [&](PolyMesh& mesh, const std::vector<label>& keptCells)
+    RelaxedPoints relaxed;
+    const auto add = [&](const RelaxReport& moved)
     {
-        std::vector<PointFreedom> freedom =
-            run.surfacePointsToo ? pointFreedoms(mesh) : interiorPointFreedoms(mesh);
-        for (label c : keptCells)
-            for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
-        std::vector<Vec3> start = run.bestWhereCellsStillFail ? mesh.points : std::vector<Vec3>{};
-        RelaxReport relaxed = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
-                                                run.keepFacesSound, CompassStep::firstBetter);
-        const label failingAfterFirst =
-            run.bestWhereCellsStillFail ? assessCells(mesh, run.relaxTo).nBad : 0;
-        if (failingAfterFirst > 0)
-        {
-            std::swap(mesh.points, start); // start: where the first search left them
-            mesh.clearDerived();
-            const RelaxReport first = relaxed;
-            relaxed = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
-                                        run.keepFacesSound, CompassStep::best);
-            if (assessCells(mesh, run.relaxTo).nBad > failingAfterFirst)
-            {
-                mesh.points = std::move(start);
-                mesh.clearDerived();
-                relaxed = first;
-            }
-        }
-        moved.movedPoints += relaxed.movedPoints;
-        moved.movedSurfacePoints += relaxed.movedSurfacePoints;
+        relaxed.moved.movedPoints += moved.movedPoints;
+        relaxed.moved.movedSurfacePoints += moved.movedSurfacePoints;
     };
-    relax(out.mesh, out.keptCells);
+    add(relaxMesh(out.mesh, out.keptCells, run, relaxed.finishedMesh));
     // The regions' own meshes are those of -regions split, which ignores -keep: no kept cells
     // to hold there.
     PD_ASSERT(out.regionMeshes.empty() || out.keptCells.empty());
     if (run.regionMeshesToo)
         for (PolyMesh& region : out.regionMeshes)
-            if (assessCells(region, run.relaxTo).nBad > 0) relax(region, {});
-    return moved;
+            if (assessCells(region, run.relaxTo).nBad > 0)
+            {
+                std::optional<CellQuality> regionAfter;
+                add(relaxMesh(region, {}, run, regionAfter));
+            }
+    return relaxed;
 }
 
 // The report's figures of the finished mesh, anew.
@@ -551,13 +572,14 @@ void assessInto(const PolyMesh& mesh, const QualityLimits& limits, DualReport& r
 }
 
 // The repair's final stage on the cells that still fail (the caller knows some do), then the
-// report's figures anew.
+// report's figures of the mesh it leaves.
 void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualReport& report)
 {
-    const RelaxReport moved = relaxPoints(out, RelaxRun{limits});
-    report.relaxedPoints += moved.movedPoints;
-    report.relaxedSurfacePoints += moved.movedSurfacePoints;
-    assessInto(out.mesh, limits, report);
+    RelaxedPoints relaxed = relaxPoints(out, RelaxRun{.relaxTo = limits});
+    report.relaxedPoints += relaxed.moved.movedPoints;
+    report.relaxedSurfacePoints += relaxed.moved.movedSurfacePoints;
+    PD_ASSERT(relaxed.finishedMesh.has_value());
+    report.setFigures(*relaxed.finishedMesh);
 }
 
 // The quality stage, on a valid dual: the points of the cells with a face above the target moved as
@@ -585,8 +607,13 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     // let skewness rise past its limit beside a face between the target and the limit.
     target.maxSkewness =
         options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
-    const RelaxReport moved =
-        relaxPoints(out, RelaxRun{target, options.qualitySweeps, false, false, true, false});
+    const RelaxRun run{.relaxTo = target,
+                       .maxSweeps = options.qualitySweeps,
+                       .surfacePointsToo = false,
+                       .regionMeshesToo = false,
+                       .keepFacesSound = true,
+                       .bestWhereCellsStillFail = false};
+    const RelaxReport moved = relaxPoints(out, run).moved;
     report.qualityMovedPoints = moved.movedPoints;
     // Nothing moved: the figures, assessed on this mesh by the repair, stand.
     if (moved.movedPoints > 0) assessInto(out.mesh, options.limits, report);
@@ -610,6 +637,18 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
 namespace
 {
 
+// One attempt at the dual: `primal`'s by `options`, its report begun from `fresh` (the
+// caller's before any attempt).
+PartitionedDual attemptDual(const PolyMesh& primal, const DualOptions& options,
+                            const PartitionOptions& partition, bool keepIgnored,
+                            const DualReport& fresh, DualReport& report)
+{
+    report = fresh;
+    PartitionedDual out = dualOfParts(primal, options, report, partition);
+    out.keepIgnored = keepIgnored;
+    return out;
+}
+
 // The dual as it comes, its failing cells' points relaxed (relaxationAlone when that mends
 // them all).
 struct RelaxedAsItComes
@@ -619,14 +658,13 @@ struct RelaxedAsItComes
 };
 
 RelaxedAsItComes relaxedAsItComes(const PolyMesh& primal, const DualOptions& options,
-                                  const DualReport& fresh, const PartitionOptions& partition,
-                                  bool keepIgnored)
+                                  const PartitionOptions& partition, bool keepIgnored,
+                                  const DualReport& fresh)
 {
     DualOptions asItComes = options;
     asItComes.repair = false;
-    RelaxedAsItComes plain{{}, fresh};
-    plain.dual = dualOfParts(primal, asItComes, plain.report, partition);
-    plain.dual.keepIgnored = keepIgnored;
+    RelaxedAsItComes plain;
+    plain.dual = attemptDual(primal, asItComes, partition, keepIgnored, fresh, plain.report);
     PD_PROFILE("relax the dual as it comes");
     plain.report.badCellsBeforeRepair = assessCells(plain.dual.mesh, options.limits).nBad;
     // Not 0: a dual as it comes that passes is what the repair returns unchanged.
@@ -639,19 +677,17 @@ PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& 
                                      DualReport& report, const PartitionOptions& partition)
 {
     const DualReport fresh = report;
+    DualReport shapes;
+    const bool keepIgnored = partition.split && partition.keep.any() &&
+                             !selectKeptCells(primal, partition.keep, shapes).empty();
     DualOptions firstTry = options;
     firstTry.stopWhenRepairDiverges = options.repair && options.relax;
-    PartitionedDual out = dualOfParts(primal, firstTry, report, partition);
-    if (partition.split && partition.keep.any())
-    {
-        DualReport shapes;
-        out.keepIgnored = !selectKeptCells(primal, partition.keep, shapes).empty();
-    }
+    PartitionedDual out = attemptDual(primal, firstTry, partition, keepIgnored, fresh, report);
     if (!options.repair || !options.relax || report.badCellsAfterRepair == 0) return out;
     std::optional<RelaxedAsItComes> plain;
     const auto relaxPlain = [&]
     {
-        if (!plain) plain = relaxedAsItComes(primal, options, fresh, partition, out.keepIgnored);
+        if (!plain) plain = relaxedAsItComes(primal, options, partition, keepIgnored, fresh);
         return plain->report.badCellsAfterRepair;
     };
     const auto takePlain = [&]
@@ -666,10 +702,7 @@ PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& 
             plain->report.repairDiverged = true;
             return takePlain();
         }
-        const bool keepIgnored = out.keepIgnored;
-        report = fresh;
-        out = dualOfParts(primal, options, report, partition);
-        out.keepIgnored = keepIgnored;
+        out = attemptDual(primal, options, partition, keepIgnored, fresh, report);
         if (report.badCellsAfterRepair == 0) return out;
     }
     const auto relaxRepaired = [&]
