@@ -7,6 +7,7 @@
 #include "core/Profile.hpp"
 #include "core/Threads.hpp"
 #include "geometry/Polygon.hpp"
+#include "mesh/Addressing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -103,8 +104,22 @@ class PointMover
                bool firstImprovement)
         : mesh_(mesh), g_(g), limits_(limits), keepFacesSound_(keepFacesSound),
           firstImprovement_(firstImprovement), surfaceFace_(surfaceFaces(mesh)),
-          faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0)
+          faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0),
+          rowOfPoint_(mesh.nPoints(), NO_INDEX)
     {
+    }
+
+    // The points relax may be asked to move next: their faces found (by one pass over the
+    // faces, not the whole mesh's pointFaces, which on the 2.2M-tet cube took longer than the
+    // quality stage's search and a seventh of its memory).
+    void prepareFor(const std::vector<label>& points)
+    {
+        for (label p : pointsPrepared_) rowOfPoint_[p] = NO_INDEX;
+        pointsPrepared_ = points;
+        for (std::size_t i = 0; i < points.size(); ++i)
+            rowOfPoint_[points[i]] = static_cast<label>(i);
+        facesOfPoints_ =
+            invertCompactListFor(mesh_.faces, rowOfPoint_, static_cast<label>(points.size()));
     }
 
     // Moves point p by compass search, within its freedom, to lower its patch's score; true if
@@ -146,6 +161,13 @@ class PointMover
     }
 
   private:
+    // The faces using p (ascending), a point prepareFor was given.
+    std::span<const label> facesAt(label p) const
+    {
+        PD_DEBUG_ASSERT(rowOfPoint_[p] != NO_INDEX);
+        return facesOfPoints_[rowOfPoint_[p]];
+    }
+
     // One compass step from `here`: the first direction (from the last one taken on) whose move
     // is better than `current`, taken. True if one was.
     bool stepToFirstBetter(label p, const Vec3& here, double step,
@@ -234,7 +256,7 @@ class PointMover
     void collectSurfaceCorners(label p)
     {
         corners_.clear();
-        for (label f : mesh_.pointFaces()[p])
+        for (label f : facesAt(p))
         {
             if (!surfaceFace_[f]) continue;
             const auto [before, after] = neighboursInLoop(mesh_.faces[f], p);
@@ -268,7 +290,7 @@ class PointMover
     void collectPatch(label p)
     {
         cells_.clear();
-        for (label f : mesh_.pointFaces()[p])
+        for (label f : facesAt(p))
         {
             cells_.push_back(mesh_.owner[f]);
             if (f < mesh_.nInternalFaces()) cells_.push_back(mesh_.neighbour[f]);
@@ -371,7 +393,7 @@ class PointMover
     double shortestEdgeAt(label p) const
     {
         double shortest = 1e300;
-        for (label f : mesh_.pointFaces()[p])
+        for (label f : facesAt(p))
         {
             const auto [before, after] = neighboursInLoop(mesh_.faces[f], p);
             shortest = std::min(shortest, mag(mesh_.points[after] - mesh_.points[p]));
@@ -386,7 +408,7 @@ class PointMover
     void moveTo(label p, const Vec3& x)
     {
         mesh_.points[p] = x;
-        for (label f : mesh_.pointFaces()[p])
+        for (label f : facesAt(p))
             if (!faceStale_[f]) faceStale_[f] = 1, staleFaces_.push_back(f);
         for (label c : cells_)
             if (!cellStale_[c]) cellStale_[c] = 1, staleCells_.push_back(c);
@@ -481,6 +503,9 @@ class PointMover
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
     std::vector<Soundness> soundBefore_; // (faces_) at the start of the point's search
+    std::vector<label> rowOfPoint_;      // (nPoints) pointsPrepared_'s row in facesOfPoints_
+    std::vector<label> pointsPrepared_;
+    labelCompactList facesOfPoints_;
 };
 
 // Whether the mesh's cached geometry is what its points give now, bit for bit.
@@ -539,6 +564,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
         if (candidates.empty()) break;
         bool any = false;
         PD_PROFILE("move points");
+        mover.prepareFor(candidates);
         for (label p : candidates)
             if (mover.relax(p, freedom[p]))
             {

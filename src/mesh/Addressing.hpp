@@ -72,6 +72,13 @@ labelCompactList invertCompactList(const labelCompactList& list, label nTargets)
 labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow,
                                    label lastRow);
 
+// The rows of invertCompactList for a few of the targets only: result[rowOfTarget[v]] holds
+// the rows of `list` containing v (rows ascending) for each target v whose rowOfTarget[v] is not
+// NO_INDEX (nRows distinct rows), without the whole inversion's memory and time (the quality
+// stage's few thousand candidates among the 2.2M-tet cube's 2.3M dual points: 0.25 s, 78 MB).
+labelCompactList invertCompactListFor(const labelCompactList& list,
+                                      const std::vector<label>& rowOfTarget, label nRows);
+
 // pointEdges (nPoints): edges at each point, ascending.
 labelCompactList buildPointEdges(const std::vector<Edge>& edges, label nPoints);
 

@@ -20,4 +20,18 @@ labelCompactList invertCompactList(const labelCompactList& list, label nTargets,
     return builder.finish();
 }
 
+labelCompactList invertCompactListFor(const labelCompactList& list,
+                                      const std::vector<label>& rowOfTarget, label nRows)
+{
+    CompactListBuilder<label> builder(nRows);
+    for (label r = 0; r < list.size(); ++r)
+        for (label v : list[r])
+            if (rowOfTarget[v] != NO_INDEX) builder.count(rowOfTarget[v]);
+    builder.startFill();
+    for (label r = 0; r < list.size(); ++r)
+        for (label v : list[r])
+            if (rowOfTarget[v] != NO_INDEX) builder.fill(rowOfTarget[v], r);
+    return builder.finish();
+}
+
 } // namespace pd

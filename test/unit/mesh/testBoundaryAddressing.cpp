@@ -44,3 +44,24 @@ TEST(BoundaryAddressing, primedCellPointsEqualTheBuiltOnes)
     const labelCompactList built = buildCellPoints(m.cellFaces(), m.faces, m.nPoints());
     EXPECT_EQ(m.cellPoints(), built);
 }
+
+// The inversion for a few points only (the quality stage's candidates) holds the same rows as
+// the whole inversion's, in the order the points were given.
+TEST(BoundaryAddressing, inversionForSomePointsIsTheWholeOnesRows)
+{
+    const PolyMesh m = test::hexBlock(2);
+    const std::vector<label> some = {13, 0, 26, 4};
+    std::vector<label> rowOfPoint(m.nPoints(), NO_INDEX);
+    for (std::size_t i = 0; i < some.size(); ++i) rowOfPoint[some[i]] = static_cast<label>(i);
+    const labelCompactList facesOfSome =
+        invertCompactListFor(m.faces, rowOfPoint, static_cast<label>(some.size()));
+    ASSERT_EQ(facesOfSome.size(), static_cast<label>(some.size()));
+    for (std::size_t i = 0; i < some.size(); ++i)
+    {
+        const auto expected = m.pointFaces()[some[i]];
+        const auto got = facesOfSome[static_cast<label>(i)];
+        EXPECT_FALSE(got.empty());
+        EXPECT_TRUE(std::equal(expected.begin(), expected.end(), got.begin(), got.end()))
+            << "point " << some[i];
+    }
+}
