@@ -30,8 +30,13 @@ struct DualOptions
     // every mesh of test/cad but sliced_9_s3 at or below it, for about a tenth more time on
     // that corpus (bench/QUALITY.md).
     double qualityTarget = 60;
-    int qualitySweeps = 4;    // its bound: sweeps over the faces above the target
-    int maxRepairRounds = 10; // most meshes need 1-2; the last resort ends the others
+    int qualitySweeps = 4; // its bound: sweeps over the faces above the target
+    // Most meshes need 1-2 rounds. The rounds end by themselves: from the third on, every failing
+    // cell that is not a corner piece becomes corner pieces, which stay, and a round that
+    // changes nothing ends them. So this is a bound for safety, not the stop: at 10, seed 19's
+    // swept_8_s3 (whose front of corner splits grows for 12 rounds, then stops at 20 failing
+    // cells that relaxation mends) was cut off with 2 cells that relaxation could not mend.
+    int maxRepairRounds = 40;
     // Stop the repair's rounds as soon as one leaves more failing cells than the dual as it
     // came (DualReport::repairDiverged), and the region passes with them: the caller then
     // tries relaxation alone before the whole repair (buildPartitionedDual).

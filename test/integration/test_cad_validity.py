@@ -144,6 +144,26 @@ class SearchFallback(unittest.TestCase):
         self.assertLess(res["volumeError"], sweep.VOLUME_TOL)
 
 
+class RepairToTheEnd(unittest.TestCase):
+    """The repair's rounds end by themselves (from the third on every failing cell that is not a
+    corner piece becomes corner pieces, which stay); the round bound is for safety only. On
+    swept_8_s3 of the fresh draw of base seed 19 the front of corner splits grows for 12 rounds
+    and then stops at cells that relaxation mends; cut off at 10 rounds (the bound before) it
+    left 2 cells failing at 94 deg, exit 3."""
+
+    def test_fresh_draw_swept_part_needs_more_than_ten_rounds(self):
+        mesh_id = "swept_8_s3"
+        rec = sweep.mesh_records([mesh_id], "validity-cases-seed19", seed=19).get(mesh_id)
+        self.assertIsNotNone(rec, "seed 19's %s was not meshed" % mesh_id)
+        res = sweep.run_polydual(rec, locate=False)
+        self.assertEqual(res.get("exit"), 0, res.get("stderr", "")[-300:])
+        self.assertGreater(res.get("repairRounds", 0), 10, res.get("summaryLines"))
+        self.assertEqual(res.get("verdict"), "Mesh OK", res.get("failedChecks"))
+        self.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT)
+        self.assertLess(res.get("maxSkewness") or 0, sweep.SKEW_LIMIT)
+        self.assertLess(res["volumeError"], sweep.VOLUME_TOL)
+
+
 class QualityStage(unittest.TestCase):
     """The quality stage (default -qualityTarget 60) moves the dual points inside the volume of
     the cells with a face above the target: on fragments_5_s0 (bodies sharing faces), whose valid
