@@ -56,12 +56,34 @@ struct PointFreedom
     Vec3 axis;
 };
 
-// (nPoints) each point's freedom in `mesh`.
-std::vector<PointFreedom> pointFreedoms(const PolyMesh& mesh);
+// (nPoints) each point's freedom, stored as a kind per point and an axis only for the points
+// whose kind has one (ascending): the quality stage's freedoms of the 2.2M-tet cube's 2.3M
+// dual points take 2.3 MB, where a PointFreedom each took 73 MB of fresh pages (a tenth of the
+// stage's time at -qualityTarget 35).
+class PointFreedoms
+{
+  public:
+    PointFreedoms() = default;
+    explicit PointFreedoms(label nPoints) : kind_(nPoints, PointFreedom::free) {}
+    label size() const { return static_cast<label>(kind_.size()); }
+    PointFreedom::Kind kind(label p) const { return kind_[p]; }
+    PointFreedom operator[](label p) const;
+    // Points with an axis are set in ascending order (as pointFreedoms does).
+    void set(label p, const PointFreedom& freedom);
+    void fix(label p) { kind_[p] = PointFreedom::fixed; }
 
-// (nPoints) free for a point inside the volume, fixed for a point of a boundary or faceZone
-// face: pointFreedoms without the surfaces' analysis.
-std::vector<PointFreedom> interiorPointFreedoms(const PolyMesh& mesh);
+  private:
+    std::vector<PointFreedom::Kind> kind_;
+    std::vector<label> axisPoint_; // ascending
+    std::vector<Vec3> axis_;       // (axisPoint_)
+};
+
+// Each point's freedom in `mesh`.
+PointFreedoms pointFreedoms(const PolyMesh& mesh);
+
+// Free for a point inside the volume, fixed for a point of a boundary or faceZone face:
+// pointFreedoms without the surfaces' analysis.
+PointFreedoms interiorPointFreedoms(const PolyMesh& mesh);
 
 // (nFaces) 1 for boundary and faceZone faces: the surfaces pointFreedoms keeps.
 Mask surfaceFaces(const PolyMesh& mesh);
@@ -87,7 +109,7 @@ enum class CompassStep : std::uint8_t
     best,
     firstBetter
 };
-RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
+RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps = 8,
                               bool keepFacesSound = false,
                               CompassStep compassStep = CompassStep::best);

@@ -514,10 +514,10 @@ struct RelaxedPoints
 RelaxReport relaxMesh(PolyMesh& mesh, const std::vector<label>& keptCells, const RelaxRun& run,
                       std::optional<CellQuality>& after)
 {
-    std::vector<PointFreedom> freedom =
+    PointFreedoms freedom =
         run.surfacePointsToo ? pointFreedoms(mesh) : interiorPointFreedoms(mesh);
     for (label c : keptCells)
-        for (label p : mesh.cellPoints()[c]) freedom[p].kind = PointFreedom::fixed;
+        for (label p : mesh.cellPoints()[c]) freedom.fix(p);
     std::vector<Vec3> start = run.bestWhereCellsStillFail ? mesh.points : std::vector<Vec3>{};
     const RelaxReport first = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
                                                 run.keepFacesSound, CompassStep::firstBetter);

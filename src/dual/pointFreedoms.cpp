@@ -2,6 +2,7 @@
 // as they are.
 #include "dual/DualQuality.hpp"
 
+#include "core/Assert.hpp"
 #include "geometry/Polygon.hpp"
 
 #include "core/Mask.hpp"
@@ -21,13 +22,31 @@ Mask surfaceFaces(const PolyMesh& mesh)
     return surface;
 }
 
-std::vector<PointFreedom> interiorPointFreedoms(const PolyMesh& mesh)
+PointFreedom PointFreedoms::operator[](label p) const
 {
-    std::vector<PointFreedom> freedom(mesh.nPoints());
+    const PointFreedom::Kind k = kind_[p];
+    if (k != PointFreedom::inPlane && k != PointFreedom::alongLine) return {k, {}};
+    const auto at = std::lower_bound(axisPoint_.begin(), axisPoint_.end(), p);
+    PD_ASSERT(at != axisPoint_.end() && *at == p);
+    return {k, axis_[at - axisPoint_.begin()]};
+}
+
+void PointFreedoms::set(label p, const PointFreedom& freedom)
+{
+    kind_[p] = freedom.kind;
+    if (freedom.kind != PointFreedom::inPlane && freedom.kind != PointFreedom::alongLine) return;
+    PD_ASSERT(axisPoint_.empty() || axisPoint_.back() < p);
+    axisPoint_.push_back(p);
+    axis_.push_back(freedom.axis);
+}
+
+PointFreedoms interiorPointFreedoms(const PolyMesh& mesh)
+{
+    PointFreedoms freedom(mesh.nPoints());
     const Mask surface = surfaceFaces(mesh);
     for (label f = 0; f < mesh.nFaces(); ++f)
         if (surface[f])
-            for (label p : mesh.faces[f]) freedom[p].kind = PointFreedom::fixed;
+            for (label p : mesh.faces[f]) freedom.fix(p);
     return freedom;
 }
 
@@ -132,13 +151,13 @@ PointFreedom freedomOnSurfaces(const PolyMesh& mesh, const Surfaces& surfaces, l
 
 } // namespace
 
-std::vector<PointFreedom> pointFreedoms(const PolyMesh& mesh)
+PointFreedoms pointFreedoms(const PolyMesh& mesh)
 {
     const Surfaces surfaces = surfacesOf(mesh);
-    std::vector<PointFreedom> freedom(mesh.nPoints(), {PointFreedom::free, {}});
+    PointFreedoms freedom(mesh.nPoints());
     for (label p = 0; p < mesh.nPoints(); ++p)
-        freedom[p] = surfaces.pinned[p] ? PointFreedom{PointFreedom::fixed, {}}
-                                        : freedomOnSurfaces(mesh, surfaces, p);
+        freedom.set(p, surfaces.pinned[p] ? PointFreedom{PointFreedom::fixed, {}}
+                                          : freedomOnSurfaces(mesh, surfaces, p));
     return freedom;
 }
 

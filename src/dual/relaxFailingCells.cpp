@@ -518,7 +518,7 @@ class PointMover
 
 } // namespace
 
-RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& freedom,
+RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps, bool keepFacesSound,
                               CompassStep compassStep)
 {
@@ -555,7 +555,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
                     // Through the cell's faces: cellPoints would be built for the whole mesh.
                     for (label cf : mesh.cellFaces()[c])
                         for (label p : mesh.faces[cf])
-                            if (freedom[p].kind != PointFreedom::fixed) candidates.push_back(p);
+                            if (freedom.kind(p) != PointFreedom::fixed) candidates.push_back(p);
         }
         std::sort(candidates.begin(), candidates.end());
         candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
@@ -578,7 +578,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const std::vector<PointFreedom>& f
         if (moved[p])
         {
             ++report.movedPoints;
-            if (freedom[p].kind != PointFreedom::free) ++report.movedSurfacePoints;
+            if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
         }
     // The geometry is up to date with the points (each search refreshes what it left stale),
     // the same figures a computation from scratch gives: the caller's assessment needs no

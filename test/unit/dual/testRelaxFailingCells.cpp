@@ -27,10 +27,11 @@ PolyMesh blockWithPushedCentre()
     return blockWithPushedPoint({0.5, 0.5, 0.5}, {0.7, 0.65, 0.6});
 }
 
-label countOf(const std::vector<PointFreedom>& freedom, PointFreedom::Kind kind)
+label countOf(const PointFreedoms& freedom, PointFreedom::Kind kind)
 {
-    return static_cast<label>(std::count_if(freedom.begin(), freedom.end(),
-                                            [&](const PointFreedom& f) { return f.kind == kind; }));
+    label n = 0;
+    for (label p = 0; p < freedom.size(); ++p) n += freedom.kind(p) == kind ? 1 : 0;
+    return n;
 }
 
 // Whether a point of the unit cube's surface is still on every face of the cube it was on.
@@ -48,7 +49,7 @@ bool onTheSameCubeFaces(const Vec3& before, const Vec3& after)
 TEST(pointFreedoms, ofAHexBlock)
 {
     const PolyMesh m = test::hexBlock(2);
-    const std::vector<PointFreedom> freedom = pointFreedoms(m);
+    const PointFreedoms freedom = pointFreedoms(m);
     EXPECT_EQ(countOf(freedom, PointFreedom::free), 1);
     EXPECT_EQ(countOf(freedom, PointFreedom::inPlane), 6);
     EXPECT_EQ(countOf(freedom, PointFreedom::alongLine), 12);
@@ -77,7 +78,7 @@ TEST(pointFreedoms, ofAHexBlock)
 TEST(interiorPointFreedoms, ofAHexBlock)
 {
     const PolyMesh m = test::hexBlock(2);
-    const std::vector<PointFreedom> freedom = interiorPointFreedoms(m);
+    const PointFreedoms freedom = interiorPointFreedoms(m);
     EXPECT_EQ(countOf(freedom, PointFreedom::free), 1);
     EXPECT_EQ(countOf(freedom, PointFreedom::fixed), 26);
 }
@@ -103,7 +104,7 @@ TEST(pointFreedoms, pinsTheRimOfAnInternalSurface)
     ASSERT_EQ(zone.labels.size(), 1u);
     zone.flipMap.assign(1, false);
     m.faceZones.push_back(zone);
-    const std::vector<PointFreedom> freedom = pointFreedoms(m);
+    const PointFreedoms freedom = pointFreedoms(m);
     for (label p : m.faces[zone.labels[0]])
         EXPECT_EQ(freedom[p].kind, PointFreedom::fixed) << "point " << p;
     EXPECT_EQ(countOf(freedom, PointFreedom::free), 8 - 4);
@@ -115,9 +116,9 @@ TEST(relaxFailingCells, movesTheFreePointUntilTheCellsPass)
 {
     const QualityLimits tight{10, 4};
     PolyMesh m = blockWithPushedCentre();
-    std::vector<PointFreedom> freedom = pointFreedoms(m);
-    for (PointFreedom& f : freedom)
-        if (f.kind != PointFreedom::free) f.kind = PointFreedom::fixed;
+    PointFreedoms freedom = pointFreedoms(m);
+    for (label p = 0; p < freedom.size(); ++p)
+        if (freedom.kind(p) != PointFreedom::free) freedom.fix(p);
     const std::vector<Vec3> before = m.points;
     ASSERT_GT(assessCells(m, tight).nBad, 0);
 
@@ -141,7 +142,7 @@ TEST(relaxFailingCells, movesABoundaryPointWithinItsFace)
 {
     const QualityLimits tight{10, 4};
     PolyMesh m = blockWithPushedPoint({0.5, 0.5, 0}, {0.7, 0.62, 0});
-    const std::vector<PointFreedom> freedom = pointFreedoms(m);
+    const PointFreedoms freedom = pointFreedoms(m);
     ASSERT_GT(assessCells(m, tight).nBad, 0);
     const std::vector<Vec3> before = m.points;
 
@@ -175,7 +176,7 @@ TEST(relaxFailingCells, keepsTheFaceZonesPoints)
     zone.labels.erase(std::unique(zone.labels.begin(), zone.labels.end()), zone.labels.end());
     zone.flipMap.assign(zone.labels.size(), false);
     m.faceZones.push_back(zone);
-    const std::vector<PointFreedom> freedom = pointFreedoms(m);
+    const PointFreedoms freedom = pointFreedoms(m);
     EXPECT_EQ(countOf(freedom, PointFreedom::fixed), m.nPoints());
     EXPECT_EQ(relaxFailingCells(m, freedom, {10, 4}).movedPoints, 0);
 }
