@@ -145,8 +145,9 @@ po::options_description visibleOptions(Settings& s)
         "ignore = one region")(
         "keep", po::value(&s.keep)->default_value("prism,hex")->value_name("shapes"),
         "cells kept as they are (boundary layers): a comma-separated list of prism, hex, "
-        "pyramid, or none; the other cells (tets, pyramids unless listed, polyhedra) become the "
-        "dual, with the faces to the kept cells as its boundary, each kept face there split into "
+        "pyramid, or none (with prism, the pyramids on a kept prism's quad too: a prism layer's "
+        "own); the other cells (tets, pyramids unless listed, polyhedra) become the dual, with "
+        "the faces to the kept cells as its boundary, each kept face there split into "
         "the kites of its points (none: every cell dualled, as the dual of a dual needs; "
         "ignored with -regions split)")(
         "baffles", po::bool_switch(&s.baffles),

@@ -10,6 +10,36 @@
 namespace pd
 {
 
+namespace
+{
+
+// The pyramids of a prism layer, kept with its prisms: a pyramid on a kept prism's quad. A
+// prism layer meets the tets with its triangles, so a pyramid on one of its quads stands beside
+// the prism, within the layer's height: NETGEN's BoundaryLayer puts them where the layer meets
+// an edge of the wall and a point stays. Gmsh's transitions from a hex layer's top quads to the
+// tets stand on hexes and are dualled with the core, as measured on test_layers' hexes_flat.
+// Dualled, the layer's pyramids make its thin cells part of the core's dual: on NETGEN's layers
+// round a cylinder through a box, 7 of 22 meshes kept cells failing (up to 129 cells, 89 deg).
+void keepLayerPyramids(const PolyMesh& primal, const CellShapes& shapes, Mask& kept,
+                       DualReport& report)
+{
+    const label nInternal = primal.nInternalFaces();
+    for (label f = 0; f < nInternal; ++f)
+    {
+        if (primal.faces.rowSize(f) != 4) continue;
+        const label own = primal.owner[f], nei = primal.neighbour[f];
+        for (const auto& [pyramid, other] : {std::pair{own, nei}, std::pair{nei, own}})
+            if (shapes.shape[pyramid] == CellType::pyramid && !kept[pyramid] &&
+                shapes.shape[other] == CellType::prism && kept[other])
+            {
+                kept[pyramid] = 1;
+                ++report.keptPyramids;
+            }
+    }
+}
+
+} // namespace
+
 Mask selectKeptCells(const PolyMesh& primal, const KeepShapes& keep, DualReport& report)
 {
     if (!keep.any()) return {};
@@ -39,6 +69,7 @@ Mask selectKeptCells(const PolyMesh& primal, const KeepShapes& keep, DualReport&
          : t == CellType::hex ? report.keptHexes
                               : report.keptPyramids) += 1;
     }
+    if (keep.prisms && !keep.pyramids) keepLayerPyramids(primal, shapes, kept, report);
     if (std::find(kept.begin(), kept.end(), 1) == kept.end()) return {};
     return kept;
 }

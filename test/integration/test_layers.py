@@ -122,6 +122,14 @@ geo = CSGeometry()
 geo.Add((box - sphere).mat('fluid'))
 """
 NG_SIZES = {"coarse": "0.12", "fine": "0.09"}
+# A cylinder through the unit box (radius %(radius)s): its wall meets the box's faces at edges,
+# where NETGEN's layers stay at a point and put pyramids (and tets) beside their prisms.
+NG_CYLINDER = """
+box = OrthoBrick(Pnt(0, 0, 0), Pnt(1, 1, 1)).bc('walls')
+cyl = Cylinder(Pnt(0.5, 0.5, 0), Pnt(0.5, 0.5, 1), %(radius)s).bc('cyl')
+geo = CSGeometry()
+geo.Add((box - cyl).mat('fluid'))
+"""
 NG_DEPTHS = (0.03, 0.015, 0.005)  # three layers, 0.005, 0.01 and 0.015 thick from the wall
 
 # Loads the tet mesh `base`, grows layers on the faces named `wall`, saves `vol` and `neu`.
@@ -162,16 +170,21 @@ mesh.Export(%(neu)r, 'Neutral Format')
 """
 
 
-def netgen_layer_mesh(level, one_region=False):
-    """NETGEN's sphere at `level` with its layers: (vol, neu), made once per build tree."""
-    maxh = NG_SIZES[level]
-    base, _ = t.cached_netgen("ng_sphere_%s" % maxh, NG_SPHERE + "maxh = %s\n" % maxh)
+def netgen_layer_mesh(level, one_region=False, cylinder_radius=None):
+    """NETGEN's sphere at `level` (a NG_SIZES key, or the cylinder's maxh), or the cylinder
+    through the box, with its layers: (vol, neu), made once per build tree."""
+    if cylinder_radius is None:
+        maxh, name, geometry, wall = NG_SIZES[level], "sphere", NG_SPHERE, "sphere"
+    else:
+        maxh, name, wall = level, "cylinder_%s" % cylinder_radius, "cyl"
+        geometry = NG_CYLINDER % {"radius": cylinder_radius}
+    base, _ = t.cached_netgen("ng_%s_%s" % (name, maxh), geometry + "maxh = %s\n" % maxh)
     d = os.path.join(t.WORK, "meshes")
-    out = os.path.join(d, "ng_layers_sphere_%s%s" % (maxh, "_one_region" if one_region else ""))
+    out = os.path.join(d, "ng_layers_%s_%s%s" % (name, maxh, "_one_region" if one_region else ""))
     vol, neu = out + ".vol", out + ".neu"
     if not (os.path.exists(vol) and os.path.exists(neu)):
         tmp = "%s.tmp%d" % (out, os.getpid())
-        program = NETGEN_LAYERS % {"base": base, "wall": "sphere", "depths": NG_DEPTHS, "one_region": one_region,
+        program = NETGEN_LAYERS % {"base": base, "wall": wall, "depths": NG_DEPTHS, "one_region": one_region,
                                    "vol": tmp + ".vol", "neu": tmp + ".neu"}
         t.run([t.NETGEN_PYTHON, "-c", program], cwd=d)
         os.replace(tmp + ".neu", neu)
@@ -501,6 +514,27 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
                 zones = t.read_zones(os.path.join(case, "constant", "polyMesh"), "cellZones")
                 self.assertEqual(sorted(zones), sorted(sections["materials"].values()))
                 self.assertEqual(sum(len(z[0]) for z in zones.values()), dual.nCells)
+
+    def test_layer_pyramids_at_the_walls_edges_kept(self):
+        # Where the cylinder's wall meets the box's faces NETGEN's layers put pyramids on their
+        # prisms' quads, within the layer's height. Kept with the prisms (by default, though
+        # -keep does not list pyramids), every cell passes; dualled, with the layer's thin tets,
+        # these two left 129 cells failing at up to 78 deg and 5 at 89 deg (skewness 11).
+        for maxh, radius in (("0.08", "0.3"), ("0.1", "0.15")):
+            with self.subTest(maxh=maxh, radius=radius):
+                vol, _ = netgen_layer_mesh(maxh, cylinder_radius=radius)
+                sections = t.netgen_vol_sections(vol)
+                prisms, pyramids = sections["volume_np"].count(6), sections["volume_np"].count(5)
+                self.assertGreater(pyramids, 0)
+                _, case, out = self.convert(vol, "cylinder_%s_%s" % (maxh, radius))
+                self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids %d)"
+                              % (prisms + pyramids, prisms, pyramids), out)
+                r = t.checkMesh(case)
+                self.assertTrue(r["ok"], r["text"][-3000:])
+                self.assertLess(r["maxNonOrth"], 70)
+                self.assertLess(r["maxSkewness"], 4)
+                volume = netgen_volume(sections)[0]
+                self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
 
     def test_keep_none_is_the_full_dual(self):
         # -keep none: every cell dualled, one cell per primal point (the layers in the fluid's
