@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <numbers>
 #include <optional>
 
@@ -531,9 +530,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
     const ScoreFloor atLimit(limits.maxNonOrthogonality);
     Mask onFailingFace(mesh.nPoints(), 0);
     Mask failing(nFaces, 0);
-    const int extra = !keepFacesSound && std::getenv("PD_EXTRA") ? std::atoi(std::getenv("PD_EXTRA")) : 0;
-    label fewestFailing = labelMax, firstFailing = 0;
-    for (int sweep = 0; sweep < maxSweeps + extra; ++sweep)
+    for (int sweep = 0; sweep < maxSweeps; ++sweep)
     {
         // The points of the cells of the faces that fail, that may move; those of the failing
         // faces themselves first, which turn the faces and mostly mend them, so that the others
@@ -547,11 +544,9 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
             for (label f = 0; f < nFaces; ++f)
                 failing[f] = failsLimits(faceScore(mesh, g, limits, f, atLimit), limits);
         }
-        label nFailing = 0;
         for (label f = 0; f < nFaces; ++f)
         {
             if (!failing[f]) continue;
-            ++nFailing;
             for (label p : mesh.faces[f]) onFailingFace[p] = 1;
             const label cells[2] = {mesh.owner[f],
                                     f < mesh.nInternalFaces() ? mesh.neighbour[f] : NO_INDEX};
@@ -567,10 +562,6 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         std::stable_partition(candidates.begin(), candidates.end(),
                               [&](label p) { return onFailingFace[p] != 0; });
         if (candidates.empty()) break;
-        if (sweep == 0) firstFailing = nFailing;
-        if (sweep >= maxSweeps && (nFailing > fewestFailing || 16 * nFailing > firstFailing)) break;
-        fewestFailing = std::min(fewestFailing, nFailing);
-        if (std::getenv("PD_DBG")) fprintf(stderr, "sweep %d failing %d\n", sweep, (int)nFailing);
         bool any = false;
         PD_PROFILE("move points");
         mover.prepareFor(candidates);
