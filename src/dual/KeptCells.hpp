@@ -22,6 +22,9 @@ struct KeepShapes
     bool prisms = false;
     bool hexes = false;
     bool pyramids = false;
+    // With prisms and not pyramids: the pyramids on a kept prism's quad, a prism layer's own
+    // (selectKeptCells); buildPartitionedDual tries without where cells still fail.
+    bool layerPyramids = true;
     bool any() const { return prisms || hexes || pyramids; }
 };
 

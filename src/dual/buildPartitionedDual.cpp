@@ -724,10 +724,34 @@ PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& 
 
 } // namespace
 
+// The dual with the prism layers' pyramids kept (selectKeptCells), and where cells still fail
+// the dual with them dualled with the core: the one with fewer failing cells. Neither choice
+// serves every mesh: on NETGEN's layers round a cylinder through a box keeping them mended 7
+// of 22 meshes, round a sphere cut by the box's face it broke 2 of 4.
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition)
 {
+    const DualReport fresh = report;
     PartitionedDual out = validPartitionedDual(primal, options, report, partition);
+    const label layerPyramids = partition.keep.pyramids ? 0 : report.keptPyramids;
+    if (report.badCellsAfterRepair > 0 && layerPyramids > 0 && options.repair)
+    {
+        PartitionOptions dualled = partition;
+        dualled.keep.layerPyramids = false;
+        DualReport other = fresh;
+        PartitionedDual alternative = validPartitionedDual(primal, options, other, dualled);
+        const std::string counts = std::to_string(report.badCellsAfterRepair) +
+                                   " cells failing with them kept, " +
+                                   std::to_string(other.badCellsAfterRepair) + " so";
+        if (other.badCellsAfterRepair < report.badCellsAfterRepair)
+        {
+            out = std::move(alternative);
+            report = std::move(other);
+            out.notes.push_back(
+                "the " + std::to_string(layerPyramids) +
+                " pyramids on the kept prisms' quads dualled with the core: " + counts);
+        }
+    }
     improveQuality(out, options, report);
     return out;
 }

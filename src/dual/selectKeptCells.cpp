@@ -19,7 +19,9 @@ namespace
 // an edge of the wall and a point stays. Gmsh's transitions from a hex layer's top quads to the
 // tets stand on hexes and are dualled with the core, as measured on test_layers' hexes_flat.
 // Dualled, the layer's pyramids make its thin cells part of the core's dual: on NETGEN's layers
-// round a cylinder through a box, 7 of 22 meshes kept cells failing (up to 129 cells, 89 deg).
+// round a cylinder through a box, 7 of 22 meshes kept cells failing (up to 129 cells, 89 deg),
+// which pass with them kept. Not always: round a sphere cut by the box's face, 2 of 4 sizes
+// pass only with them dualled, so where cells still fail buildPartitionedDual tries that too.
 void keepLayerPyramids(const PolyMesh& primal, const CellShapes& shapes, Mask& kept,
                        DualReport& report)
 {
@@ -69,7 +71,8 @@ Mask selectKeptCells(const PolyMesh& primal, const KeepShapes& keep, DualReport&
          : t == CellType::hex ? report.keptHexes
                               : report.keptPyramids) += 1;
     }
-    if (keep.prisms && !keep.pyramids) keepLayerPyramids(primal, shapes, kept, report);
+    if (keep.prisms && !keep.pyramids && keep.layerPyramids)
+        keepLayerPyramids(primal, shapes, kept, report);
     if (std::find(kept.begin(), kept.end(), 1) == kept.end()) return {};
     return kept;
 }

@@ -130,6 +130,13 @@ cyl = Cylinder(Pnt(0.5, 0.5, 0), Pnt(0.5, 0.5, 1), %(radius)s).bc('cyl')
 geo = CSGeometry()
 geo.Add((box - cyl).mat('fluid'))
 """
+# A sphere (radius 0.35) centred on the box's floor: its wall meets the floor at a circle.
+NG_SPHERE_CUT = """
+box = OrthoBrick(Pnt(0, 0, 0), Pnt(1, 1, 1)).bc('walls')
+sphere = Sphere(Pnt(0.5, 0.5, 0), 0.35).bc('sphere')
+geo = CSGeometry()
+geo.Add((box - sphere).mat('fluid'))
+"""
 NG_DEPTHS = (0.03, 0.015, 0.005)  # three layers, 0.005, 0.01 and 0.015 thick from the wall
 
 # Loads the tet mesh `base`, grows layers on the faces named `wall`, saves `vol` and `neu`.
@@ -170,14 +177,16 @@ mesh.Export(%(neu)r, 'Neutral Format')
 """
 
 
-def netgen_layer_mesh(level, one_region=False, cylinder_radius=None):
-    """NETGEN's sphere at `level` (a NG_SIZES key, or the cylinder's maxh), or the cylinder
-    through the box, with its layers: (vol, neu), made once per build tree."""
-    if cylinder_radius is None:
-        maxh, name, geometry, wall = NG_SIZES[level], "sphere", NG_SPHERE, "sphere"
-    else:
+def netgen_layer_mesh(level, one_region=False, cylinder_radius=None, sphere_cut=False):
+    """NETGEN's sphere at `level` (a NG_SIZES key, else a maxh), the cylinder through the box,
+    or the sphere cut by the box's face, with its layers: (vol, neu), made once per build tree."""
+    if cylinder_radius is not None:
         maxh, name, wall = level, "cylinder_%s" % cylinder_radius, "cyl"
         geometry = NG_CYLINDER % {"radius": cylinder_radius}
+    elif sphere_cut:
+        maxh, name, geometry, wall = level, "sphere_cut", NG_SPHERE_CUT, "sphere"
+    else:
+        maxh, name, geometry, wall = NG_SIZES[level], "sphere", NG_SPHERE, "sphere"
     base, _ = t.cached_netgen("ng_%s_%s" % (name, maxh), geometry + "maxh = %s\n" % maxh)
     d = os.path.join(t.WORK, "meshes")
     out = os.path.join(d, "ng_layers_%s_%s%s" % (name, maxh, "_one_region" if one_region else ""))
@@ -535,6 +544,24 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
                 self.assertLess(r["maxSkewness"], 4)
                 volume = netgen_volume(sections)[0]
                 self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
+
+    def test_layer_pyramids_dualled_where_kept_they_fail(self):
+        # Round a sphere cut by the box's floor, keeping the layers' pyramids leaves 20 cells
+        # failing at up to 83 deg; the dual with them dualled with the core has none, and
+        # polyDual takes it and says so.
+        vol, _ = netgen_layer_mesh("0.12", sphere_cut=True)
+        sections = t.netgen_vol_sections(vol)
+        prisms, pyramids = sections["volume_np"].count(6), sections["volume_np"].count(5)
+        self.assertGreater(pyramids, 0)
+        _, case, out = self.convert(vol, "sphere_cut_0.12")
+        self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids 0)" % (prisms, prisms), out)
+        self.assertRegex(out, r"the %d pyramids on the kept prisms' quads dualled with the core: "
+                              r"[1-9]\d* cells failing with them kept, 0 so" % pyramids)
+        r = t.checkMesh(case)
+        self.assertTrue(r["ok"], r["text"][-3000:])
+        self.assertLess(r["maxNonOrth"], 70)
+        volume = netgen_volume(sections)[0]
+        self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
 
     def test_keep_none_is_the_full_dual(self):
         # -keep none: every cell dualled, one cell per primal point (the layers in the fluid's
