@@ -496,11 +496,19 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
                d.solids);
     fmt::print("  feature edges {}, feature points {}\n", dualReport.featureEdges,
                dualReport.featurePoints);
-    if (const label kept = dualReport.keptPrisms + dualReport.keptHexes + dualReport.keptPyramids;
+    if (const label kept = dualReport.keptPrisms + dualReport.keptHexes + dualReport.keptPyramids +
+                           dualReport.keptOtherCells;
         kept > 0)
-        fmt::print("  kept cells {} (prisms {}, hexes {}, pyramids {}), dual cells {}\n", kept,
+        fmt::print("  kept cells {} (prisms {}, hexes {}, pyramids {}{}), dual cells {}\n", kept,
                    dualReport.keptPrisms, dualReport.keptHexes, dualReport.keptPyramids,
+                   dualReport.keptOtherCells > 0
+                       ? fmt::format(", others {}", dualReport.keptOtherCells)
+                       : std::string(),
                    result.mesh.nCells() - kept);
+    if (dualReport.keptAroundPoints > 0)
+        fmt::print("  last resort: the primal cells round {} points kept as they are ({}), "
+                   "their dual cells having failed\n",
+                   dualReport.keptAroundPoints, dualReport.keptOtherCells);
     if (dualReport.liftedCapTets > 0)
         fmt::print("  cap tets (flat, on a curved wall): {} central points lifted off the wall\n",
                    dualReport.liftedCapTets);

@@ -131,6 +131,8 @@ struct DualReport
     label relaxedSurfacePoints = 0; // of which on the boundary or a faceZone, within it
     // Cells kept as they are (-keep), by primal shape.
     label keptPrisms = 0, keptHexes = 0, keptPyramids = 0;
+    label keptOtherCells = 0;   // kept whatever their shape (KeepShapes::cells)
+    label keptAroundPoints = 0; // the points whose primal cells those are
     // Points that still failed after refinement but are noSplitPoints: the caller may force
     // their split on every side (DualOptions::forceSplitPoints).
     std::vector<label> unsplitBadPoints;

@@ -25,7 +25,10 @@ struct KeepShapes
     // With prisms and not pyramids: the pyramids on a kept prism's quad, a prism layer's own
     // (selectKeptCells); buildPartitionedDual tries without where cells still fail.
     bool layerPyramids = true;
-    bool any() const { return prisms || hexes || pyramids; }
+    // (primal nCells or empty) cells kept whatever their shape: the last resort of
+    // buildPartitionedDual, the primal cells round the points whose dual cells still fail.
+    Mask cells{};
+    bool any() const { return prisms || hexes || pyramids || !cells.empty(); }
 };
 
 // (primal nCells) 1 for the cells of a kept shape (recognised topologically, as

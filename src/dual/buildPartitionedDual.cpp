@@ -724,34 +724,126 @@ PartitionedDual validPartitionedDual(const PolyMesh& primal, const DualOptions& 
 
 } // namespace
 
+namespace
+{
+
+// The primal point nearest each failing dual cell's centre (the point whose dual cell it is, or
+// a piece of it: the pieces lie round their point), the kept cells' aside; empty where there
+// are too many to search point by point (a last resort for a few cells).
+std::vector<label> pointsOfFailingCells(const PolyMesh& primal, const PartitionedDual& dual,
+                                        const QualityLimits& limits)
+{
+    const CellQuality quality = assessCells(dual.mesh, limits);
+    Mask kept(dual.mesh.nCells(), 0);
+    for (label c : dual.keptCells) kept[c] = 1;
+    std::vector<label> failing;
+    for (label c = 0; c < dual.mesh.nCells(); ++c)
+        if (quality.bad[c] && !kept[c]) failing.push_back(c);
+    constexpr double maxWork = 2e8; // point distances
+    if (failing.empty() ||
+        static_cast<double>(failing.size()) * static_cast<double>(primal.nPoints()) > maxWork)
+        return {};
+    std::vector<label> points;
+    for (label c : failing)
+    {
+        const Vec3& x = dual.mesh.cellCentres()[c];
+        label nearest = 0;
+        double best = 1e300;
+        for (label p = 0; p < primal.nPoints(); ++p)
+            if (const double d = magSqr(primal.points[p] - x); d < best) best = d, nearest = p;
+        points.push_back(nearest);
+    }
+    std::sort(points.begin(), points.end());
+    points.erase(std::unique(points.begin(), points.end()), points.end());
+    return points;
+}
+
+// One more dual with `partition`, taken (with `note`) if it leaves fewer failing cells.
+bool takeIfFewerFail(const PolyMesh& primal, const DualOptions& options,
+                     const PartitionOptions& partition, const DualReport& fresh,
+                     PartitionedDual& out, DualReport& report, const std::string& note)
+{
+    DualReport other = fresh;
+    PartitionedDual alternative = validPartitionedDual(primal, options, other, partition);
+    if (!(other.badCellsAfterRepair < report.badCellsAfterRepair)) return false;
+    const std::string counts = ": " + std::to_string(report.badCellsAfterRepair) +
+                               " cells failing before, " +
+                               std::to_string(other.badCellsAfterRepair) + " so";
+    out = std::move(alternative);
+    report = std::move(other);
+    out.notes.push_back(note + counts);
+    return true;
+}
+
+// The last resort (buildPartitionedDual): the primal cells round the failing cells' points
+// kept as they are, in up to three attempts, each growing them round the points of the cells its
+// predecessor left failing; the dual with the fewest failing taken into `out`.
+void keepPrimalCellsWhereTheDualFails(const PolyMesh& primal, const DualOptions& options,
+                                      PartitionOptions chosen, const DualReport& fresh,
+                                      PartitionedDual& out, DualReport& report)
+{
+    PartitionedDual last;
+    const PartitionedDual* latest = &out;
+    Mask keptAround(primal.nPoints(), 0);
+    for (int attempt = 0; attempt < 3 && report.badCellsAfterRepair > 0; ++attempt)
+    {
+        const std::vector<label> points = pointsOfFailingCells(primal, *latest, options.limits);
+        chosen.keep.cells.resize(primal.nCells(), 0);
+        label added = 0;
+        for (label p : points)
+            for (label c : primal.pointCells()[p])
+                if (!chosen.keep.cells[c]) chosen.keep.cells[c] = 1, ++added;
+        if (added == 0) break;
+        for (label p : points) keptAround[p] = 1;
+        DualReport other = fresh;
+        last = validPartitionedDual(primal, options, other, chosen);
+        latest = &last;
+        if (!(other.badCellsAfterRepair < report.badCellsAfterRepair)) continue;
+        const label around =
+            static_cast<label>(std::count(keptAround.begin(), keptAround.end(), 1));
+        const std::string note = "the primal cells round " + std::to_string(around) +
+                                 " points of failing cells kept as they are: " +
+                                 std::to_string(report.badCellsAfterRepair) +
+                                 " cells failing before, " +
+                                 std::to_string(other.badCellsAfterRepair) + " so";
+        out = std::move(last);
+        last = PartitionedDual{};
+        latest = &out;
+        report = std::move(other);
+        report.keptAroundPoints = around;
+        out.notes.push_back(note);
+    }
+}
+
+} // namespace
+
 // The dual with the prism layers' pyramids kept (selectKeptCells), and where cells still fail
 // the dual with them dualled with the core: the one with fewer failing cells. Neither choice
 // serves every mesh: on NETGEN's layers round a cylinder through a box keeping them mended 7
-// of 22 meshes, round a sphere cut by the box's face it broke 2 of 4.
+// of 22 meshes, round a sphere cut by the box's face it broke 2 of 4. Where cells fail still,
+// the last resort: the primal cells round the points of the failing cells are kept as they are
+// (valid where the input is), in up to three attempts, each growing them round the points of
+// the cells its predecessor left failing, the dual with the fewest failing taken (NETGEN's
+// layers over a cube-shaped hole, the layer's thin tets dualled: 8 and 3 cells failing at two
+// sizes; none with the cells round 6 and 5 points kept, the second at the second attempt).
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition)
 {
     const DualReport fresh = report;
     PartitionedDual out = validPartitionedDual(primal, options, report, partition);
+    PartitionOptions chosen = partition;
     const label layerPyramids = partition.keep.pyramids ? 0 : report.keptPyramids;
     if (report.badCellsAfterRepair > 0 && layerPyramids > 0 && options.repair)
     {
         PartitionOptions dualled = partition;
         dualled.keep.layerPyramids = false;
-        DualReport other = fresh;
-        PartitionedDual alternative = validPartitionedDual(primal, options, other, dualled);
-        const std::string counts = std::to_string(report.badCellsAfterRepair) +
-                                   " cells failing with them kept, " +
-                                   std::to_string(other.badCellsAfterRepair) + " so";
-        if (other.badCellsAfterRepair < report.badCellsAfterRepair)
-        {
-            out = std::move(alternative);
-            report = std::move(other);
-            out.notes.push_back(
-                "the " + std::to_string(layerPyramids) +
-                " pyramids on the kept prisms' quads dualled with the core: " + counts);
-        }
+        if (takeIfFewerFail(primal, options, dualled, fresh, out, report,
+                            "the " + std::to_string(layerPyramids) +
+                                " pyramids on the kept prisms' quads dualled with the core"))
+            chosen = dualled;
     }
+    if (options.repair && !partition.split && partition.keep.any())
+        keepPrimalCellsWhereTheDualFails(primal, options, chosen, fresh, out, report);
     improveQuality(out, options, report);
     return out;
 }

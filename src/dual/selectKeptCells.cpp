@@ -54,7 +54,8 @@ Mask selectKeptCells(const PolyMesh& primal, const KeepShapes& keep, DualReport&
         if (f < primal.nInternalFaces())
             nFaces[primal.neighbour[f]] += nFaces[primal.neighbour[f]] < 255;
     }
-    if (std::none_of(nFaces.begin(), nFaces.end(), [](std::uint8_t n) { return n == 5 || n == 6; }))
+    if (keep.cells.empty() &&
+        std::none_of(nFaces.begin(), nFaces.end(), [](std::uint8_t n) { return n == 5 || n == 6; }))
         return {};
     PD_PROFILE("select kept cells");
     Mask kept(primal.nCells(), 0);
@@ -73,6 +74,12 @@ Mask selectKeptCells(const PolyMesh& primal, const KeepShapes& keep, DualReport&
     }
     if (keep.prisms && !keep.pyramids && keep.layerPyramids)
         keepLayerPyramids(primal, shapes, kept, report);
+    for (label c = 0; c < static_cast<label>(keep.cells.size()); ++c)
+        if (keep.cells[c] && !kept[c])
+        {
+            kept[c] = 1;
+            ++report.keptOtherCells;
+        }
     if (std::find(kept.begin(), kept.end(), 1) == kept.end()) return {};
     return kept;
 }

@@ -130,6 +130,13 @@ cyl = Cylinder(Pnt(0.5, 0.5, 0), Pnt(0.5, 0.5, 1), %(radius)s).bc('cyl')
 geo = CSGeometry()
 geo.Add((box - cyl).mat('fluid'))
 """
+# A cube-shaped hole (0.3 wide) in the middle of the box: layers round its edges and corners.
+NG_CUBE_HOLE = """
+box = OrthoBrick(Pnt(0, 0, 0), Pnt(1, 1, 1)).bc('walls')
+hole = OrthoBrick(Pnt(0.35, 0.35, 0.35), Pnt(0.65, 0.65, 0.65)).bc('hole')
+geo = CSGeometry()
+geo.Add((box - hole).mat('fluid'))
+"""
 # A sphere (radius 0.35) centred on the box's floor: its wall meets the floor at a circle.
 NG_SPHERE_CUT = """
 box = OrthoBrick(Pnt(0, 0, 0), Pnt(1, 1, 1)).bc('walls')
@@ -177,10 +184,14 @@ mesh.Export(%(neu)r, 'Neutral Format')
 """
 
 
-def netgen_layer_mesh(level, one_region=False, cylinder_radius=None, sphere_cut=False):
+def netgen_layer_mesh(level, one_region=False, cylinder_radius=None, sphere_cut=False,
+                      cube_hole=False):
     """NETGEN's sphere at `level` (a NG_SIZES key, else a maxh), the cylinder through the box,
-    or the sphere cut by the box's face, with its layers: (vol, neu), made once per build tree."""
-    if cylinder_radius is not None:
+    the sphere cut by the box's face, or the cube-shaped hole, with its layers: (vol, neu), made
+    once per build tree."""
+    if cube_hole:
+        maxh, name, geometry, wall = level, "cube_hole", NG_CUBE_HOLE, "hole"
+    elif cylinder_radius is not None:
         maxh, name, wall = level, "cylinder_%s" % cylinder_radius, "cyl"
         geometry = NG_CYLINDER % {"radius": cylinder_radius}
     elif sphere_cut:
@@ -556,7 +567,26 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
         _, case, out = self.convert(vol, "sphere_cut_0.12")
         self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids 0)" % (prisms, prisms), out)
         self.assertRegex(out, r"the %d pyramids on the kept prisms' quads dualled with the core: "
-                              r"[1-9]\d* cells failing with them kept, 0 so" % pyramids)
+                              r"[1-9]\d* cells failing before, 0 so" % pyramids)
+        r = t.checkMesh(case)
+        self.assertTrue(r["ok"], r["text"][-3000:])
+        self.assertLess(r["maxNonOrth"], 70)
+        volume = netgen_volume(sections)[0]
+        self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
+
+    def test_primal_cells_kept_where_the_dual_fails(self):
+        # Over a cube-shaped hole NETGEN's layers are mostly pyramids and thin tets; dualled, 3
+        # cells stay failing at 70.8 deg with the pyramids kept, 28 with them dualled. The last
+        # resort keeps the primal cells round the failing cells' points as they are (NETGEN's
+        # own, valid), growing them once more where the first set does not do: none fails.
+        vol, _ = netgen_layer_mesh("0.12", cube_hole=True)
+        sections = t.netgen_vol_sections(vol)
+        _, case, out = self.convert(vol, "cube_hole_0.12")
+        m = re.search(r"last resort: the primal cells round (\d+) points kept as they are \((\d+)\)", out)
+        self.assertIsNotNone(m, out[-2000:])
+        self.assertRegex(out, r"kept cells \d+ \(prisms \d+, hexes 0, pyramids \d+, others %s\)" % m.group(2))
+        self.assertRegex(out, r"points of failing cells kept as they are: [1-9]\d* cells failing before, 0 so")
+        self.assertIn("0 cells still fail", out)
         r = t.checkMesh(case)
         self.assertTrue(r["ok"], r["text"][-3000:])
         self.assertLess(r["maxNonOrth"], 70)

@@ -62,6 +62,23 @@ TEST(selectKeptCells, byShape)
     EXPECT_EQ(countKept(selectKeptCells(test::hexBlock(2), {false, true, false}, report)), 8);
 }
 
+// The last resort's cells (KeepShapes::cells) are kept whatever their shape, tets too, and
+// counted apart.
+TEST(selectKeptCells, cellsKeptWhateverTheirShape)
+{
+    const PolyMesh m = test::cubeOfSixTets();
+    DualReport report;
+    KeepShapes keep{true, true, false};
+    keep.cells.assign(m.nCells(), 0);
+    keep.cells[2] = keep.cells[4] = 1;
+    const Mask kept = selectKeptCells(m, keep, report);
+    ASSERT_EQ(kept.size(), static_cast<std::size_t>(m.nCells()));
+    EXPECT_EQ(countKept(kept), 2);
+    EXPECT_TRUE(kept[2] && kept[4]);
+    EXPECT_EQ(report.keptOtherCells, 2);
+    EXPECT_EQ(report.keptPrisms + report.keptHexes + report.keptPyramids, 0);
+}
+
 TEST(keptCellsMesh, interfaceFacesSplitIntoKites)
 {
     const PolyMesh m = prismsUnderTets();
