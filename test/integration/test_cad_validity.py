@@ -125,6 +125,20 @@ class RelaxationAlone(unittest.TestCase):
         self.assertLess(res["maxNonOrth"], 20)
 
 
+def check_seed19_mesh(case, mesh_id):
+    """Meshes `mesh_id` of the fresh draw of base seed 19 and checks, in the unittest `case`,
+    polyDual's dual of it by the corpus's four criteria and exit 0; returns sweep's results."""
+    rec = sweep.mesh_records([mesh_id], "validity-cases-seed19", seed=19).get(mesh_id)
+    case.assertIsNotNone(rec, "seed 19's %s was not meshed" % mesh_id)
+    res = sweep.run_polydual(rec, locate=False)
+    case.assertEqual(res.get("exit"), 0, res.get("stderr", "")[-300:])
+    case.assertEqual(res.get("verdict"), "Mesh OK", res.get("failedChecks"))
+    case.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT)
+    case.assertLess(res.get("maxSkewness") or 0, sweep.SKEW_LIMIT)
+    case.assertLess(res["volumeError"], sweep.VOLUME_TOL)
+    return res
+
+
 class SearchFallback(unittest.TestCase):
     """The repair's relaxation takes, at each step of a point's search, the first direction that
     lowers the score; where that leaves cells failing, the search that takes the best direction
@@ -133,15 +147,7 @@ class SearchFallback(unittest.TestCase):
     fallback checkMesh finds the mesh OK."""
 
     def test_fresh_draw_swept_part(self):
-        mesh_id = "swept_8_s0"
-        rec = sweep.mesh_records([mesh_id], "validity-cases-seed19", seed=19).get(mesh_id)
-        self.assertIsNotNone(rec, "seed 19's %s was not meshed" % mesh_id)
-        res = sweep.run_polydual(rec, locate=False)
-        self.assertEqual(res.get("exit"), 0, res.get("stderr", "")[-300:])
-        self.assertEqual(res.get("verdict"), "Mesh OK", res.get("failedChecks"))
-        self.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT)
-        self.assertLess(res.get("maxSkewness") or 0, sweep.SKEW_LIMIT)
-        self.assertLess(res["volumeError"], sweep.VOLUME_TOL)
+        check_seed19_mesh(self, "swept_8_s0")
 
 
 class RepairToTheEnd(unittest.TestCase):
@@ -152,16 +158,8 @@ class RepairToTheEnd(unittest.TestCase):
     left 2 cells failing at 94 deg, exit 3."""
 
     def test_fresh_draw_swept_part_needs_more_than_ten_rounds(self):
-        mesh_id = "swept_8_s3"
-        rec = sweep.mesh_records([mesh_id], "validity-cases-seed19", seed=19).get(mesh_id)
-        self.assertIsNotNone(rec, "seed 19's %s was not meshed" % mesh_id)
-        res = sweep.run_polydual(rec, locate=False)
-        self.assertEqual(res.get("exit"), 0, res.get("stderr", "")[-300:])
+        res = check_seed19_mesh(self, "swept_8_s3")
         self.assertGreater(res.get("repairRounds", 0), 10, res.get("summaryLines"))
-        self.assertEqual(res.get("verdict"), "Mesh OK", res.get("failedChecks"))
-        self.assertLess(res["maxNonOrth"], sweep.NONORTH_LIMIT)
-        self.assertLess(res.get("maxSkewness") or 0, sweep.SKEW_LIMIT)
-        self.assertLess(res["volumeError"], sweep.VOLUME_TOL)
 
 
 class QualityStage(unittest.TestCase):

@@ -535,6 +535,16 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
                 self.assertEqual(sorted(zones), sorted(sections["materials"].values()))
                 self.assertEqual(sum(len(z[0]) for z in zones.values()), dual.nCells)
 
+    def check_valid(self, case, sections):
+        """The dual `case` of the .vol read into `sections`: Mesh OK, within the repair's limits,
+        the .vol's volume."""
+        r = t.checkMesh(case)
+        self.assertTrue(r["ok"], r["text"][-3000:])
+        self.assertLess(r["maxNonOrth"], 70)
+        self.assertLess(r["maxSkewness"], 4)
+        volume = netgen_volume(sections)[0]
+        self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
+
     def test_layer_pyramids_at_the_walls_edges_kept(self):
         # Where the cylinder's wall meets the box's faces NETGEN's layers put pyramids on their
         # prisms' quads, within the layer's height. Kept with the prisms (by default, though
@@ -549,12 +559,7 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
                 _, case, out = self.convert(vol, "cylinder_%s_%s" % (maxh, radius))
                 self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids %d)"
                               % (prisms + pyramids, prisms, pyramids), out)
-                r = t.checkMesh(case)
-                self.assertTrue(r["ok"], r["text"][-3000:])
-                self.assertLess(r["maxNonOrth"], 70)
-                self.assertLess(r["maxSkewness"], 4)
-                volume = netgen_volume(sections)[0]
-                self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
+                self.check_valid(case, sections)
 
     def test_layer_pyramids_dualled_where_kept_they_fail(self):
         # Round a sphere cut by the box's floor, keeping the layers' pyramids leaves 20 cells
@@ -568,11 +573,7 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
         self.assertIn("kept cells %d (prisms %d, hexes 0, pyramids 0)" % (prisms, prisms), out)
         self.assertRegex(out, r"the %d pyramids on the kept prisms' quads dualled with the core: "
                               r"[1-9]\d* cells failing before, 0 so" % pyramids)
-        r = t.checkMesh(case)
-        self.assertTrue(r["ok"], r["text"][-3000:])
-        self.assertLess(r["maxNonOrth"], 70)
-        volume = netgen_volume(sections)[0]
-        self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
+        self.check_valid(case, sections)
 
     def test_primal_cells_kept_where_the_dual_fails(self):
         # Over a cube-shaped hole NETGEN's layers are mostly pyramids and thin tets; dualled, 3
@@ -587,11 +588,7 @@ class NetgenLayers(LayerChecks, unittest.TestCase):
         self.assertRegex(out, r"kept cells \d+ \(prisms \d+, hexes 0, pyramids \d+, others %s\)" % m.group(2))
         self.assertRegex(out, r"points of failing cells kept as they are: [1-9]\d* cells failing before, 0 so")
         self.assertIn("0 cells still fail", out)
-        r = t.checkMesh(case)
-        self.assertTrue(r["ok"], r["text"][-3000:])
-        self.assertLess(r["maxNonOrth"], 70)
-        volume = netgen_volume(sections)[0]
-        self.assertLess(abs(t.PolyMeshData(case).total_volume() / volume - 1), 1e-12)
+        self.check_valid(case, sections)
 
     def test_keep_none_is_the_full_dual(self):
         # -keep none: every cell dualled, one cell per primal point (the layers in the fluid's
