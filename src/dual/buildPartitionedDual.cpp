@@ -758,19 +758,17 @@ std::vector<label> pointsOfFailingCells(const PolyMesh& primal, const Partitione
     return points;
 }
 
-// One more dual with `partition`, taken (with `note`) if it leaves fewer failing cells.
-bool takeIfFewerFail(const PolyMesh& primal, const DualOptions& options,
-                     const PartitionOptions& partition, const DualReport& fresh,
-                     PartitionedDual& out, DualReport& report, const std::string& note)
+// `candidate` (its report `candidateReport`) into `out` and `report`, with `note` and the two
+// counts, if it leaves fewer failing cells; true if it did.
+bool takeIfFewerFail(PartitionedDual& candidate, DualReport& candidateReport, PartitionedDual& out,
+                     DualReport& report, const std::string& note)
 {
-    DualReport other = fresh;
-    PartitionedDual alternative = validPartitionedDual(primal, options, other, partition);
-    if (!(other.badCellsAfterRepair < report.badCellsAfterRepair)) return false;
+    if (!(candidateReport.badCellsAfterRepair < report.badCellsAfterRepair)) return false;
     const std::string counts = ": " + std::to_string(report.badCellsAfterRepair) +
                                " cells failing before, " +
-                               std::to_string(other.badCellsAfterRepair) + " so";
-    out = std::move(alternative);
-    report = std::move(other);
+                               std::to_string(candidateReport.badCellsAfterRepair) + " so";
+    out = std::move(candidate);
+    report = std::move(candidateReport);
     out.notes.push_back(note + counts);
     return true;
 }
@@ -795,23 +793,16 @@ void keepPrimalCellsWhereTheDualFails(const PolyMesh& primal, const DualOptions&
                 if (!chosen.keep.cells[c]) chosen.keep.cells[c] = 1, ++added;
         if (added == 0) break;
         for (label p : points) keptAround[p] = 1;
-        DualReport other = fresh;
-        last = validPartitionedDual(primal, options, other, chosen);
-        latest = &last;
-        if (!(other.badCellsAfterRepair < report.badCellsAfterRepair)) continue;
         const label around =
             static_cast<label>(std::count(keptAround.begin(), keptAround.end(), 1));
-        const std::string note = "the primal cells round " + std::to_string(around) +
-                                 " points of failing cells kept as they are: " +
-                                 std::to_string(report.badCellsAfterRepair) +
-                                 " cells failing before, " +
-                                 std::to_string(other.badCellsAfterRepair) + " so";
-        out = std::move(last);
-        last = PartitionedDual{};
-        latest = &out;
-        report = std::move(other);
-        report.keptAroundPoints = around;
-        out.notes.push_back(note);
+        DualReport other = fresh;
+        other.keptAroundPoints = around;
+        last = validPartitionedDual(primal, options, other, chosen);
+        latest = &last;
+        if (takeIfFewerFail(last, other, out, report,
+                            "the primal cells round " + std::to_string(around) +
+                                " points of failing cells kept as they are"))
+            latest = &out;
     }
 }
 
@@ -837,7 +828,9 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
     {
         PartitionOptions dualled = partition;
         dualled.keep.layerPyramids = false;
-        if (takeIfFewerFail(primal, options, dualled, fresh, out, report,
+        DualReport other = fresh;
+        PartitionedDual alternative = validPartitionedDual(primal, options, other, dualled);
+        if (takeIfFewerFail(alternative, other, out, report,
                             "the " + std::to_string(layerPyramids) +
                                 " pyramids on the kept prisms' quads dualled with the core"))
             chosen = dualled;
