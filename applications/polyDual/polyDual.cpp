@@ -89,6 +89,7 @@ struct Settings
     bool noRelax = false;
     double qualityTarget = DualOptions{}.qualityTarget;
     int qualitySweeps = DualOptions{}.qualitySweeps;
+    int orthogonalSweeps = DualOptions{}.orthogonalSweeps;
     std::string dolfynName, vtkFile;
     bool dolfynBinary = false;
     int decompose = -1; // -decompose N (0: N from system/decomposeParDict), -1: not asked
@@ -185,6 +186,15 @@ po::options_description visibleOptions(Settings& s)
         po::value(&s.qualitySweeps)->default_value(DualOptions{}.qualitySweeps)->value_name("N"),
         "the quality stage's bound on its work: at most N sweeps over the faces above the "
         "target (deterministic, unlike a time limit: the same output on any machine)")(
+        "orthogonalSweeps",
+        po::value(&s.orthogonalSweeps)
+            ->default_value(DualOptions{}.orthogonalSweeps)
+            ->value_name("N"),
+        "the quality stage's orthogonalisation, for a lower average non-orthogonality: N sweeps "
+        "moving every dual point that may move toward the point equidistant from its cells' "
+        "centres, where that lowers the misalignment of the faces round it, under the same "
+        "guards (0: off; 1 takes checkMesh's average on the 37k-tet cube from 6.9 to 4.7 deg, "
+        "for about 8 microseconds a tet per sweep)")(
         "dolfyn", po::value(&s.dolfynName)->value_name("name"),
         "also write DOLFYN files <name>.dge (and <name>.vrt/.cel/.bnd/.inp for "
         "tet/pyramid/prism/hex meshes)")(
@@ -367,6 +377,7 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
     dualOptions.relax = !s.noRelax;
     dualOptions.qualityTarget = s.qualityTarget;
     dualOptions.qualitySweeps = s.qualitySweeps;
+    dualOptions.orthogonalSweeps = s.orthogonalSweeps;
     {
         PartitionOptions partition;
         partition.regions = s.regionsMode != "ignore";
@@ -559,6 +570,13 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
     }
     if (dualReport.repairSites.size() > shown)
         fmt::print("    ... and {} more\n", dualReport.repairSites.size() - shown);
+    // Not run on a dual whose cells still fail (the quality stage waits for validity).
+    if (dualReport.averageNonOrthogonalityBeforeQuality > 0)
+        fmt::print(
+            "  orthogonalised: {} dual points moved in {} sweep{}: average "
+            "non-orthogonality {:.2f} -> {:.2f} deg\n",
+            dualReport.orthogonalisedPoints, s.orthogonalSweeps, s.orthogonalSweeps == 1 ? "" : "s",
+            dualReport.averageNonOrthogonalityBeforeQuality, dualReport.averageNonOrthogonality);
     if (dualReport.qualityMovedPoints > 0)
         fmt::print("  quality: {} dual points moved toward non-orthogonality {:g} deg: max "
                    "non-orthogonality {:.2f} -> {:.2f} deg, max skewness {:.3f} -> {:.3f}\n",

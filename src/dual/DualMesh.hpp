@@ -31,6 +31,11 @@ struct DualOptions
     // that corpus (bench/QUALITY.md).
     double qualityTarget = 60;
     int qualitySweeps = 4; // its bound: sweeps over the faces above the target
+    // Sweeps of the quality stage's orthogonalisation (orthogonalisePoints), before the target's:
+    // every point that may move, toward orthogonal faces, for a lower average non-orthogonality.
+    // 0: off (the default: one sweep costs about as much as the rest of the dual, see
+    // bench/QUALITY.md).
+    int orthogonalSweeps = 0;
     // Most meshes need 1-2 rounds. The rounds end by themselves: from the third on, every failing
     // cell that is not a corner piece becomes corner pieces, which stay, and a round that
     // changes nothing ends them. So this is a bound for safety, not the stop: at 10, seed 19's
@@ -120,8 +125,11 @@ struct DualReport
     }
     double maxNonOrthogonalityBeforeQuality = 0; // ... before the quality stage
     double maxSkewnessBeforeQuality = 0;
-    label qualityMovedPoints = 0;              // points the quality stage moved
-    std::vector<DualPointOrigin> pointOrigins; // (dual nPoints) when recordPointOrigins
+    label qualityMovedPoints = 0;                    // points the quality stage moved
+    label orthogonalisedPoints = 0;                  // points its orthogonalisation moved
+    double averageNonOrthogonalityBeforeQuality = 0; // with orthogonalSweeps only
+    double averageNonOrthogonality = 0;              // likewise, after the quality stage
+    std::vector<DualPointOrigin> pointOrigins;       // (dual nPoints) when recordPointOrigins
     std::vector<label> cellStart;   // (primal nPoints + 1) first dual cell of each point, likewise
     label unsplitCutPoints = 0;     // points on cut faces whose cell could not be split
     label surfacePoints = 0;        // points on cut faces whose cell was split into sides

@@ -32,6 +32,11 @@ struct CellQuality
 // Assesses every cell of `mesh` (geometry from its cached OpenFOAM-formula centres/areas).
 CellQuality assessCells(const PolyMesh& mesh, const QualityLimits& limits);
 
+// checkMesh's average non-orthogonality (degrees): the arc cosine of the mean cosine over the
+// internal faces (so nearer the root mean square of the angles than their mean); 0 without
+// internal faces. Summed in face order: the same figure on any thread count.
+double averageNonOrthogonality(const PolyMesh& mesh);
+
 struct RelaxReport
 {
     label movedPoints = 0;        // of which
@@ -113,5 +118,21 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps = 8,
                               bool keepFacesSound = false,
                               CompassStep compassStep = CompassStep::best);
+
+// The quality stage's orthogonalisation, for the average non-orthogonality where the target
+// stage (relaxFailingCells) lowers the worst: every point that may move (`freedom`, (nPoints)),
+// in id order (deterministic), for at most `sweeps` sweeps, moved within its freedom toward the
+// point equidistant from the centres of its cells. Were those centres to stay, every face
+// through it would then be orthogonal to the line between its cells' centres: at a primal
+// tet's central point that is the circumcentre of the four centres, and with every point so
+// placed the dual would be the centres' Voronoi diagram, faces planar and orthogonal. A move
+// (the whole way, capped at 0.3 of the point's shortest edge, or half of it) is
+// taken only where it lowers the sum of 1 - cos of the non-orthogonality over the internal
+// faces of the cells round the point (checkMesh's average is the arc cosine of the mean
+// cosine), lifts no face score (relaxFailingCells') above the larger of the limits and the
+// worst there, keeps every face sound (as relaxFailingCells' keepFacesSound), turns no convex
+// face corner concave nor a concave one further back, and folds no surface face.
+RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
+                                const QualityLimits& limits, int sweeps);
 
 } // namespace pd

@@ -588,25 +588,63 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
 // the points inside the volume move: the boundary's (central points of its faces, which must
 // stay inside their triangles) and the interfaces' stay, and so do the regions' own meshes
 // (whose kept cells relaxAndAssess does not know).
+// The limits the quality stage works to: the target, and skewness scaled as the repair scales
+// it (its limit worth the angle limit), not to the target: the search lets a face rise to the
+// worst score around it, which would otherwise let skewness rise past its limit beside a face
+// between the target and the limit.
+QualityLimits qualityStageLimits(const DualOptions& options)
+{
+    QualityLimits target = options.limits;
+    const bool targetOn =
+        options.qualityTarget > 0 && options.qualityTarget < options.limits.maxNonOrthogonality;
+    if (!targetOn) return target;
+    target.maxNonOrthogonality = options.qualityTarget;
+    target.maxSkewness =
+        options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
+    return target;
+}
+
+// The quality stage's orthogonalisation (orthogonalisePoints) of `mesh`, whose `keptCells` keep
+// their points; the points it moved.
+label orthogonaliseMesh(PolyMesh& mesh, const std::vector<label>& keptCells,
+                        const QualityLimits& target, int sweeps)
+{
+    PointFreedoms freedom = pointFreedoms(mesh);
+    for (label c : keptCells)
+        for (label p : mesh.cellPoints()[c]) freedom.fix(p);
+    return orthogonalisePoints(mesh, freedom, target, sweeps).movedPoints;
+}
+
+// Every point that may move, on the finished mesh and on the regions' own meshes (each its
+// interfaces' points fixed, as mapped patches' points are), moved toward orthogonal faces.
+void orthogonalise(PartitionedDual& out, const DualOptions& options, DualReport& report)
+{
+    PD_PROFILE("orthogonalise");
+    const QualityLimits target = qualityStageLimits(options);
+    report.averageNonOrthogonalityBeforeQuality = averageNonOrthogonality(out.mesh);
+    report.orthogonalisedPoints =
+        orthogonaliseMesh(out.mesh, out.keptCells, target, options.orthogonalSweeps);
+    for (PolyMesh& region : out.regionMeshes)
+        report.orthogonalisedPoints +=
+            orthogonaliseMesh(region, {}, target, options.orthogonalSweeps);
+    report.averageNonOrthogonality = averageNonOrthogonality(out.mesh);
+    if (report.orthogonalisedPoints > 0) assessInto(out.mesh, options.limits, report);
+}
+
 void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport& report)
 {
     report.maxNonOrthogonalityBeforeQuality = report.maxNonOrthogonality;
     report.maxSkewnessBeforeQuality = report.maxSkewness;
     // Validity first: on a dual whose cells still fail, the faces above the limit would
     // dominate the search (a NETGEN prism shell dualled whole went from 147 to 174 deg).
-    if (report.badCellsAfterRepair > 0 || !options.relax || options.qualitySweeps < 1 ||
-        !(options.qualityTarget > 0) ||
+    if (report.badCellsAfterRepair > 0 || !options.relax) return;
+    if (options.orthogonalSweeps > 0) orthogonalise(out, options, report);
+    if (options.qualitySweeps < 1 || !(options.qualityTarget > 0) ||
         !(options.qualityTarget < options.limits.maxNonOrthogonality) ||
         !(report.maxNonOrthogonality > options.qualityTarget))
         return;
     PD_PROFILE("quality");
-    QualityLimits target = options.limits;
-    target.maxNonOrthogonality = options.qualityTarget;
-    // Skewness scaled as the repair scales it (its limit worth the angle limit), not to the
-    // target: the search lets a face rise to the worst score around it, which would otherwise
-    // let skewness rise past its limit beside a face between the target and the limit.
-    target.maxSkewness =
-        options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
+    const QualityLimits target = qualityStageLimits(options);
     const RelaxRun run{.relaxTo = target,
                        .maxSweeps = options.qualitySweeps,
                        .surfacePointsToo = false,
@@ -616,7 +654,10 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     const RelaxReport moved = relaxPoints(out, run).moved;
     report.qualityMovedPoints = moved.movedPoints;
     // Nothing moved: the figures, assessed on this mesh by the repair, stand.
-    if (moved.movedPoints > 0) assessInto(out.mesh, options.limits, report);
+    if (moved.movedPoints == 0) return;
+    assessInto(out.mesh, options.limits, report);
+    if (options.orthogonalSweeps > 0)
+        report.averageNonOrthogonality = averageNonOrthogonality(out.mesh);
 }
 
 } // namespace

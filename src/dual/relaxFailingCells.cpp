@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -160,7 +161,174 @@ class PointMover
         return !(mesh_.points[p] == start);
     }
 
+    // Moves point p, within its freedom, toward the point equidistant from the centres of the
+    // cells around it (where every face through p would be orthogonal to the line between its
+    // cells' centres, were those centres to stay), as far as that lowers the sum of 1 - cos of
+    // the non-orthogonality over the patch's internal faces (checkMesh's average is the arc
+    // cosine of the mean cosine) without lifting the patch's worst score above the larger of
+    // the limit and its own, and keeping the faces sound. True if it moved.
+    bool orthogonalise(label p, const PointFreedom& freedom)
+    {
+        if (freedom.kind == PointFreedom::fixed) return false;
+        collectPatch(p);
+        Vec3 target;
+        if (!equidistantPoint(p, target)) return false;
+        Vec3 move = target - mesh_.points[p];
+        if (freedom.kind == PointFreedom::inPlane)
+            move -= dot(move, freedom.axis) * freedom.axis;
+        else if (freedom.kind == PointFreedom::alongLine)
+            move = dot(move, freedom.axis) * freedom.axis;
+        const double cap = 0.3 * shortestEdgeAt(p);
+        if (mag(move) > cap) move *= cap / mag(move);
+        if (!(mag(move) > 0)) return false;
+        collectSurfaceCorners(p);
+        collectFaceCorners(p);
+        if (keepFacesSound_) recordSoundness();
+        double worstBefore = 0;
+        const double before = misalignment(&worstBefore, margin_);
+        const ScoreFloor allowed(std::max(worstBefore, limits_.maxNonOrthogonality));
+        const Vec3 start = mesh_.points[p];
+        for (double fraction : {1.0, 0.5})
+        {
+            moveTo(p, start + fraction * move);
+            if (foldsSurface(p) || turnsCornersBack()) continue;
+            const double after = misalignment(nullptr, allowed);
+            if (!(after < before * (1 - 1e-9))) continue;
+            if (keepFacesSound_ && !facesStaySound()) continue;
+            refreshStale();
+            return true;
+        }
+        moveTo(p, start);
+        refreshStale();
+        return false;
+    }
+
   private:
+    // The point equidistant (least squares, nearest p where that leaves a choice) from the
+    // centres of the cells round p: the circumcentre of the four centres round a primal tet's
+    // central point.
+    bool equidistantPoint(label p, Vec3& target)
+    {
+        if (cells_.size() < 2) return false;
+        for (label c : cells_) refreshCell(c);
+        Vec3 mean;
+        double meanSquare = 0;
+        for (label c : cells_)
+        {
+            mean += g_.cellCentres[c];
+            meanSquare += dot(g_.cellCentres[c], g_.cellCentres[c]);
+        }
+        const double n = static_cast<double>(cells_.size());
+        mean /= n;
+        meanSquare /= n;
+        double m[3][3] = {};
+        Vec3 rhs;
+        for (label c : cells_)
+        {
+            const Vec3 a = g_.cellCentres[c] - mean;
+            const double b = 0.5 * (dot(g_.cellCentres[c], g_.cellCentres[c]) - meanSquare);
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) m[i][j] += a[i] * a[j];
+            rhs += b * a;
+        }
+        // A pull toward p itself: where the centres leave a direction free (fewer than four,
+        // or nearly coplanar), the point stays put along it.
+        const double pull = 1e-3 * (m[0][0] + m[1][1] + m[2][2]) / 3;
+        for (int i = 0; i < 3; ++i) m[i][i] += pull;
+        rhs += pull * mesh_.points[p];
+        return solveSymmetric3(m, rhs, target);
+    }
+
+    static bool solveSymmetric3(const double m[3][3], const Vec3& rhs, Vec3& x)
+    {
+        const auto det3 = [](const double a[3][3])
+        {
+            return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                   a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                   a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+        };
+        const double det = det3(m);
+        if (!(std::abs(det) > 0)) return false;
+        for (int k = 0; k < 3; ++k)
+        {
+            double a[3][3];
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) a[i][j] = j == k ? rhs[i] : m[i][j];
+            x[k] = det3(a) / det;
+        }
+        return std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
+    }
+
+    // Sum over the patch's internal faces of 1 - cos(non-orthogonality), and the worst face
+    // score (`worst`, scores at or below `floor` counting as the floor); infinite as soon as a
+    // face scores above the floor when `worst` is not asked for (a trial that lifts a face past
+    // what is allowed).
+    double misalignment(double* worst, const ScoreFloor& floor)
+    {
+        double sum = 0;
+        for (label f : faces_)
+        {
+            refreshAround(f);
+            const double score = faceScore(mesh_, g_, limits_, f, floor);
+            if (worst)
+                *worst = std::max(*worst, score);
+            else if (score > floor.degrees)
+                return std::numeric_limits<double>::infinity();
+            if (f >= mesh_.nInternalFaces()) continue;
+            const Vec3 d = g_.cellCentres[mesh_.neighbour[f]] - g_.cellCentres[mesh_.owner[f]];
+            const Vec3& S = g_.faceAreas[f];
+            sum += 1 - dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
+        }
+        return sum;
+    }
+
+    // Every corner of each face through p, and how far it turns the face's way now (the sine of
+    // its turn about the face's normal): a move must keep a convex corner convex and turn a
+    // concave one no further back (checkMesh -allGeometry's concave faces). All of them, since
+    // the move turns the face's normal too.
+    void collectFaceCorners(label p)
+    {
+        faceCorners_.clear();
+        for (label f : facesAt(p))
+        {
+            const auto face = mesh_.faces[f];
+            const std::size_t n = face.size();
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                FaceCorner c{f, face[(i + n - 1) % n], face[i], face[(i + 1) % n], 0};
+                c.lowest = std::min(0.0, turnOf(c));
+                faceCorners_.push_back(c);
+            }
+        }
+    }
+
+    struct FaceCorner
+    {
+        label face, before, at, after;
+        double lowest; // the lowest turn allowed: 0 (not included) or the concave turn before
+    };
+
+    // The face's geometry up to date.
+    double turnOf(const FaceCorner& c) const
+    {
+        const Vec3& x = mesh_.points[c.at];
+        const Vec3 in = x - mesh_.points[c.before];
+        const Vec3 out = mesh_.points[c.after] - x;
+        const Vec3& area = g_.faceAreas[c.face];
+        return dot(cross(in, out), area) / (mag(in) * mag(out) * mag(area) + ROOTVSMALL);
+    }
+
+    bool turnsCornersBack()
+    {
+        return std::any_of(faceCorners_.begin(), faceCorners_.end(),
+                           [&](const FaceCorner& c)
+                           {
+                               refreshFace(c.face);
+                               const double turn = turnOf(c);
+                               return c.lowest < 0 ? turn < c.lowest : !(turn > 0);
+                           });
+    }
+
     // The faces using p (ascending), a point prepareFor was given.
     std::span<const label> facesAt(label p) const
     {
@@ -502,8 +670,9 @@ class PointMover
     std::vector<label> cells_, faces_;
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
-    std::vector<Soundness> soundBefore_; // (faces_) at the start of the point's search
-    std::vector<label> rowOfPoint_;      // (nPoints) pointsPrepared_'s row in facesOfPoints_
+    std::vector<FaceCorner> faceCorners_; // orthogonalise's
+    std::vector<Soundness> soundBefore_;  // (faces_) at the start of the point's search
+    std::vector<label> rowOfPoint_;       // (nPoints) pointsPrepared_'s row in facesOfPoints_
     std::vector<label> pointsPrepared_;
     labelCompactList facesOfPoints_;
 };
@@ -517,6 +686,36 @@ class PointMover
 }
 
 } // namespace
+
+RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
+                                const QualityLimits& limits, int sweeps)
+{
+    RelaxReport report;
+    LocalGeometry g = mesh.takeGeometry();
+    Mask moved(mesh.nPoints(), false);
+    PointMover mover(mesh, g, limits, true, true);
+    std::vector<label> movable;
+    for (label p = 0; p < mesh.nPoints(); ++p)
+        if (freedom.kind(p) != PointFreedom::fixed) movable.push_back(p);
+    mover.prepareFor(movable);
+    for (int sweep = 0; sweep < sweeps; ++sweep)
+    {
+        label movedThisSweep = 0;
+        for (label p : movable)
+            if (mover.orthogonalise(p, freedom[p])) moved[p] = 1, ++movedThisSweep;
+        ++report.sweeps;
+        if (movedThisSweep == 0) break;
+    }
+    for (label p = 0; p < mesh.nPoints(); ++p)
+        if (moved[p])
+        {
+            ++report.movedPoints;
+            if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
+        }
+    mesh.restoreGeometry(std::move(g));
+    PD_PARANOID_ASSERT(geometryMatchesPoints(mesh));
+    return report;
+}
 
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps, bool keepFacesSound,

@@ -227,6 +227,40 @@ class QualityStage(unittest.TestCase):
             self.assertEqual(len(worse), 0, "%s: faces %s flatness %s, before %s" % (
                 mesh_id, worse[:5], after[worse[:5]], before[worse[:5]]))
 
+    def test_orthogonalisation_lowers_the_average(self):
+        """-orthogonalSweeps 1 moves every dual point that may move toward orthogonal faces: on
+        fragments_5_s0 (bodies sharing faces, so interfaces too) checkMesh's average
+        non-orthogonality falls by more than 15 % (11.5 -> 9.2 deg), its maximum is no higher than the
+        default's, the mesh is still OK with the volume exact and the same topology, the
+        summary states the average before and after as checkMesh finds them, and the output
+        is the same on one thread as on two."""
+        mesh_id = "fragments_5_s0"
+        out, res, mesh = self.run_case(mesh_id, "orthogonal", "-orthogonalSweeps", "1")
+        default, default_res, default_mesh = self.run_case(mesh_id, "quality")
+        self.assertLess(res["avgNonOrth"], 0.85 * default_res["avgNonOrth"])
+        self.assertLessEqual(res["maxNonOrth"], default_res["maxNonOrth"] + 1e-6)
+        self.assertLess(res["maxSkewness"], sweep.SKEW_LIMIT)
+        m = re.search(r"orthogonalised: ([1-9]\d*) dual points moved in 1 sweep: average "
+                      r"non-orthogonality ([\d.]+) -> ([\d.]+) deg", out)
+        self.assertIsNotNone(m, out)
+        self.assertAlmostEqual(float(m.group(3)), res["avgNonOrth"], delta=0.01)
+        self.assertNotIn("orthogonalised:", default)
+        self.assertEqual((mesh.nCells, mesh.nFaces, len(mesh.points)),
+                         (default_mesh.nCells, default_mesh.nFaces, len(default_mesh.points)))
+        self.assertEqual(mesh.patches, default_mesh.patches)
+        self.assertTrue(np.array_equal(mesh.values, default_mesh.values))
+        rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
+        one = sweep.fresh(os.path.join(sweep.CASES, mesh_id, "orthogonal_1thread"))
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", one,
+                            "-orthogonalSweeps", "1"], capture_output=True, text=True,
+                           timeout=600, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        self.assertEqual(p.returncode, 0, p.stderr[-500:])
+        two = os.path.join(sweep.CASES, mesh_id, "orthogonal")
+        for name in ("points", "faces", "owner", "neighbour", "boundary"):
+            with open(os.path.join(one, "constant", "polyMesh", name), "rb") as a, \
+                    open(os.path.join(two, "constant", "polyMesh", name), "rb") as b:
+                self.assertEqual(a.read(), b.read(), name)
+
 
 sweep.add_mesh_tests(CadValidity, IDS)
 

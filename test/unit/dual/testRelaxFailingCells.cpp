@@ -1,4 +1,5 @@
 #include "../meshes.hpp"
+#include "check/checks.hpp"
 #include "dual/DualQuality.hpp"
 #include "mesh/PolyMesh.hpp"
 
@@ -179,4 +180,66 @@ TEST(relaxFailingCells, keepsTheFaceZonesPoints)
     const PointFreedoms freedom = pointFreedoms(m);
     EXPECT_EQ(countOf(freedom, PointFreedom::fixed), m.nPoints());
     EXPECT_EQ(relaxFailingCells(m, freedom, {10, 4}).movedPoints, 0);
+}
+
+// checkMesh's average: 0 on the block as it comes, checkNonOrthogonality's figure once its
+// centre is pushed.
+TEST(averageNonOrthogonality, isCheckMeshs)
+{
+    EXPECT_NEAR(averageNonOrthogonality(test::hexBlock(2)), 0, 1e-6);
+    const PolyMesh m = blockWithPushedCentre();
+    const double average = averageNonOrthogonality(m);
+    EXPECT_GT(average, 1);
+    EXPECT_NEAR(average, check::checkNonOrthogonality(m).averageDegrees, 1e-9);
+}
+
+// The pushed centre goes back toward the point equidistant from the eight cells' centres
+// (the block's centre, where every face is orthogonal): the average non-orthogonality falls,
+// the worst too, and the fixed points, with them the volume, stay.
+TEST(orthogonalisePoints, movesTheFreePointTowardOrthogonalFaces)
+{
+    PolyMesh m = blockWithPushedCentre();
+    PointFreedoms freedom = pointFreedoms(m);
+    for (label p = 0; p < freedom.size(); ++p)
+        if (freedom.kind(p) != PointFreedom::free) freedom.fix(p);
+    const std::vector<Vec3> before = m.points;
+    const double averageBefore = averageNonOrthogonality(m);
+    const double worstBefore = assessCells(m, {}).maxNonOrthogonality;
+
+    const RelaxReport report = orthogonalisePoints(m, freedom, {}, 4);
+    EXPECT_EQ(report.movedPoints, 1);
+    EXPECT_EQ(report.movedSurfacePoints, 0);
+    EXPECT_LT(averageNonOrthogonality(m), 0.5 * averageBefore);
+    EXPECT_LT(assessCells(m, {}).maxNonOrthogonality, worstBefore);
+    for (label p = 0; p < m.nPoints(); ++p)
+        if (freedom[p].kind == PointFreedom::fixed)
+        {
+            EXPECT_TRUE(m.points[p] == before[p]) << "point " << p;
+        }
+    EXPECT_NEAR(m.totalVolume(), 1, 1e-12);
+}
+
+// A boundary point pushed across its face comes back within it, on the same cube faces.
+TEST(orthogonalisePoints, movesABoundaryPointWithinItsFace)
+{
+    PolyMesh m = blockWithPushedPoint({0.5, 0.5, 0}, {0.7, 0.62, 0});
+    const std::vector<Vec3> before = m.points;
+    const double averageBefore = averageNonOrthogonality(m);
+
+    const RelaxReport report = orthogonalisePoints(m, pointFreedoms(m), {}, 4);
+    EXPECT_GE(report.movedSurfacePoints, 1);
+    EXPECT_LT(averageNonOrthogonality(m), averageBefore);
+    EXPECT_EQ(assessCells(m, {}).nBad, 0);
+    for (label p = 0; p < m.nPoints(); ++p)
+        EXPECT_TRUE(onTheSameCubeFaces(before[p], m.points[p])) << "point " << p;
+    EXPECT_NEAR(m.totalVolume(), 1, 1e-12);
+}
+
+// Orthogonal already: nothing moves.
+TEST(orthogonalisePoints, leavesAnOrthogonalMeshAlone)
+{
+    PolyMesh m = test::hexBlock(3);
+    const std::vector<Vec3> before = m.points;
+    EXPECT_EQ(orthogonalisePoints(m, pointFreedoms(m), {}, 2).movedPoints, 0);
+    EXPECT_TRUE(m.points == before);
 }
