@@ -612,6 +612,17 @@ label orthogonaliseMesh(PolyMesh& mesh, const std::vector<label>& keptCells,
     PointFreedoms freedom = pointFreedoms(mesh);
     for (label c : keptCells)
         for (label p : mesh.cellPoints()[c]) freedom.fix(p);
+    // A point where two patches meet in one plane would be free in it, and its moves would
+    // shift the patches' border: it stays, so that every patch keeps its faces' area.
+    std::vector<label> patchOfPoint(mesh.nPoints(), NO_INDEX);
+    for (label patch = 0; patch < static_cast<label>(mesh.patches.size()); ++patch)
+        for (label f = mesh.patches[patch].start;
+             f < mesh.patches[patch].start + mesh.patches[patch].size; ++f)
+            for (label p : mesh.faces[f])
+            {
+                if (patchOfPoint[p] != NO_INDEX && patchOfPoint[p] != patch) freedom.fix(p);
+                patchOfPoint[p] = patch;
+            }
     return orthogonalisePoints(mesh, freedom, target, sweeps).movedPoints;
 }
 
