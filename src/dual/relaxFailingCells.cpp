@@ -183,24 +183,45 @@ class PointMover
         if (!(mag(move) > 0)) return false;
         collectSurfaceCorners(p);
         collectFaceCorners(p);
-        if (keepFacesSound_) recordSoundness();
-        double worstBefore = 0;
-        const double before = misalignment(&worstBefore, margin_);
+        // The figures of the patch's faces as they are, from the record: a point's move changes
+        // those of its patch's faces only, and they are recorded when it is taken.
+        double before = 0, worstBefore = 0;
+        soundBefore_.clear();
+        for (label f : faces_)
+        {
+            const FaceFigures& figures = figures_[f];
+            worstBefore = std::max(worstBefore, figures.score);
+            if (f < mesh_.nInternalFaces()) before += figures.misalignment;
+            soundBefore_.push_back(figures.soundness);
+        }
         const ScoreFloor allowed(std::max(worstBefore, limits_.maxNonOrthogonality));
         const Vec3 start = mesh_.points[p];
         for (double fraction : {1.0, 0.5})
         {
             moveTo(p, start + fraction * move);
             if (foldsSurface(p) || turnsCornersBack()) continue;
-            const double after = misalignment(nullptr, allowed);
+            const double after = trialMisalignment(allowed);
             if (!(after < before * (1 - 1e-9))) continue;
-            if (keepFacesSound_ && !facesStaySound()) continue;
+            if (keepFacesSound_ && !facesStaySound(&trialFigures_)) continue;
             refreshStale();
+            for (std::size_t i = 0; i < faces_.size(); ++i) figures_[faces_[i]] = trialFigures_[i];
             return true;
         }
         moveTo(p, start);
         refreshStale();
         return false;
+    }
+
+    // orthogonalise's record of every face's figures, made from the geometry as it is (up to
+    // date: the mesh's own, fresh), before the first point.
+    void recordFaceFigures()
+    {
+        const label nFaces = mesh_.nFaces();
+        figures_.resize(static_cast<std::size_t>(nFaces));
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
+        for (label f = 0; f < nFaces; ++f)
+            figures_[f] = {misalignmentOf(f), faceScore(mesh_, g_, limits_, f, margin_),
+                           soundnessOf(f)};
     }
 
   private:
@@ -259,25 +280,34 @@ class PointMover
         return std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
     }
 
-    // Sum over the patch's internal faces of 1 - cos(non-orthogonality), and the worst face
-    // score (`worst`, scores at or below `floor` counting as the floor); infinite as soon as a
-    // face scores above the floor when `worst` is not asked for (a trial that lifts a face past
-    // what is allowed).
-    double misalignment(double* worst, const ScoreFloor& floor)
+    // 1 - cos of an internal face's non-orthogonality (its geometry and its cells' up to
+    // date), 0 for a boundary face.
+    double misalignmentOf(label f) const
+    {
+        if (f >= mesh_.nInternalFaces()) return 0;
+        const Vec3 d = g_.cellCentres[mesh_.neighbour[f]] - g_.cellCentres[mesh_.owner[f]];
+        const Vec3& S = g_.faceAreas[f];
+        return 1 - dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
+    }
+
+    // After a trial move: the sum over the patch's internal faces of 1 - cos of their
+    // non-orthogonality (checkMesh's average is the arc cosine of the mean cosine), the faces'
+    // figures in trialFigures_; infinite as soon as a face scores above `allowed` (a trial
+    // that lifts a face past what is allowed). The scores recorded are at the margin's floor,
+    // as recordFaceFigures makes them: above `allowed` exactly where they are at its floor.
+    double trialMisalignment(const ScoreFloor& allowed)
     {
         double sum = 0;
-        for (label f : faces_)
+        trialFigures_.resize(faces_.size());
+        for (std::size_t i = 0; i < faces_.size(); ++i)
         {
+            const label f = faces_[i];
             refreshAround(f);
-            const double score = faceScore(mesh_, g_, limits_, f, floor);
-            if (worst)
-                *worst = std::max(*worst, score);
-            else if (score > floor.degrees)
-                return std::numeric_limits<double>::infinity();
-            if (f >= mesh_.nInternalFaces()) continue;
-            const Vec3 d = g_.cellCentres[mesh_.neighbour[f]] - g_.cellCentres[mesh_.owner[f]];
-            const Vec3& S = g_.faceAreas[f];
-            sum += 1 - dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
+            FaceFigures& figures = trialFigures_[i];
+            figures.score = faceScore(mesh_, g_, limits_, f, margin_);
+            if (figures.score > allowed.degrees) return std::numeric_limits<double>::infinity();
+            figures.misalignment = misalignmentOf(f);
+            if (f < mesh_.nInternalFaces()) sum += figures.misalignment;
         }
         return sum;
     }
@@ -514,6 +544,15 @@ class PointMover
         double flatness;
     };
 
+    // A face's figures as orthogonalise reads them: its misalignment (misalignmentOf), score
+    // at the margin's floor and soundness.
+    struct FaceFigures
+    {
+        double misalignment;
+        double score;
+        Soundness soundness;
+    };
+
     Soundness soundnessOf(label f) const
     {
         const Vec3& xf = g_.faceCentres[f];
@@ -543,7 +582,9 @@ class PointMover
         for (label f : faces_) soundBefore_.push_back(soundnessOf(f));
     }
 
-    bool facesStaySound()
+    // Whether no face of the patch turned unsound since soundBefore_ was recorded; with
+    // `record`, their soundness now goes into it (as far as the test went).
+    bool facesStaySound(std::vector<FaceFigures>* record = nullptr)
     {
         constexpr double warpedBelow = 0.8;
         for (std::size_t i = 0; i < faces_.size(); ++i)
@@ -551,6 +592,7 @@ class PointMover
             const label f = faces_[i];
             refreshAround(f);
             const Soundness now = soundnessOf(f);
+            if (record) (*record)[i].soundness = now;
             const Soundness& before = soundBefore_[i];
             if (before.tetsPositive && !now.tetsPositive) return false;
             if (now.flatness < std::min(before.flatness, warpedBelow)) return false;
@@ -670,9 +712,11 @@ class PointMover
     std::vector<label> cells_, faces_;
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
-    std::vector<FaceCorner> faceCorners_; // orthogonalise's
-    std::vector<Soundness> soundBefore_;  // (faces_) at the start of the point's search
-    std::vector<label> rowOfPoint_;       // (nPoints) pointsPrepared_'s row in facesOfPoints_
+    std::vector<FaceCorner> faceCorners_;   // orthogonalise's
+    std::vector<FaceFigures> figures_;      // (nFaces) orthogonalise's record (recordFaceFigures)
+    std::vector<FaceFigures> trialFigures_; // (faces_) a trial's
+    std::vector<Soundness> soundBefore_;    // (faces_) at the start of the point's search
+    std::vector<label> rowOfPoint_;         // (nPoints) pointsPrepared_'s row in facesOfPoints_
     std::vector<label> pointsPrepared_;
     labelCompactList facesOfPoints_;
 };
@@ -698,6 +742,7 @@ RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
     for (label p = 0; p < mesh.nPoints(); ++p)
         if (freedom.kind(p) != PointFreedom::fixed) movable.push_back(p);
     mover.prepareFor(movable);
+    mover.recordFaceFigures();
     for (int sweep = 0; sweep < sweeps; ++sweep)
     {
         label movedThisSweep = 0;
