@@ -194,7 +194,7 @@ po::options_description visibleOptions(Settings& s)
         "moving every dual point that may move toward the point equidistant from its cells' "
         "centres, where that lowers the misalignment of the faces round it, under the same "
         "guards (0: off; 1 takes checkMesh's average on the 37k-tet cube from 6.9 to 4.7 deg, "
-        "for about 9 microseconds a tet per sweep)")(
+        "for about 7 microseconds a tet per sweep)")(
         "dolfyn", po::value(&s.dolfynName)->value_name("name"),
         "also write DOLFYN files <name>.dge (and <name>.vrt/.cel/.bnd/.inp for "
         "tet/pyramid/prism/hex meshes)")(
