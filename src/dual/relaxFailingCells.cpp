@@ -1,5 +1,7 @@
 // relaxFailingCells: the repair's final stage, moving the free points of the cells that still
-// fail the quality limits.
+// fail the quality limits; and orthogonalisePoints, the quality stage's sweeps of every free
+// point toward orthogonal faces. One point mover serves both: the same freedoms, guards and
+// lazily refreshed geometry.
 #include "dual/DualQuality.hpp"
 
 #include "check/checks.hpp"
@@ -166,7 +168,8 @@ class PointMover
     // cells' centres, were those centres to stay), as far as that lowers the sum of 1 - cos of
     // the non-orthogonality over the patch's internal faces (checkMesh's average is the arc
     // cosine of the mean cosine) without lifting the patch's worst score above the larger of
-    // the limit and its own, and keeping the faces sound. True if it moved.
+    // the limit and its own, keeping the faces sound, turning no face corner back and folding
+    // no surface face. True if it moved.
     bool orthogonalise(label p, const PointFreedom& freedom)
     {
         if (freedom.kind == PointFreedom::fixed) return false;
