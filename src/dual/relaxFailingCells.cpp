@@ -732,6 +732,17 @@ class PointMover
            fresh.cellCentres() == mesh.cellCentres() && fresh.cellVolumes() == mesh.cellVolumes();
 }
 
+// The points `moved` (nPoints) counted into the report, those on a surface apart.
+void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& report)
+{
+    for (label p = 0; p < freedom.size(); ++p)
+        if (moved[p])
+        {
+            ++report.movedPoints;
+            if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
+        }
+}
+
 } // namespace
 
 RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
@@ -754,12 +765,7 @@ RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
         ++report.sweeps;
         if (movedThisSweep == 0) break;
     }
-    for (label p = 0; p < mesh.nPoints(); ++p)
-        if (moved[p])
-        {
-            ++report.movedPoints;
-            if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
-        }
+    countMoved(moved, freedom, report);
     mesh.restoreGeometry(std::move(g));
     PD_PARANOID_ASSERT(geometryMatchesPoints(mesh));
     return report;
@@ -821,12 +827,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         ++report.sweeps;
         if (!any) break;
     }
-    for (label p = 0; p < mesh.nPoints(); ++p)
-        if (moved[p])
-        {
-            ++report.movedPoints;
-            if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
-        }
+    countMoved(moved, freedom, report);
     // The geometry is up to date with the points (each search refreshes what it left stale),
     // the same figures a computation from scratch gives: the caller's assessment needs no
     // second one (0.16 s on the 2.2M-tet cube at -qualityTarget 35).

@@ -193,10 +193,14 @@ class QualityStage(unittest.TestCase):
         self.assertIsNotNone(m, out)
         self.assertAlmostEqual(float(m.group(2)), off_res["maxNonOrth"], delta=0.05)
         self.assertNotIn("quality:", off)
+        self.assert_same_topology(mesh, off_mesh)
+
+    def assert_same_topology(self, mesh, other):
+        """The same cells, faces (point for point), points and patches: only points moved."""
         self.assertEqual((mesh.nCells, mesh.nFaces, len(mesh.points)),
-                         (off_mesh.nCells, off_mesh.nFaces, len(off_mesh.points)))
-        self.assertEqual(mesh.patches, off_mesh.patches)
-        self.assertTrue(np.array_equal(mesh.values, off_mesh.values))
+                         (other.nCells, other.nFaces, len(other.points)))
+        self.assertEqual(mesh.patches, other.patches)
+        self.assertTrue(np.array_equal(mesh.values, other.values))
 
     @staticmethod
     def flatness(mesh):
@@ -245,10 +249,7 @@ class QualityStage(unittest.TestCase):
         self.assertIsNotNone(m, out)
         self.assertAlmostEqual(float(m.group(3)), res["avgNonOrth"], delta=0.01)
         self.assertNotIn("orthogonalised:", default)
-        self.assertEqual((mesh.nCells, mesh.nFaces, len(mesh.points)),
-                         (default_mesh.nCells, default_mesh.nFaces, len(default_mesh.points)))
-        self.assertEqual(mesh.patches, default_mesh.patches)
-        self.assertTrue(np.array_equal(mesh.values, default_mesh.values))
+        self.assert_same_topology(mesh, default_mesh)
         rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
         one = sweep.fresh(os.path.join(sweep.CASES, mesh_id, "orthogonal_1thread"))
         p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", one,
