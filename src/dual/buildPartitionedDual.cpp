@@ -582,12 +582,6 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
     report.setFigures(*relaxed.finishedMesh);
 }
 
-// The quality stage, on a valid dual: the points of the cells with a face above the target moved as
-// the repair's relaxation moves them (relaxFailingCells, which never lifts a face above the worst
-// it found nor turns a pyramid), with the target as its limit. Valid cells stay valid. Only
-// the points inside the volume move: the boundary's (central points of its faces, which must
-// stay inside their triangles) and the interfaces' stay, and so do the regions' own meshes
-// (whose kept cells relaxAndAssess does not know).
 // The limits the quality stage works to: the target, and skewness scaled as the repair scales
 // it (its limit worth the angle limit), not to the target: the search lets a face rise to the
 // worst score around it, which would otherwise let skewness rise past its limit beside a face
@@ -642,6 +636,16 @@ void orthogonalise(PartitionedDual& out, const DualOptions& options, DualReport&
     if (report.orthogonalisedPoints > 0) assessInto(out.mesh, options.limits, report);
 }
 
+// The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,
+// toward orthogonal faces (orthogonalise): surface points too, within their plane or line,
+// which pointFreedoms gives only where the surface faces through the point lie in it, so a
+// boundary face's centre that leaves its primal triangle stays on the primal's flat surface.
+// Then the points of the cells with a face above the target, moved as the repair's relaxation
+// moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
+// pyramid), with the target as its limit. Valid cells stay valid. There only the points inside
+// the volume move: the boundary's (central points of its faces, kept inside their triangles,
+// which the tests check) and the interfaces' stay, and so do the regions' own meshes (whose
+// kept cells relaxAndAssess does not know).
 void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport& report)
 {
     report.maxNonOrthogonalityBeforeQuality = report.maxNonOrthogonality;
