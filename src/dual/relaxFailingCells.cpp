@@ -199,6 +199,9 @@ class PointMover
         }
         const ScoreFloor allowed(std::max(worstBefore, limits_.maxNonOrthogonality));
         const Vec3 start = mesh_.points[p];
+        centresBefore_.clear();
+        for (label c : cells_) centresBefore_.push_back(g_.cellCentres[c]);
+        markFacesOfPoint(p);
         for (double fraction : {1.0, 0.5})
         {
             moveTo(p, start + fraction * move);
@@ -213,6 +216,19 @@ class PointMover
         moveTo(p, start);
         refreshStale();
         return false;
+    }
+
+    // faceOfMovedPoint_: for each face of the patch (faces_, ascending), whether p is on it.
+    void markFacesOfPoint(label p)
+    {
+        const auto atP = facesAt(p);
+        faceOfMovedPoint_.assign(faces_.size(), 0);
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < faces_.size() && k < atP.size(); ++i)
+        {
+            while (k < atP.size() && atP[k] < faces_[i]) ++k;
+            if (k < atP.size() && atP[k] == faces_[i]) faceOfMovedPoint_[i] = 1;
+        }
     }
 
     // orthogonalise's record of every face's figures, made from the geometry as it is (up to
@@ -545,6 +561,10 @@ class PointMover
     {
         bool tetsPositive;
         double flatness;
+        // The lowest height of the face-tet apexes, the owner's and the neighbour's centre,
+        // over their triangles (a lower bound where orthogonalise kept it without recomputing):
+        // a centre that moves by less leaves every tet positive.
+        double ownerHeight = 0, neighbourHeight = 0;
     };
 
     // A face's figures as orthogonalise reads them: its misalignment (misalignmentOf), score
@@ -565,18 +585,52 @@ class PointMover
         const auto face = mesh_.faces[f];
         bool positive = true;
         double sumOfAreas = 0;
+        double ownerHeight = std::numeric_limits<double>::infinity();
+        double neighbourHeight = internal ? ownerHeight : 0;
         for (std::size_t i = 0; i < face.size(); ++i)
         {
             const Vec3& a = mesh_.points[face[i]];
             const Vec3& b = mesh_.points[face[(i + 1) % face.size()]];
             const Vec3 triangle = cross(a - xf, b - xf);
-            sumOfAreas += mag(triangle);
-            if (!(dot(triangle, towardOwner) > 0)) positive = false;
-            if (internal && !(dot(triangle, towardNeighbour) > 0)) positive = false;
+            const double twiceArea = mag(triangle);
+            sumOfAreas += twiceArea;
+            const double towardOwnerHeight = dot(triangle, towardOwner);
+            if (!(towardOwnerHeight > 0)) positive = false;
+            ownerHeight = std::min(ownerHeight, twiceArea > 0 ? towardOwnerHeight / twiceArea : 0);
+            if (!internal) continue;
+            const double towardNeighbourHeight = dot(triangle, towardNeighbour);
+            if (!(towardNeighbourHeight > 0)) positive = false;
+            neighbourHeight =
+                std::min(neighbourHeight, twiceArea > 0 ? towardNeighbourHeight / twiceArea : 0);
         }
         // The cross products are twice the triangles' areas; faceAreas holds the area itself.
         const double flatness = sumOfAreas > 0 ? 2 * mag(g_.faceAreas[f]) / sumOfAreas : 0;
-        return {positive, flatness};
+        return {positive, flatness, ownerHeight, neighbourHeight};
+    }
+
+    // The soundness of the patch's face i after orthogonalise's trial move, from its record
+    // where that settles it: a face away from the moved point keeps its points, so its
+    // flatness, and its tets stay positive if neither centre moved as far as their heights.
+    // The same verdicts as soundnessOf, which the others get.
+    Soundness soundnessAfterMove(std::size_t i) const
+    {
+        const label f = faces_[i];
+        const Soundness& before = soundBefore_[i];
+        if (faceOfMovedPoint_[i] || !before.tetsPositive) return soundnessOf(f);
+        const double ownerHeight = before.ownerHeight - centreShift(mesh_.owner[f]);
+        const double neighbourHeight =
+            f < mesh_.nInternalFaces() ? before.neighbourHeight - centreShift(mesh_.neighbour[f])
+                                       : 1;
+        if (!(ownerHeight > 0 && neighbourHeight > 0)) return soundnessOf(f);
+        return {true, before.flatness, ownerHeight, neighbourHeight};
+    }
+
+    // How far cell c's centre moved in the trial (0 outside the patch's cells).
+    double centreShift(label c) const
+    {
+        const auto at = std::lower_bound(cells_.begin(), cells_.end(), c);
+        if (at == cells_.end() || *at != c) return 0;
+        return mag(g_.cellCentres[c] - centresBefore_[at - cells_.begin()]);
     }
 
     void recordSoundness()
@@ -594,7 +648,7 @@ class PointMover
         {
             const label f = faces_[i];
             refreshAround(f);
-            const Soundness now = soundnessOf(f);
+            const Soundness now = record ? soundnessAfterMove(i) : soundnessOf(f);
             if (record) (*record)[i].soundness = now;
             const Soundness& before = soundBefore_[i];
             if (before.tetsPositive && !now.tetsPositive) return false;
@@ -718,6 +772,8 @@ class PointMover
     std::vector<FaceCorner> faceCorners_;   // orthogonalise's
     std::vector<FaceFigures> figures_;      // (nFaces) orthogonalise's record (recordFaceFigures)
     std::vector<FaceFigures> trialFigures_; // (faces_) a trial's
+    std::vector<Vec3> centresBefore_;       // (cells_) before orthogonalise's trials
+    Mask faceOfMovedPoint_;                 // (faces_) markFacesOfPoint
     std::vector<Soundness> soundBefore_;    // (faces_) at the start of the point's search
     std::vector<label> rowOfPoint_;         // (nPoints) pointsPrepared_'s row in facesOfPoints_
     std::vector<label> pointsPrepared_;
