@@ -32,11 +32,6 @@ struct CellQuality
 // Assesses every cell of `mesh` (geometry from its cached OpenFOAM-formula centres/areas).
 CellQuality assessCells(const PolyMesh& mesh, const QualityLimits& limits);
 
-// checkMesh's average non-orthogonality (degrees): the arc cosine of the mean cosine over the
-// internal faces (so nearer the root mean square of the angles than their mean); 0 without
-// internal faces. Summed in face order: the same figure on any thread count.
-double averageNonOrthogonality(const PolyMesh& mesh);
-
 struct RelaxReport
 {
     label movedPoints = 0;        // of which

@@ -83,20 +83,4 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
     return q;
 }
 
-double averageNonOrthogonality(const PolyMesh& m)
-{
-    const label nInternal = m.nInternalFaces();
-    if (nInternal == 0) return 0;
-    const auto& S = m.faceAreas();
-    const auto& C = m.cellCentres();
-    double sumOfCosines = 0;
-    for (label f = 0; f < nInternal; ++f)
-    {
-        const Vec3 d = C[m.neighbour[f]] - C[m.owner[f]];
-        sumOfCosines += dot(d, S[f]) / (mag(d) * mag(S[f]) + ROOTVSMALL);
-    }
-    const double meanCosine = std::clamp(sumOfCosines / static_cast<double>(nInternal), -1.0, 1.0);
-    return std::acos(meanCosine) * 180.0 / std::numbers::pi;
-}
-
 } // namespace pd

@@ -1,5 +1,6 @@
 #include "dual/PartitionedDual.hpp"
 
+#include "check/checks.hpp"
 #include "core/Assert.hpp"
 
 #include "core/Profile.hpp"
@@ -582,6 +583,19 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
     report.setFigures(*relaxed.finishedMesh);
 }
 
+// Whether the quality stage has a target: above 0 and below the repair's limit.
+bool qualityTargetOn(const DualOptions& options)
+{
+    return options.qualityTarget > 0 && options.qualityTarget < options.limits.maxNonOrthogonality;
+}
+
+// checkMesh's average non-orthogonality (degrees): the arc cosine of the mean cosine over the
+// internal faces, nearer the root mean square of the angles than their mean.
+double averageNonOrthogonality(const PolyMesh& mesh)
+{
+    return check::checkNonOrthogonality(mesh).averageDegrees;
+}
+
 // The limits the quality stage works to: the target, and skewness scaled as the repair scales
 // it (its limit worth the angle limit), not to the target: the search lets a face rise to the
 // worst score around it, which would otherwise let skewness rise past its limit beside a face
@@ -589,9 +603,7 @@ void relaxAndAssess(PartitionedDual& out, const QualityLimits& limits, DualRepor
 QualityLimits qualityStageLimits(const DualOptions& options)
 {
     QualityLimits target = options.limits;
-    const bool targetOn =
-        options.qualityTarget > 0 && options.qualityTarget < options.limits.maxNonOrthogonality;
-    if (!targetOn) return target;
+    if (!qualityTargetOn(options)) return target;
     target.maxNonOrthogonality = options.qualityTarget;
     target.maxSkewness =
         options.limits.maxSkewness * options.qualityTarget / options.limits.maxNonOrthogonality;
@@ -654,8 +666,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     // dominate the search (a NETGEN prism shell dualled whole went from 147 to 174 deg).
     if (report.badCellsAfterRepair > 0 || !options.relax) return;
     if (options.orthogonalSweeps > 0) orthogonalise(out, options, report);
-    if (options.qualitySweeps < 1 || !(options.qualityTarget > 0) ||
-        !(options.qualityTarget < options.limits.maxNonOrthogonality) ||
+    if (options.qualitySweeps < 1 || !qualityTargetOn(options) ||
         !(report.maxNonOrthogonality > options.qualityTarget))
         return;
     PD_PROFILE("quality");

@@ -240,7 +240,7 @@ class PointMover
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
         for (label f = 0; f < nFaces; ++f)
             figures_[f] = {misalignmentOf(f), faceScore(mesh_, g_, limits_, f, margin_),
-                           soundnessOf(f)};
+                           soundnessOf(f, true)};
     }
 
   private:
@@ -576,7 +576,9 @@ class PointMover
         Soundness soundness;
     };
 
-    Soundness soundnessOf(label f) const
+    // With `heights`, the tets' heights too (what orthogonalise's records keep; the target's
+    // search does not read them).
+    Soundness soundnessOf(label f, bool heights = false) const
     {
         const Vec3& xf = g_.faceCentres[f];
         const Vec3 towardOwner = xf - g_.cellCentres[mesh_.owner[f]];
@@ -596,12 +598,15 @@ class PointMover
             sumOfAreas += twiceArea;
             const double towardOwnerHeight = dot(triangle, towardOwner);
             if (!(towardOwnerHeight > 0)) positive = false;
-            ownerHeight = std::min(ownerHeight, twiceArea > 0 ? towardOwnerHeight / twiceArea : 0);
+            if (heights)
+                ownerHeight =
+                    std::min(ownerHeight, twiceArea > 0 ? towardOwnerHeight / twiceArea : 0);
             if (!internal) continue;
             const double towardNeighbourHeight = dot(triangle, towardNeighbour);
             if (!(towardNeighbourHeight > 0)) positive = false;
-            neighbourHeight =
-                std::min(neighbourHeight, twiceArea > 0 ? towardNeighbourHeight / twiceArea : 0);
+            if (heights)
+                neighbourHeight = std::min(neighbourHeight,
+                                           twiceArea > 0 ? towardNeighbourHeight / twiceArea : 0);
         }
         // The cross products are twice the triangles' areas; faceAreas holds the area itself.
         const double flatness = sumOfAreas > 0 ? 2 * mag(g_.faceAreas[f]) / sumOfAreas : 0;
@@ -616,12 +621,12 @@ class PointMover
     {
         const label f = faces_[i];
         const Soundness& before = soundBefore_[i];
-        if (faceOfMovedPoint_[i] || !before.tetsPositive) return soundnessOf(f);
+        if (faceOfMovedPoint_[i] || !before.tetsPositive) return soundnessOf(f, true);
         const double ownerHeight = before.ownerHeight - centreShift(mesh_.owner[f]);
         const double neighbourHeight =
             f < mesh_.nInternalFaces() ? before.neighbourHeight - centreShift(mesh_.neighbour[f])
                                        : 1;
-        if (!(ownerHeight > 0 && neighbourHeight > 0)) return soundnessOf(f);
+        if (!(ownerHeight > 0 && neighbourHeight > 0)) return soundnessOf(f, true);
         return {true, before.flatness, ownerHeight, neighbourHeight};
     }
 

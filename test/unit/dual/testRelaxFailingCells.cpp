@@ -28,6 +28,12 @@ PolyMesh blockWithPushedCentre()
     return blockWithPushedPoint({0.5, 0.5, 0.5}, {0.7, 0.65, 0.6});
 }
 
+// checkMesh's average non-orthogonality.
+double averageNonOrthogonality(const PolyMesh& m)
+{
+    return check::checkNonOrthogonality(m).averageDegrees;
+}
+
 label countOf(const PointFreedoms& freedom, PointFreedom::Kind kind)
 {
     label n = 0;
@@ -180,17 +186,6 @@ TEST(relaxFailingCells, keepsTheFaceZonesPoints)
     const PointFreedoms freedom = pointFreedoms(m);
     EXPECT_EQ(countOf(freedom, PointFreedom::fixed), m.nPoints());
     EXPECT_EQ(relaxFailingCells(m, freedom, {10, 4}).movedPoints, 0);
-}
-
-// checkMesh's average: 0 on the block as it comes, checkNonOrthogonality's figure once its
-// centre is pushed.
-TEST(averageNonOrthogonality, isCheckMeshs)
-{
-    EXPECT_NEAR(averageNonOrthogonality(test::hexBlock(2)), 0, 1e-6);
-    const PolyMesh m = blockWithPushedCentre();
-    const double average = averageNonOrthogonality(m);
-    EXPECT_GT(average, 1);
-    EXPECT_NEAR(average, check::checkNonOrthogonality(m).averageDegrees, 1e-9);
 }
 
 // The pushed centre goes back toward the point equidistant from the eight cells' centres
