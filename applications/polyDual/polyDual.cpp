@@ -378,25 +378,25 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
     dualOptions.qualityTarget = s.qualityTarget;
     dualOptions.qualitySweeps = s.qualitySweeps;
     dualOptions.orthogonalSweeps = s.orthogonalSweeps;
-    {
-        PartitionOptions partition;
-        partition.regions = s.regionsMode != "ignore";
-        partition.split = s.regionsMode == "split";
-        partition.baffles = s.baffles;
-        partition.keep = keepShapes(s.keep);
-        PartitionedDual parts =
-            buildPartitionedDual(primal, dualOptions, out.dualReport, partition);
-        out.mesh = std::move(parts.mesh);
-        out.regionMeshes = std::move(parts.regionMeshes);
-        out.regionMeshNames = std::move(parts.regionNames);
-        out.partitionNotes = std::move(parts.notes);
-        if (parts.keepIgnored && !s.quiet)
-            fmt::print("  note: -regions split dualises every cell: the prisms and hexes are not "
-                       "kept\n");
-    }
+    PartitionOptions partition;
+    partition.regions = s.regionsMode != "ignore";
+    partition.split = s.regionsMode == "split";
+    partition.baffles = s.baffles;
+    partition.keep = keepShapes(s.keep);
+    PartitionedDual parts =
+        buildValidPartitionedDual(primal, dualOptions, out.dualReport, partition);
     primalCounts.edges = out.dualReport.primalEdges > 0 ? out.dualReport.primalEdges
                                                         : static_cast<long>(primal.edges().size());
+    // The quality stage's work comes on top of the dual's: the primal goes first.
     primal = PolyMesh{};
+    improveQuality(parts, dualOptions, out.dualReport);
+    out.mesh = std::move(parts.mesh);
+    out.regionMeshes = std::move(parts.regionMeshes);
+    out.regionMeshNames = std::move(parts.regionNames);
+    out.partitionNotes = std::move(parts.notes);
+    if (parts.keepIgnored && !s.quiet)
+        fmt::print("  note: -regions split dualises every cell: the prisms and hexes are not "
+                   "kept\n");
     return out;
 }
 

@@ -34,13 +34,33 @@ struct PartitionedDual
 {
     PolyMesh mesh;
     std::vector<PolyMesh> regionMeshes;
+    // (regionMeshes) for each region mesh point, the mesh's point it is (followFinishedMesh)
+    std::vector<std::vector<label>> regionMeshPoints;
     std::vector<std::string> regionNames;
     std::vector<std::string> notes;
     std::vector<label> keptCells; // (nKept) the mesh's cells kept from the primal, ascending
     bool keepIgnored = false;     // cells of the kept shapes dualled all the same (`split`)
 };
 
+// The regions' own meshes (-regions split) given the finished mesh's points: where the repair
+// or the quality stage moved points of the mesh, interface points within the interface too,
+// the regions take the same moves, so their cells are the mesh's and the two sides of each
+// interface still match. Returns how many region points changed.
+label followFinishedMesh(PartitionedDual& out);
+
+// The dual polyDual writes: buildValidPartitionedDual, then improveQuality.
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition);
+
+// The valid dual, before the quality stage: for a caller that frees the primal before
+// improveQuality (the primal's arrays are a fifth of the 2.2M-tet cube's peak memory, and the
+// quality stage's work comes on top of what is left).
+PartitionedDual buildValidPartitionedDual(const PolyMesh& primal, const DualOptions& options,
+                                          DualReport& report, const PartitionOptions& partition);
+
+// The quality stage (DualOptions::orthogonalSweeps, qualityTarget) on a valid dual's written
+// meshes: the finished mesh, or with -regions split the regions' own; the report's figures
+// become theirs.
+void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport& report);
 
 } // namespace pd

@@ -10,6 +10,8 @@
 //                 "<a>_to_<b>" = the interface faces, flipMap false where the normal runs a -> b
 //   regions       (nRegions) each region's own dual, interfaces as patch pairs
 //                 "<a>_to_<b>" / "<b>_to_<a>" (kept only when asked for)
+//   mergedPoints  (nRegions) with regions: (the region's nPoints) the merged mesh's point each
+//                 region point is, so that a region can follow the merged mesh's moves
 #include "dual/DualMesh.hpp"
 
 #include "core/Mask.hpp"
@@ -24,6 +26,7 @@ struct RegionDual
 {
     PolyMesh merged;
     std::vector<PolyMesh> regions;
+    std::vector<std::vector<label>> mergedPoints;
     std::vector<std::string> names;
 };
 

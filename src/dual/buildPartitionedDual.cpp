@@ -11,7 +11,9 @@
 
 #include "core/Mask.hpp"
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <omp.h>
 #include <optional>
@@ -399,6 +401,7 @@ PartitionedDual dualOfSeveralParts(const PolyMesh& primal, const DualOptions& op
     if (partition.split)
     {
         out.regionMeshes = std::move(joined.regions);
+        out.regionMeshPoints = std::move(joined.mergedPoints);
         out.regionNames = partNames;
     }
 
@@ -553,6 +556,10 @@ RelaxedPoints relaxPoints(PartitionedDual& out, const RelaxRun& run)
         relaxed.moved.movedSurfacePoints += moved.movedSurfacePoints;
     };
     add(relaxMesh(out.mesh, out.keptCells, run, relaxed.finishedMesh));
+    // The regions take the mesh's moves first: their own relaxation holds the interfaces'
+    // points, which the mesh's may move within the interface (sliced_9_s3's mesh mended by
+    // moving 77 boundary and interface points; one region left at 131 deg on its own).
+    followFinishedMesh(out);
     // The regions' own meshes are those of -regions split, which ignores -keep: no kept cells
     // to hold there.
     PD_ASSERT(out.regionMeshes.empty() || out.keptCells.empty());
@@ -566,10 +573,30 @@ RelaxedPoints relaxPoints(PartitionedDual& out, const RelaxRun& run)
     return relaxed;
 }
 
-// The report's figures of the finished mesh, anew.
-void assessInto(const PolyMesh& mesh, const QualityLimits& limits, DualReport& report)
+// The meshes a run writes: the regions' own with -regions split (each its interfaces as
+// patches), else the finished mesh. What the quality stage improves and reports.
+std::vector<PolyMesh*> writtenMeshes(PartitionedDual& out)
 {
-    report.setFigures(assessCells(mesh, limits));
+    std::vector<PolyMesh*> meshes;
+    if (out.regionMeshes.empty()) meshes.push_back(&out.mesh);
+    for (PolyMesh& region : out.regionMeshes) meshes.push_back(&region);
+    return meshes;
+}
+
+// The report's figures of the written meshes, anew: their failing cells together, their worst
+// non-orthogonality and skewness.
+void assessInto(const std::vector<PolyMesh*>& meshes, const QualityLimits& limits,
+                DualReport& report)
+{
+    CellQuality all;
+    for (const PolyMesh* mesh : meshes)
+    {
+        const CellQuality quality = assessCells(*mesh, limits);
+        all.nBad += quality.nBad;
+        all.maxNonOrthogonality = std::max(all.maxNonOrthogonality, quality.maxNonOrthogonality);
+        all.maxSkewness = std::max(all.maxSkewness, quality.maxSkewness);
+    }
+    report.setFigures(all);
 }
 
 // The repair's final stage on the cells that still fail (the caller knows some do), then the
@@ -590,10 +617,22 @@ bool qualityTargetOn(const DualOptions& options)
 }
 
 // checkMesh's average non-orthogonality (degrees): the arc cosine of the mean cosine over the
-// internal faces, nearer the root mean square of the angles than their mean.
-double averageNonOrthogonality(const PolyMesh& mesh)
+// internal faces, nearer the root mean square of the angles than their mean; of several
+// meshes, over all their internal faces.
+double averageNonOrthogonality(const std::vector<PolyMesh*>& meshes)
 {
-    return check::checkNonOrthogonality(mesh).averageDegrees;
+    double sumOfCosines = 0;
+    label nFaces = 0;
+    for (const PolyMesh* mesh : meshes)
+    {
+        const check::NonOrthogonalityReport figures = check::checkNonOrthogonality(*mesh);
+        sumOfCosines += static_cast<double>(figures.nInternalFaces) *
+                        std::cos(figures.averageDegrees * std::numbers::pi / 180);
+        nFaces += figures.nInternalFaces;
+    }
+    if (nFaces == 0) return 0;
+    return std::acos(std::clamp(sumOfCosines / static_cast<double>(nFaces), -1.0, 1.0)) * 180 /
+           std::numbers::pi;
 }
 
 // The limits the quality stage works to: the target, and skewness scaled as the repair scales
@@ -632,58 +671,20 @@ label orthogonaliseMesh(PolyMesh& mesh, const std::vector<label>& keptCells,
     return orthogonalisePoints(mesh, freedom, target, sweeps).movedPoints;
 }
 
-// Every point that may move, on the finished mesh and on the regions' own meshes (each its
-// interfaces' points fixed, as mapped patches' points are), moved toward orthogonal faces.
-void orthogonalise(PartitionedDual& out, const DualOptions& options, DualReport& report)
+// Every point of the finished mesh that may move, moved toward orthogonal faces; with
+// -regions split the regions' meshes follow it. The average before and after is that of the
+// written meshes.
+void orthogonalise(PartitionedDual& out, const std::vector<PolyMesh*>& written,
+                   const DualOptions& options, DualReport& report)
 {
     PD_PROFILE("orthogonalise");
     const QualityLimits target = qualityStageLimits(options);
-    report.averageNonOrthogonalityBeforeQuality = averageNonOrthogonality(out.mesh);
+    report.averageNonOrthogonalityBeforeQuality = averageNonOrthogonality(written);
     report.orthogonalisedPoints =
         orthogonaliseMesh(out.mesh, out.keptCells, target, options.orthogonalSweeps);
-    for (PolyMesh& region : out.regionMeshes)
-        report.orthogonalisedPoints +=
-            orthogonaliseMesh(region, {}, target, options.orthogonalSweeps);
-    report.averageNonOrthogonality = averageNonOrthogonality(out.mesh);
-    if (report.orthogonalisedPoints > 0) assessInto(out.mesh, options.limits, report);
-}
-
-// The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,
-// toward orthogonal faces (orthogonalise): surface points too, within their plane or line,
-// which pointFreedoms gives only where the surface faces through the point lie in it, so a
-// boundary face's centre that leaves its primal triangle stays on the primal's flat surface.
-// Then the points of the cells with a face above the target, moved as the repair's relaxation
-// moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
-// pyramid), with the target as its limit. Valid cells stay valid. There only the points inside
-// the volume move: the boundary's (central points of its faces, kept inside their triangles,
-// which the tests check) and the interfaces' stay, and so do the regions' own meshes (whose
-// kept cells relaxAndAssess does not know).
-void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport& report)
-{
-    report.maxNonOrthogonalityBeforeQuality = report.maxNonOrthogonality;
-    report.maxSkewnessBeforeQuality = report.maxSkewness;
-    // Validity first: on a dual whose cells still fail, the faces above the limit would
-    // dominate the search (a NETGEN prism shell dualled whole went from 147 to 174 deg).
-    if (report.badCellsAfterRepair > 0 || !options.relax) return;
-    if (options.orthogonalSweeps > 0) orthogonalise(out, options, report);
-    if (options.qualitySweeps < 1 || !qualityTargetOn(options) ||
-        !(report.maxNonOrthogonality > options.qualityTarget))
-        return;
-    PD_PROFILE("quality");
-    const QualityLimits target = qualityStageLimits(options);
-    const RelaxRun run{.relaxTo = target,
-                       .maxSweeps = options.qualitySweeps,
-                       .surfacePointsToo = false,
-                       .regionMeshesToo = false,
-                       .keepFacesSound = true,
-                       .bestWhereCellsStillFail = false};
-    const RelaxReport moved = relaxPoints(out, run).moved;
-    report.qualityMovedPoints = moved.movedPoints;
-    // Nothing moved: the figures, assessed on this mesh by the repair, stand.
-    if (moved.movedPoints == 0) return;
-    assessInto(out.mesh, options.limits, report);
-    if (options.orthogonalSweeps > 0)
-        report.averageNonOrthogonality = averageNonOrthogonality(out.mesh);
+    followFinishedMesh(out);
+    report.averageNonOrthogonality = averageNonOrthogonality(written);
+    if (report.orthogonalisedPoints > 0) assessInto(written, options.limits, report);
 }
 
 } // namespace
@@ -884,8 +885,8 @@ void keepPrimalCellsWhereTheDualFails(const PolyMesh& primal, const DualOptions&
 // the cells its predecessor left failing, the dual with the fewest failing taken (NETGEN's
 // layers over a cube-shaped hole, the layer's thin tets dualled: 8 and 3 cells failing at two
 // sizes; none with the cells round 6 and 5 points kept, the second at the second attempt).
-PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
-                                     DualReport& report, const PartitionOptions& partition)
+PartitionedDual buildValidPartitionedDual(const PolyMesh& primal, const DualOptions& options,
+                                          DualReport& report, const PartitionOptions& partition)
 {
     const DualReport fresh = report;
     PartitionedDual out = validPartitionedDual(primal, options, report, partition);
@@ -904,6 +905,78 @@ PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& 
     }
     if (options.repair && !partition.split && partition.keep.any())
         keepPrimalCellsWhereTheDualFails(primal, options, chosen, fresh, out, report);
+    return out;
+}
+
+label followFinishedMesh(PartitionedDual& out)
+{
+    label changed = 0;
+    for (std::size_t r = 0; r < out.regionMeshes.size(); ++r)
+    {
+        PolyMesh& region = out.regionMeshes[r];
+        const std::vector<label>& meshPoint = out.regionMeshPoints[r];
+        PD_ASSERT(static_cast<label>(meshPoint.size()) == region.nPoints());
+        label changedHere = 0;
+        for (label p = 0; p < region.nPoints(); ++p)
+        {
+            PD_ASSERT(meshPoint[p] >= 0 && meshPoint[p] < out.mesh.nPoints());
+            const Vec3& x = out.mesh.points[meshPoint[p]];
+            if (region.points[p] == x) continue;
+            region.points[p] = x;
+            ++changedHere;
+        }
+        if (changedHere > 0) region.clearDerived();
+        changed += changedHere;
+    }
+    return changed;
+}
+
+// The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,
+// toward orthogonal faces (orthogonalise): surface points too, within their plane or line,
+// which pointFreedoms gives only where the surface faces through the point lie in it, so a
+// boundary face's centre that leaves its primal triangle stays on the primal's flat surface.
+// Then the points of the cells with a face above the target, moved as the repair's relaxation
+// moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
+// pyramid), with the target as its limit. Valid cells stay valid. There only the points inside
+// the volume move: the boundary's (central points of its faces, kept inside their triangles,
+// which the tests check) and the interfaces' stay. With -regions split the stage moves the
+// finished mesh and the regions' meshes, which are what is written, follow it
+// (followFinishedMesh); the report's figures are then theirs: the worst over the regions, the
+// average over all their internal faces.
+void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport& report)
+{
+    const std::vector<PolyMesh*> written = writtenMeshes(out);
+    if (!out.regionMeshes.empty()) assessInto(written, options.limits, report);
+    report.maxNonOrthogonalityBeforeQuality = report.maxNonOrthogonality;
+    report.maxSkewnessBeforeQuality = report.maxSkewness;
+    // Validity first: on a dual whose cells still fail, the faces above the limit would
+    // dominate the search (a NETGEN prism shell dualled whole went from 147 to 174 deg).
+    if (report.badCellsAfterRepair > 0 || !options.relax) return;
+    if (options.orthogonalSweeps > 0) orthogonalise(out, written, options, report);
+    if (options.qualitySweeps < 1 || !qualityTargetOn(options) ||
+        !(report.maxNonOrthogonality > options.qualityTarget))
+        return;
+    PD_PROFILE("quality");
+    const QualityLimits target = qualityStageLimits(options);
+    const RelaxRun run{.relaxTo = target,
+                       .maxSweeps = options.qualitySweeps,
+                       .surfacePointsToo = false,
+                       .regionMeshesToo = false,
+                       .keepFacesSound = true,
+                       .bestWhereCellsStillFail = false};
+    const RelaxReport moved = relaxPoints(out, run).moved;
+    report.qualityMovedPoints = moved.movedPoints;
+    // Nothing moved: the figures, assessed on this mesh by the repair, stand.
+    if (moved.movedPoints == 0) return;
+    assessInto(written, options.limits, report);
+    if (options.orthogonalSweeps > 0)
+        report.averageNonOrthogonality = averageNonOrthogonality(written);
+}
+
+PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
+                                     DualReport& report, const PartitionOptions& partition)
+{
+    PartitionedDual out = buildValidPartitionedDual(primal, options, report, partition);
     improveQuality(out, options, report);
     return out;
 }

@@ -382,6 +382,7 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
     std::map<std::vector<label>, PendingFace> pending;
     std::vector<label> cellStart{0};
     out.regions.resize(keepRegionMeshes ? nRegions : 0);
+    out.mergedPoints.resize(out.regions.size());
 
     for (label r = 0; r < nRegions; ++r)
     {
@@ -418,7 +419,11 @@ RegionDual joinRegionDuals(const PolyMesh& primal, const std::vector<label>& cel
         const label offset = cellStart.back();
         appendRegionFaces(dual, sub, mergedPoint, offset, set, pending);
         cellStart.push_back(offset + dual.nCells());
-        if (keepRegionMeshes) out.regions[r] = regionMeshOnItsOwn(std::move(dual), sub, names, r);
+        if (keepRegionMeshes)
+        {
+            out.regions[r] = regionMeshOnItsOwn(std::move(dual), sub, names, r);
+            out.mergedPoints[r] = mergedPoint;
+        }
     }
     if (!pending.empty())
         throw std::logic_error("region dual: " + std::to_string(pending.size()) +

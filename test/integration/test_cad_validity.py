@@ -124,6 +124,33 @@ class RelaxationAlone(unittest.TestCase):
         res = self.run_case(ExitStatus.MESH, "-maxNonOrthogonality", "20")
         self.assertLess(res["maxNonOrth"], 20)
 
+    def test_sliced_part_split_into_regions(self):
+        """With -regions split each region's mesh takes the relaxation's moves of the joined
+        mesh, interface points within the interface too (followFinishedMesh): every region
+        passes checkMesh, and each region's points are the joined dual's (the same run with
+        -regions zones). On their own, with their interface points held, piece1's cells stayed
+        at 131 deg (Failed 2 mesh checks) while the summary said 0 cells still fail."""
+        mesh_id = "sliced_9_s3"
+        rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
+        case = sweep.fresh(os.path.join(sweep.CASES, mesh_id, "relaxed_split"))
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case,
+                            "-regions", "split"], capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stdout[-800:] + p.stderr[-500:])
+        self.assertRegex(p.stdout, r"relaxed: [1-9]\d* dual points")
+        joined_case = sweep.fresh(os.path.join(sweep.CASES, mesh_id, "relaxed_zones"))
+        subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", joined_case],
+                       capture_output=True, text=True, timeout=600, check=True)
+        joined = {tuple(x) for x in np.round(t.PolyMeshData(joined_case).points, 12)}
+        regions = sorted(r for r in os.listdir(os.path.join(case, "constant"))
+                         if os.path.isdir(os.path.join(case, "constant", r, "polyMesh")))
+        self.assertEqual(len(regions), 4, regions)
+        for r in regions:
+            c = t.checkMesh(case, "-region", r)
+            self.assertTrue(c["ok"], "region %s: %s" % (r, c["text"][-1500:]))
+            self.assertLess(c["maxNonOrth"], sweep.NONORTH_LIMIT, r)
+            points = np.round(t.PolyMeshData(case, r).points, 12)
+            self.assertTrue(all(tuple(x) in joined for x in points), r)
+
 
 def check_seed19_mesh(case, mesh_id):
     """Meshes `mesh_id` of the fresh draw of base seed 19 and checks, in the unittest `case`,
@@ -261,6 +288,66 @@ class QualityStage(unittest.TestCase):
             with open(os.path.join(one, "constant", "polyMesh", name), "rb") as a, \
                     open(os.path.join(two, "constant", "polyMesh", name), "rb") as b:
                 self.assertEqual(a.read(), b.read(), name)
+
+
+class QualityStageSplitRegions(unittest.TestCase):
+    """With -regions split the regions' own meshes are written, so the quality stage moves
+    their points and the summary gives their figures. On fragments_2_s0 (three bodies sharing
+    faces) at -qualityTarget 35, checkMesh finds every region's maximum at or below 35 deg (the
+    stage once moved only the merged mesh, which is not written: the regions stayed at up to
+    37.8 deg while the summary said 34.3), and the summary's maximum non-orthogonality and
+    skewness are the worst checkMesh finds over the regions; with -orthogonalSweeps 1 every
+    region's average falls and the summary's average is checkMesh's over all the regions'
+    internal faces (the arc cosine of their mean cosine)."""
+
+    MESH = "fragments_2_s0"
+
+    def run_split(self, name, *options):
+        rec = sweep.mesh_records([self.MESH], "validity-cases")[self.MESH]
+        case = sweep.fresh(os.path.join(sweep.CASES, self.MESH, name))
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case,
+                            "-regions", "split"] + list(options),
+                           capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stdout[-800:] + p.stderr[-500:])
+        regions = sorted(r for r in os.listdir(os.path.join(case, "constant"))
+                         if os.path.isdir(os.path.join(case, "constant", r, "polyMesh")))
+        self.assertEqual(len(regions), 3, regions)
+        checks = {r: t.checkMesh(case, "-region", r) for r in regions}
+        for r, c in checks.items():
+            self.assertTrue(c["ok"], "%s region %s: %s" % (name, r, c["text"][-800:]))
+        return p.stdout, checks
+
+    @staticmethod
+    def summary_figure(pattern, out):
+        m = re.search(pattern, out)
+        return float(m.group(1)) if m else None
+
+    def test_target_moves_the_written_regions(self):
+        off_out, off = self.run_split("split_off", "-qualityTarget", "0")
+        out, on = self.run_split("split_target", "-qualityTarget", "35")
+        self.assertGreater(max(c["maxNonOrth"] for c in off.values()), 35.5)
+        for r, c in on.items():
+            self.assertLessEqual(c["maxNonOrth"], 35.01, r)
+        for checks, text in ((off, off_out), (on, out)):
+            self.assertAlmostEqual(
+                self.summary_figure(r"\n  max non-orthogonality ([\d.]+) deg", text),
+                max(c["maxNonOrth"] for c in checks.values()), delta=0.006)
+            self.assertAlmostEqual(
+                self.summary_figure(r"max skewness ([\d.]+)\n", text),
+                max(c["maxSkewness"] for c in checks.values()), delta=0.0006)
+
+    def test_orthogonalisation_of_the_written_regions(self):
+        _, default = self.run_split("split_default")
+        out, on = self.run_split("split_orthogonal", "-orthogonalSweeps", "1")
+        for r in on:
+            self.assertLess(on[r]["avgNonOrth"], default[r]["avgNonOrth"], r)
+        faces = np.array([on[r]["internalFaces"] for r in sorted(on)], dtype=float)
+        averages = np.radians([on[r]["avgNonOrth"] for r in sorted(on)])
+        combined = np.degrees(np.arccos((faces * np.cos(averages)).sum() / faces.sum()))
+        after = self.summary_figure(r"orthogonalised: \d+ dual points moved in 1 sweep: average "
+                                    r"non-orthogonality [\d.]+ -> ([\d.]+) deg", out)
+        self.assertIsNotNone(after, out)
+        self.assertAlmostEqual(after, combined, delta=0.006)
 
 
 sweep.add_mesh_tests(CadValidity, IDS)
