@@ -115,15 +115,19 @@ class PointMover
     // The points relax may be asked to move next: their faces found (by one pass over the
     // faces, not the whole mesh's pointFaces, which on the 2.2M-tet cube took longer than the
     // quality stage's search and a seventh of its memory).
-    void prepareFor(const std::vector<label>& points)
+    void prepareFor(std::vector<label> points)
     {
         for (label p : pointsPrepared_) rowOfPoint_[p] = NO_INDEX;
-        pointsPrepared_ = points;
-        for (std::size_t i = 0; i < points.size(); ++i)
-            rowOfPoint_[points[i]] = static_cast<label>(i);
-        facesOfPoints_ =
-            invertCompactListFor(mesh_.faces, rowOfPoint_, static_cast<label>(points.size()));
+        pointsPrepared_ = std::move(points);
+        for (std::size_t i = 0; i < pointsPrepared_.size(); ++i)
+            rowOfPoint_[pointsPrepared_[i]] = static_cast<label>(i);
+        facesOfPoints_ = invertCompactListFor(mesh_.faces, rowOfPoint_,
+                                              static_cast<label>(pointsPrepared_.size()));
     }
+
+    // The points prepareFor was given last, in its order (the caller's list moved in, not
+    // copied: all the dual's points for orthogonalise).
+    const std::vector<label>& preparedPoints() const { return pointsPrepared_; }
 
     // Moves point p by compass search, within its freedom, to lower its patch's score; true if
     // it moved.
@@ -559,12 +563,28 @@ class PointMover
     // cells' centres up to date).
     struct Soundness
     {
-        bool tetsPositive;
-        double flatness;
+        Soundness() = default;
+        Soundness(bool positive, double flat, double ownerLowest, double neighbourLowest)
+            : flatness(flat), ownerHeight(lowerBound(ownerLowest)),
+              neighbourHeight(lowerBound(neighbourLowest)), tetsPositive(positive)
+        {
+        }
+        double flatness = 0;
         // The lowest height of the face-tet apexes, the owner's and the neighbour's centre,
-        // over their triangles (a lower bound where orthogonalise kept it without recomputing):
-        // a centre that moves by less leaves every tet positive.
-        double ownerHeight = 0, neighbourHeight = 0;
+        // over their triangles, or less (a lower bound: rounded down to a float, which keeps
+        // orthogonalise's record of every face of the 2.2M-tet cube 21 MB smaller, and where
+        // orthogonalise kept it without recomputing): a centre that moves by less leaves
+        // every tet positive.
+        float ownerHeight = 0, neighbourHeight = 0;
+        bool tetsPositive = false;
+
+        static float lowerBound(double height)
+        {
+            const float rounded = static_cast<float>(height);
+            return static_cast<double>(rounded) > height
+                       ? std::nextafter(rounded, -std::numeric_limits<float>::infinity())
+                       : rounded;
+        }
     };
 
     // A face's figures as orthogonalise reads them: its misalignment (misalignmentOf), score
@@ -816,12 +836,12 @@ RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
     std::vector<label> movable;
     for (label p = 0; p < mesh.nPoints(); ++p)
         if (freedom.kind(p) != PointFreedom::fixed) movable.push_back(p);
-    mover.prepareFor(movable);
+    mover.prepareFor(std::move(movable));
     mover.recordFaceFigures();
     for (int sweep = 0; sweep < sweeps; ++sweep)
     {
         label movedThisSweep = 0;
-        for (label p : movable)
+        for (label p : mover.preparedPoints())
             if (mover.orthogonalise(p, freedom[p])) moved[p] = 1, ++movedThisSweep;
         ++report.sweeps;
         if (movedThisSweep == 0) break;
@@ -878,8 +898,8 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         if (candidates.empty()) break;
         bool any = false;
         PD_PROFILE("move points");
-        mover.prepareFor(candidates);
-        for (label p : candidates)
+        mover.prepareFor(std::move(candidates));
+        for (label p : mover.preparedPoints())
             if (mover.relax(p, freedom[p]))
             {
                 moved[p] = 1;
