@@ -41,9 +41,10 @@ struct ScoreFloor
 // search neither trades one for the other up to its limit, nor stops just below it), and
 // beyond any angle when a pyramid is not positive. A face below `floor` scores `floor`: its
 // callers need only the scores above a margin, and that spares most faces their arc cosine
-// and the walk round their points.
+// and the walk round their points. With `cosineOut`, an internal face's cosine of its
+// non-orthogonality goes there too (as misalignmentOf computes it, bit for bit).
 double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits, label f,
-                 const ScoreFloor& floor)
+                 const ScoreFloor& floor, double* cosineOut = nullptr)
 {
     const label own = mesh.owner[f];
     const Vec3& S = g.faceAreas[f];
@@ -61,6 +62,7 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
         if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) score = 1000;
         d = Cn - g.cellCentres[own];
         const double cosine = dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
+        if (cosineOut) *cosineOut = cosine;
         if (!(cosine > floor.cosine))
             score =
                 std::max(score, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
@@ -212,7 +214,10 @@ class PointMover
             if (foldsSurface(p) || turnsCornersBack()) continue;
             const double after = trialMisalignment(allowed);
             if (!(after < before * (1 - 1e-9))) continue;
-            if (keepFacesSound_ && !facesStaySound(&trialFigures_)) continue;
+            recordCentreShifts();
+            const bool sound = !keepFacesSound_ || facesStaySound(&trialFigures_);
+            clearCentreShifts();
+            if (!sound) continue;
             refreshStale();
             for (std::size_t i = 0; i < faces_.size(); ++i) figures_[faces_[i]] = trialFigures_[i];
             return true;
@@ -241,6 +246,7 @@ class PointMover
     {
         const label nFaces = mesh_.nFaces();
         figures_.resize(static_cast<std::size_t>(nFaces));
+        shiftOfCell_.assign(static_cast<std::size_t>(mesh_.nCells()), 0);
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
         for (label f = 0; f < nFaces; ++f)
             figures_[f] = {misalignmentOf(f), faceScore(mesh_, g_, limits_, f, margin_),
@@ -327,10 +333,12 @@ class PointMover
             const label f = faces_[i];
             refreshAround(f);
             FaceFigures& figures = trialFigures_[i];
-            figures.score = faceScore(mesh_, g_, limits_, f, margin_);
+            double cosine = 1;
+            figures.score = faceScore(mesh_, g_, limits_, f, margin_, &cosine);
             if (figures.score > allowed.degrees) return std::numeric_limits<double>::infinity();
-            figures.misalignment = misalignmentOf(f);
-            if (f < mesh_.nInternalFaces()) sum += figures.misalignment;
+            // misalignmentOf(f), from the cosine the score computed.
+            figures.misalignment = f < mesh_.nInternalFaces() ? 1 - cosine : 0;
+            sum += figures.misalignment;
         }
         return sum;
     }
@@ -518,10 +526,26 @@ class PointMover
         }
         std::sort(cells_.begin(), cells_.end());
         cells_.erase(std::unique(cells_.begin(), cells_.end()), cells_.end());
+        // The cells' rows are ascending: merged, not sorted (a tenth of orthogonalise's time
+        // went to sorting), unless there are many.
         faces_.clear();
-        for (label c : cells_)
-            for (label f : mesh_.cellFaces()[c]) faces_.push_back(f);
-        std::sort(faces_.begin(), faces_.end());
+        const auto& cellFaces = mesh_.cellFaces();
+        constexpr std::size_t mergeUpTo = 8;
+        if (cells_.size() > mergeUpTo)
+        {
+            for (label c : cells_)
+                for (label f : cellFaces[c]) faces_.push_back(f);
+            std::sort(faces_.begin(), faces_.end());
+        }
+        else
+            for (label c : cells_)
+            {
+                const auto row = cellFaces[c];
+                mergeScratch_.resize(faces_.size() + row.size());
+                std::merge(faces_.begin(), faces_.end(), row.begin(), row.end(),
+                           mergeScratch_.begin());
+                faces_.swap(mergeScratch_);
+            }
         faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
     }
 
@@ -650,12 +674,27 @@ class PointMover
         return {true, before.flatness, ownerHeight, neighbourHeight};
     }
 
-    // How far cell c's centre moved in the trial (0 outside the patch's cells).
+    // How far cell c's centre moved in the trial (0 outside the patch's cells): from
+    // recordCentreShifts, which the trial's soundness reads for every face of the patch.
     double centreShift(label c) const
     {
-        const auto at = std::lower_bound(cells_.begin(), cells_.end(), c);
-        if (at == cells_.end() || *at != c) return 0;
-        return mag(g_.cellCentres[c] - centresBefore_[at - cells_.begin()]);
+        return shiftOfCell_[c];
+    }
+
+    // The trial's centre shifts, its cells' geometry up to date (trialMisalignment refreshed
+    // every face of the patch and so every cell).
+    void recordCentreShifts()
+    {
+        for (std::size_t k = 0; k < cells_.size(); ++k)
+        {
+            PD_DEBUG_ASSERT(!cellStale_[cells_[k]]);
+            shiftOfCell_[cells_[k]] = mag(g_.cellCentres[cells_[k]] - centresBefore_[k]);
+        }
+    }
+
+    void clearCentreShifts()
+    {
+        for (label c : cells_) shiftOfCell_[c] = 0;
     }
 
     void recordSoundness()
@@ -792,12 +831,14 @@ class PointMover
     Mask faceStale_, cellStale_;
     std::vector<label> staleFaces_, staleCells_;
     std::vector<label> cells_, faces_;
+    std::vector<label> mergeScratch_; // collectPatch's
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
     std::vector<FaceCorner> faceCorners_;   // orthogonalise's
     std::vector<FaceFigures> figures_;      // (nFaces) orthogonalise's record (recordFaceFigures)
     std::vector<FaceFigures> trialFigures_; // (faces_) a trial's
     std::vector<Vec3> centresBefore_;       // (cells_) before orthogonalise's trials
+    std::vector<double> shiftOfCell_;       // (nCells) recordCentreShifts', 0 between trials
     Mask faceOfMovedPoint_;                 // (faces_) markFacesOfPoint
     std::vector<Soundness> soundBefore_;    // (faces_) at the start of the point's search
     std::vector<label> rowOfPoint_;         // (nPoints) pointsPrepared_'s row in facesOfPoints_
