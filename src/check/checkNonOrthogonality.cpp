@@ -20,7 +20,7 @@ NonOrthogonalityReport checkNonOrthogonality(const PolyMesh& mesh, double severe
     for (label f = 0; f < mesh.nInternalFaces(); ++f)
     {
         const Vec3 d = C[mesh.neighbour[f]] - C[mesh.owner[f]];
-        const double cosine = dot(d, S[f]) / (mag(d) * mag(S[f]) + ROOTVSMALL);
+        const double cosine = nonOrthogonalityCosine(d, S[f]);
         r.cosine[f] = cosine;
         if (cosine < severeCos)
         {

@@ -155,6 +155,15 @@ struct NonOrthogonalityReport
     std::vector<label> errorFaces;  // theta > 90 degrees
     std::vector<double> cosine;     // (nFaces) d.S/(|d||S|), 1 on boundary faces
 };
+// The cosine of an internal face's non-orthogonality, d.S / (|d||S|), guarded as OpenFOAM's
+// (d: from the owner's centre to the neighbour's; S: the face's area vector). The one
+// expression the checks, the repair's assessment and the point moves share, so their figures
+// agree bit for bit.
+inline double nonOrthogonalityCosine(const Vec3& d, const Vec3& S)
+{
+    return dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
+}
+
 // Non-orthogonality of internal faces (polyMesh::checkFaceOrthogonality).
 NonOrthogonalityReport checkNonOrthogonality(const PolyMesh& mesh, double severeDegrees = 70);
 

@@ -46,7 +46,7 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
             if (!(pyrNei > 1e-10 * std::abs(V[nei]))) bad = true;
             nPyr += bad ? 1 : 0;
             const Vec3 d = C[nei] - C[own];
-            const double cosine = dot(d, S[f]) / (mag(d) * mag(S[f]) + ROOTVSMALL);
+            const double cosine = check::nonOrthogonalityCosine(d, S[f]);
             minCos = std::min(minCos, cosine);
             if (cosine < cosLimit)
             {

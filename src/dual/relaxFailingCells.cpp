@@ -61,7 +61,7 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
         const Vec3& Cn = g.cellCentres[nei];
         if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) score = 1000;
         d = Cn - g.cellCentres[own];
-        const double cosine = dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
+        const double cosine = check::nonOrthogonalityCosine(d, S);
         if (cosineOut) *cosineOut = cosine;
         if (!(cosine > floor.cosine))
             score =
@@ -316,7 +316,7 @@ class PointMover
         if (f >= mesh_.nInternalFaces()) return 0;
         const Vec3 d = g_.cellCentres[mesh_.neighbour[f]] - g_.cellCentres[mesh_.owner[f]];
         const Vec3& S = g_.faceAreas[f];
-        return 1 - dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
+        return 1 - check::nonOrthogonalityCosine(d, S);
     }
 
     // After a trial move: the sum over the patch's internal faces of 1 - cos of their
