@@ -12,9 +12,12 @@
 #include "mesh/Addressing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <omp.h>
 #include <optional>
 
 namespace pd
@@ -110,7 +113,23 @@ class PointMover
         : mesh_(mesh), g_(g), limits_(limits), keepFacesSound_(keepFacesSound),
           firstImprovement_(firstImprovement), surfaceFace_(surfaceFaces(mesh)),
           faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0),
-          rowOfPoint_(mesh.nPoints(), NO_INDEX)
+          shared_(std::make_shared<SharedRecord>())
+    {
+        shared_->rowOfPoint.assign(static_cast<std::size_t>(mesh.nPoints()), NO_INDEX);
+    }
+
+    // A mover of `primary`'s mesh and geometry sharing its prepared points, their faces and its
+    // record of the faces' figures, with its own scratch: for a second thread moving points
+    // whose cells, and the cells next to them, no point the primary moves meanwhile has.
+    struct Sharing
+    {
+    };
+    PointMover(const PointMover& primary, Sharing)
+        : mesh_(primary.mesh_), g_(primary.g_), limits_(primary.limits_),
+          keepFacesSound_(primary.keepFacesSound_), firstImprovement_(primary.firstImprovement_),
+          surfaceFace_(primary.surfaceFace_), faceStale_(primary.faceStale_.size(), 0),
+          cellStale_(primary.cellStale_.size(), 0), shiftOfCell_(primary.shiftOfCell_.size(), 0),
+          shared_(primary.shared_)
     {
     }
 
@@ -119,17 +138,20 @@ class PointMover
     // quality stage's search and a seventh of its memory).
     void prepareFor(std::vector<label> points)
     {
-        for (label p : pointsPrepared_) rowOfPoint_[p] = NO_INDEX;
-        pointsPrepared_ = std::move(points);
-        for (std::size_t i = 0; i < pointsPrepared_.size(); ++i)
-            rowOfPoint_[pointsPrepared_[i]] = static_cast<label>(i);
-        facesOfPoints_ = invertCompactListFor(mesh_.faces, rowOfPoint_,
-                                              static_cast<label>(pointsPrepared_.size()));
+        SharedRecord& shared = *shared_;
+        for (label p : shared.pointsPrepared) shared.rowOfPoint[p] = NO_INDEX;
+        shared.pointsPrepared = std::move(points);
+        for (std::size_t i = 0; i < shared.pointsPrepared.size(); ++i)
+            shared.rowOfPoint[shared.pointsPrepared[i]] = static_cast<label>(i);
+        shared.facesOfPoints = invertCompactListFor(
+            mesh_.faces, shared.rowOfPoint, static_cast<label>(shared.pointsPrepared.size()));
     }
 
     // The points prepareFor was given last, in its order (the caller's list moved in, not
     // copied: all the dual's points for orthogonalise).
-    const std::vector<label>& preparedPoints() const { return pointsPrepared_; }
+    const std::vector<label>& preparedPoints() const { return shared_->pointsPrepared; }
+    // (preparedPoints) the faces of each, ascending.
+    const labelCompactList& preparedFaces() const { return shared_->facesOfPoints; }
 
     // Moves point p by compass search, within its freedom, to lower its patch's score; true if
     // it moved.
@@ -198,7 +220,7 @@ class PointMover
         soundBefore_.clear();
         for (label f : faces_)
         {
-            const FaceFigures& figures = figures_[f];
+            const FaceFigures& figures = shared_->figures[f];
             worstBefore = std::max(worstBefore, figures.score);
             if (f < mesh_.nInternalFaces()) before += figures.misalignment;
             soundBefore_.push_back(figures.soundness);
@@ -219,7 +241,8 @@ class PointMover
             clearCentreShifts();
             if (!sound) continue;
             refreshStale();
-            for (std::size_t i = 0; i < faces_.size(); ++i) figures_[faces_[i]] = trialFigures_[i];
+            for (std::size_t i = 0; i < faces_.size(); ++i)
+                shared_->figures[faces_[i]] = trialFigures_[i];
             return true;
         }
         moveTo(p, start);
@@ -245,12 +268,13 @@ class PointMover
     void recordFaceFigures()
     {
         const label nFaces = mesh_.nFaces();
-        figures_.resize(static_cast<std::size_t>(nFaces));
+        std::vector<FaceFigures>& figures = shared_->figures;
+        figures.resize(static_cast<std::size_t>(nFaces));
         shiftOfCell_.assign(static_cast<std::size_t>(mesh_.nCells()), 0);
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
         for (label f = 0; f < nFaces; ++f)
-            figures_[f] = {misalignmentOf(f), faceScore(mesh_, g_, limits_, f, margin_),
-                           soundnessOf(f, true)};
+            figures[f] = {misalignmentOf(f), faceScore(mesh_, g_, limits_, f, margin_),
+                          soundnessOf(f, true)};
     }
 
   private:
@@ -393,8 +417,8 @@ class PointMover
     // The faces using p (ascending), a point prepareFor was given.
     std::span<const label> facesAt(label p) const
     {
-        PD_DEBUG_ASSERT(rowOfPoint_[p] != NO_INDEX);
-        return facesOfPoints_[rowOfPoint_[p]];
+        PD_DEBUG_ASSERT(shared_->rowOfPoint[p] != NO_INDEX);
+        return shared_->facesOfPoints[shared_->rowOfPoint[p]];
     }
 
     // One compass step from `here`: the first direction (from the last one taken on) whose move
@@ -835,15 +859,21 @@ class PointMover
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
     std::vector<FaceCorner> faceCorners_;   // orthogonalise's
-    std::vector<FaceFigures> figures_;      // (nFaces) orthogonalise's record (recordFaceFigures)
     std::vector<FaceFigures> trialFigures_; // (faces_) a trial's
     std::vector<Vec3> centresBefore_;       // (cells_) before orthogonalise's trials
     std::vector<double> shiftOfCell_;       // (nCells) recordCentreShifts', 0 between trials
     Mask faceOfMovedPoint_;                 // (faces_) markFacesOfPoint
     std::vector<Soundness> soundBefore_;    // (faces_) at the start of the point's search
-    std::vector<label> rowOfPoint_;         // (nPoints) pointsPrepared_'s row in facesOfPoints_
-    std::vector<label> pointsPrepared_;
-    labelCompactList facesOfPoints_;
+    // What movers of one mesh share (see the Sharing constructor): the points prepareFor was
+    // given, their faces, and orthogonalise's record of every face's figures.
+    struct SharedRecord
+    {
+        std::vector<label> rowOfPoint; // (nPoints) pointsPrepared's row in facesOfPoints
+        std::vector<label> pointsPrepared;
+        labelCompactList facesOfPoints;
+        std::vector<FaceFigures> figures; // (nFaces) recordFaceFigures
+    };
+    std::shared_ptr<SharedRecord> shared_;
 };
 
 // Whether the mesh's cached geometry is what its points give now, bit for bit.
@@ -867,6 +897,44 @@ void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& re
 
 } // namespace
 
+// orthogonalisePoints' order: `points` (ascending) in three groups, each ascending, the same
+// for any thread count. The first holds the points whose cells, and the cells next to those,
+// all lie in the first half of the cells by index; the second, the points wholly in the second
+// half so; the third, the rest. The dual's cells follow the primal points' space-filling curve
+// (-numbering spatial), so the halves are two lumps of the domain and the third group the
+// points near where they meet. A point of the first group and one of the second share no cell
+// and no face, and neither's move reads what the other's writes: the two groups can move at
+// once, each in its order, and then the third.
+std::array<std::vector<label>, 3> sweepGroups(const PolyMesh& mesh,
+                                              const std::vector<label>& points,
+                                              const labelCompactList& facesOfPoints)
+{
+    const label half = mesh.nCells() / 2;
+    const auto halfOf = [&](label c) { return c < half ? 0 : 1; };
+    Mask nearOtherHalf(mesh.nCells(), 0);
+    for (label f = 0; f < mesh.nInternalFaces(); ++f)
+        if (halfOf(mesh.owner[f]) != halfOf(mesh.neighbour[f]))
+            nearOtherHalf[mesh.owner[f]] = nearOtherHalf[mesh.neighbour[f]] = 1;
+    std::array<std::vector<label>, 3> groups;
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+        int group = NO_INDEX;
+        for (label f : facesOfPoints[static_cast<label>(i)])
+        {
+            const label cells[2] = {mesh.owner[f],
+                                    f < mesh.nInternalFaces() ? mesh.neighbour[f] : NO_INDEX};
+            for (label c : cells)
+            {
+                if (c == NO_INDEX) continue;
+                const int here = nearOtherHalf[c] ? 2 : halfOf(c);
+                group = group == NO_INDEX || group == here ? here : 2;
+            }
+        }
+        groups[group == NO_INDEX ? 2 : group].push_back(points[i]);
+    }
+    return groups;
+}
+
 RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
                                 const QualityLimits& limits, int sweeps)
 {
@@ -879,13 +947,34 @@ RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
         if (freedom.kind(p) != PointFreedom::fixed) movable.push_back(p);
     mover.prepareFor(std::move(movable));
     mover.recordFaceFigures();
+    const auto groups = sweepGroups(mesh, mover.preparedPoints(), mover.preparedFaces());
+    PointMover second(mover, PointMover::Sharing{});
+    (void)mesh.cellFaces(); // built here, not by both threads at once
+    const auto move = [&](PointMover& by, const std::vector<label>& points)
+    {
+        label count = 0;
+        for (label p : points)
+            if (by.orthogonalise(p, freedom[p])) moved[p] = 1, ++count;
+        return count;
+    };
+    // Both groups at once only where they are worth a region and the process has the threads
+    // (a team of its threads: the two sections take two of them).
+    const bool inParallel =
+        pd::worthThreads(static_cast<std::int64_t>(groups[0].size() + groups[1].size())) &&
+        omp_get_max_threads() > 1;
     for (int sweep = 0; sweep < sweeps; ++sweep)
     {
-        label movedThisSweep = 0;
-        for (label p : mover.preparedPoints())
-            if (mover.orthogonalise(p, freedom[p])) moved[p] = 1, ++movedThisSweep;
+        label first = 0, other = 0;
+#pragma omp parallel sections if (inParallel)
+        {
+#pragma omp section
+            first = move(mover, groups[0]);
+#pragma omp section
+            other = move(second, groups[1]);
+        }
+        const label between = move(mover, groups[2]);
         ++report.sweeps;
-        if (movedThisSweep == 0) break;
+        if (first + other + between == 0) break;
     }
     countMoved(moved, freedom, report);
     mesh.restoreGeometry(std::move(g));

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <omp.h>
 
 using namespace pd;
 
@@ -237,4 +239,51 @@ TEST(orthogonalisePoints, leavesAnOrthogonalMeshAlone)
     const std::vector<Vec3> before = m.points;
     EXPECT_EQ(orthogonalisePoints(m, pointFreedoms(m), {}, 2).movedPoints, 0);
     EXPECT_TRUE(m.points == before);
+}
+
+// A 30^3 hex block (unit cube) whose interior points are pushed by up to a tenth of the spacing,
+// each its own way (a fixed hash, no random state): enough points that the sweep moves the two
+// halves of the block on two threads at once, where there are two.
+PolyMesh scrambledBlock()
+{
+    constexpr int n = 30;
+    PolyMesh m = test::hexBlock(n);
+    const auto wobble = [](label p, int axis)
+    {
+        const std::uint32_t h = static_cast<std::uint32_t>(p) * 2654435761U + 40503U * axis;
+        return (static_cast<double>(h % 1000) / 999.0 - 0.5) * 0.2 / n;
+    };
+    for (label p = 0; p < m.nPoints(); ++p)
+    {
+        Vec3& x = m.points[p];
+        const bool inside = x.x > 1e-9 && x.x < 1 - 1e-9 && x.y > 1e-9 && x.y < 1 - 1e-9 &&
+                            x.z > 1e-9 && x.z < 1 - 1e-9;
+        if (inside) x += Vec3{wobble(p, 0), wobble(p, 1), wobble(p, 2)};
+    }
+    m.releaseDerived();
+    return m;
+}
+
+// The same points on one thread as on two (the halves' groups share no cell and no face), the
+// average lower, the volume exact.
+TEST(orthogonalisePoints, sameOnOneThreadAsOnTwo)
+{
+    const int threadsBefore = omp_get_max_threads();
+    std::vector<Vec3> moved[2];
+    double average[2] = {0, 0};
+    const PolyMesh start = scrambledBlock();
+    const double averageBefore = averageNonOrthogonality(start);
+    for (int threads : {1, 2})
+    {
+        omp_set_num_threads(threads);
+        PolyMesh m = start.copyWithoutCaches();
+        const RelaxReport report = orthogonalisePoints(m, pointFreedoms(m), {60, 4}, 1);
+        EXPECT_GT(report.movedPoints, 10000);
+        moved[threads - 1] = m.points;
+        average[threads - 1] = averageNonOrthogonality(m);
+        EXPECT_NEAR(m.totalVolume(), 1, 1e-12);
+    }
+    omp_set_num_threads(threadsBefore);
+    EXPECT_TRUE(moved[0] == moved[1]);
+    EXPECT_LT(average[1], 0.8 * averageBefore);
 }
