@@ -19,6 +19,7 @@
 #include <numbers>
 #include <omp.h>
 #include <optional>
+#include <span>
 
 namespace pd
 {
@@ -152,6 +153,26 @@ class PointMover
     const std::vector<label>& preparedPoints() const { return shared_->pointsPrepared; }
     // (preparedPoints) the faces of each, ascending.
     const labelCompactList& preparedFaces() const { return shared_->facesOfPoints; }
+
+    // The prepared points reordered by `group` ((preparedPoints) 0, 1 or 2), in place (their
+    // faces stay found: the list's memory is not needed twice), each group in its order: the
+    // three groups' points.
+    std::array<std::span<const label>, 3> groupPrepared(const Mask& group)
+    {
+        std::vector<label>& points = shared_->pointsPrepared;
+        PD_ASSERT(group.size() == points.size());
+        std::array<std::size_t, 4> start{};
+        for (std::uint8_t g : group) ++start[g + 1];
+        for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+        std::array<std::size_t, 3> next{start[0], start[1], start[2]};
+        std::vector<label> ordered(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) ordered[next[group[i]]++] = points[i];
+        points.swap(ordered);
+        const std::span<const label> all(points);
+        return {all.subspan(start[0], start[1] - start[0]),
+                all.subspan(start[1], start[2] - start[1]),
+                all.subspan(start[2], start[3] - start[2])};
+    }
 
     // Moves point p by compass search, within its freedom, to lower its patch's score; true if
     // it moved.
@@ -897,28 +918,26 @@ void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& re
 
 } // namespace
 
-// orthogonalisePoints' order: `points` (ascending) in three groups, each ascending, the same
-// for any thread count. The first holds the points whose cells, and the cells next to those,
-// all lie in the first half of the cells by index; the second, the points wholly in the second
-// half so; the third, the rest. The dual's cells follow the primal points' space-filling curve
-// (-numbering spatial), so the halves are two lumps of the domain and the third group the
-// points near where they meet. A point of the first group and one of the second share no cell
-// and no face, and neither's move reads what the other's writes: the two groups can move at
-// once, each in its order, and then the third.
-std::array<std::vector<label>, 3> sweepGroups(const PolyMesh& mesh,
-                                              const std::vector<label>& points,
-                                              const labelCompactList& facesOfPoints)
+// orthogonalisePoints' groups of `points` (ascending; their faces: (points) facesOfPoints),
+// the same for any thread count: 0 for a point whose cells, and the cells next to those, all
+// lie in the first half of the cells by index; 1 for one wholly in the second half so; 2 for
+// the rest. The dual's cells follow the primal points' space-filling curve (-numbering
+// spatial), so the halves are two lumps of the domain and group 2 the points near where they
+// meet. A point of group 0 and one of group 1 share no cell and no face, and neither's move
+// reads what the other's writes: the two groups can move at once, and then group 2.
+Mask sweepGroups(const PolyMesh& mesh, const std::vector<label>& points,
+                 const labelCompactList& facesOfPoints)
 {
     const label half = mesh.nCells() / 2;
-    const auto halfOf = [&](label c) { return c < half ? 0 : 1; };
+    const auto halfOf = [&](label c) -> std::uint8_t { return c < half ? 0 : 1; };
     Mask nearOtherHalf(mesh.nCells(), 0);
     for (label f = 0; f < mesh.nInternalFaces(); ++f)
         if (halfOf(mesh.owner[f]) != halfOf(mesh.neighbour[f]))
             nearOtherHalf[mesh.owner[f]] = nearOtherHalf[mesh.neighbour[f]] = 1;
-    std::array<std::vector<label>, 3> groups;
+    constexpr std::uint8_t none = 3, between = 2;
+    Mask group(points.size(), none);
     for (std::size_t i = 0; i < points.size(); ++i)
     {
-        int group = NO_INDEX;
         for (label f : facesOfPoints[static_cast<label>(i)])
         {
             const label cells[2] = {mesh.owner[f],
@@ -926,13 +945,13 @@ std::array<std::vector<label>, 3> sweepGroups(const PolyMesh& mesh,
             for (label c : cells)
             {
                 if (c == NO_INDEX) continue;
-                const int here = nearOtherHalf[c] ? 2 : halfOf(c);
-                group = group == NO_INDEX || group == here ? here : 2;
+                const std::uint8_t here = nearOtherHalf[c] ? between : halfOf(c);
+                group[i] = group[i] == none || group[i] == here ? here : between;
             }
         }
-        groups[group == NO_INDEX ? 2 : group].push_back(points[i]);
+        if (group[i] == none) group[i] = between;
     }
-    return groups;
+    return group;
 }
 
 RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
@@ -947,10 +966,11 @@ RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
         if (freedom.kind(p) != PointFreedom::fixed) movable.push_back(p);
     mover.prepareFor(std::move(movable));
     mover.recordFaceFigures();
-    const auto groups = sweepGroups(mesh, mover.preparedPoints(), mover.preparedFaces());
+    const std::array<std::span<const label>, 3> groups =
+        mover.groupPrepared(sweepGroups(mesh, mover.preparedPoints(), mover.preparedFaces()));
     PointMover second(mover, PointMover::Sharing{});
     (void)mesh.cellFaces(); // built here, not by both threads at once
-    const auto move = [&](PointMover& by, const std::vector<label>& points)
+    const auto move = [&](PointMover& by, std::span<const label> points)
     {
         label count = 0;
         for (label p : points)
