@@ -116,7 +116,10 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
 
 // The quality stage's orthogonalisation, for the average non-orthogonality where the target
 // stage (relaxFailingCells) lowers the worst: every point that may move (`freedom`, (nPoints)),
-// in id order (deterministic), for at most `sweeps` sweeps, moved within its freedom toward the
+// one at a time in an order that is the same for any thread count (so is the output: the
+// points of the two halves of the cells by index, apart from those near where the halves
+// meet, move on two threads at once, then those near it; sweepGroups), for at most `sweeps`
+// sweeps, moved within its freedom toward the
 // point equidistant from the centres of its cells. Were those centres to stay, every face
 // through it would then be orthogonal to the line between its cells' centres: at a primal
 // tet's central point that is the circumcentre of the four centres, and with every point so
