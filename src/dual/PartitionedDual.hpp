@@ -42,12 +42,6 @@ struct PartitionedDual
     bool keepIgnored = false;     // cells of the kept shapes dualled all the same (`split`)
 };
 
-// The regions' own meshes (-regions split) given the finished mesh's points: where the repair
-// or the quality stage moved points of the mesh, interface points within the interface too,
-// the regions take the same moves, so their cells are the mesh's and the two sides of each
-// interface still match. Returns how many region points changed.
-label followFinishedMesh(PartitionedDual& out);
-
 // The dual polyDual writes: buildValidPartitionedDual, then improveQuality.
 PartitionedDual buildPartitionedDual(const PolyMesh& primal, const DualOptions& options,
                                      DualReport& report, const PartitionOptions& partition);

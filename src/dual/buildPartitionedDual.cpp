@@ -543,6 +543,30 @@ RelaxReport relaxMesh(PolyMesh& mesh, const std::vector<label>& keptCells, const
     return first;
 }
 
+// The regions' own meshes (-regions split) given the finished mesh's points: where the repair
+// or the quality stage moved points of the mesh, interface points within the interface too,
+// the regions take the same moves, so their cells are the mesh's and the two sides of each
+// interface still match.
+void followFinishedMesh(PartitionedDual& out)
+{
+    for (std::size_t r = 0; r < out.regionMeshes.size(); ++r)
+    {
+        PolyMesh& region = out.regionMeshes[r];
+        const std::vector<label>& meshPoint = out.regionMeshPoints[r];
+        PD_ASSERT(static_cast<label>(meshPoint.size()) == region.nPoints());
+        bool changed = false;
+        for (label p = 0; p < region.nPoints(); ++p)
+        {
+            PD_ASSERT(meshPoint[p] >= 0 && meshPoint[p] < out.mesh.nPoints());
+            const Vec3& x = out.mesh.points[meshPoint[p]];
+            if (region.points[p] == x) continue;
+            region.points[p] = x;
+            changed = true;
+        }
+        if (changed) region.clearDerived();
+    }
+}
+
 // Relaxes the points of the cells that fail `run.relaxTo` on the finished mesh (where the
 // faces between regions are faces like any other) and, with regionMeshesToo, on each region's
 // own mesh where some fail. The kept cells' points stay where they are (the cells are the
@@ -626,8 +650,7 @@ double averageNonOrthogonality(const std::vector<PolyMesh*>& meshes)
     for (const PolyMesh* mesh : meshes)
     {
         const check::NonOrthogonalityReport figures = check::checkNonOrthogonality(*mesh);
-        sumOfCosines += static_cast<double>(figures.nInternalFaces) *
-                        std::cos(figures.averageDegrees * std::numbers::pi / 180);
+        for (label f = 0; f < figures.nInternalFaces; ++f) sumOfCosines += figures.cosine[f];
         nFaces += figures.nInternalFaces;
     }
     if (nFaces == 0) return 0;
@@ -906,29 +929,6 @@ PartitionedDual buildValidPartitionedDual(const PolyMesh& primal, const DualOpti
     if (options.repair && !partition.split && partition.keep.any())
         keepPrimalCellsWhereTheDualFails(primal, options, chosen, fresh, out, report);
     return out;
-}
-
-label followFinishedMesh(PartitionedDual& out)
-{
-    label changed = 0;
-    for (std::size_t r = 0; r < out.regionMeshes.size(); ++r)
-    {
-        PolyMesh& region = out.regionMeshes[r];
-        const std::vector<label>& meshPoint = out.regionMeshPoints[r];
-        PD_ASSERT(static_cast<label>(meshPoint.size()) == region.nPoints());
-        label changedHere = 0;
-        for (label p = 0; p < region.nPoints(); ++p)
-        {
-            PD_ASSERT(meshPoint[p] >= 0 && meshPoint[p] < out.mesh.nPoints());
-            const Vec3& x = out.mesh.points[meshPoint[p]];
-            if (region.points[p] == x) continue;
-            region.points[p] = x;
-            ++changedHere;
-        }
-        if (changedHere > 0) region.clearDerived();
-        changed += changedHere;
-    }
-    return changed;
 }
 
 // The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,

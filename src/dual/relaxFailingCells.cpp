@@ -916,8 +916,6 @@ void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& re
         }
 }
 
-} // namespace
-
 // orthogonalisePoints' groups of `points` (ascending; their faces: (points) facesOfPoints),
 // the same for any thread count: 0 for a point whose cells, and the cells next to those, all
 // lie in the first half of the cells by index; 1 for one wholly in the second half so; 2 for
@@ -953,6 +951,8 @@ Mask sweepGroups(const PolyMesh& mesh, const std::vector<label>& points,
     }
     return group;
 }
+
+} // namespace
 
 RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
                                 const QualityLimits& limits, int sweeps)
