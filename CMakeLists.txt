@@ -172,6 +172,14 @@ if(POLYDUAL_TESTS)
   target_link_libraries(unitTests PRIVATE pd_dual pd_decompose pd_check pd_io GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(unitTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # The applications' start-up (its replacement operator new) with its own tests, apart from
+  # unitTests, which keep the stock allocator.
+  file(GLOB_RECURSE application_test_sources CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/test/applications/*.cpp)
+  add_executable(applicationTests ${application_test_sources} ${common_sources})
+  target_include_directories(applicationTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/applications)
+  target_link_libraries(applicationTests PRIVATE pd_core GTest::gtest_main)
+  gtest_discover_tests(applicationTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()
 
 # Integration tests: Python scripts running the real tools (Gmsh, NETGEN, OpenFOAM) against

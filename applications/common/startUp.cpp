@@ -7,11 +7,12 @@
 // run showed much of the CPU time in the kernel's fault path and page zeroing.
 // Allocations of 4 MB and more are therefore advised into transparent huge pages (2 MB),
 // which cuts those faults by orders of magnitude (bench/MEASUREMENTS.md); the machine's THP mode is
-// "madvise", so nothing else uses them. The replacement operator new keeps malloc/free semantics
-// (operator delete is the default one, which calls free). Sanitizer builds keep the stock
-// allocator, whose new/delete bookkeeping they check. Once the programs re-execute with glibc's
-// huge-page tunable (applyRuntimeSettings, below), glibc advises the whole heap itself; the
-// advice here remains for runs without it.
+// "madvise", so nothing else uses them. Below 16 MB the replacement operator new is malloc and
+// its delete free. Blocks of 16 MB and more are mapped by operator new itself, in whole 2 MB
+// pages from a 2 MB boundary, and unmapped by its delete (mapBigBlock, below). Sanitizer builds
+// keep the stock allocator, whose new/delete bookkeeping they check. Once the programs
+// re-execute with glibc's huge-page tunable (applyRuntimeSettings, below), glibc advises the
+// whole heap itself; the advice here remains for runs without it.
 //
 // glibc's mmap threshold is fixed at 16 MB: by default it rises to the size of the largest
 // mmap'd block freed so far, after which blocks of tens of MB come from the heap and stay
@@ -19,6 +20,11 @@
 // threshold come from the heap and are reused there without the kernel zeroing fresh pages
 // again; blocks above it are mapped and unmapped. 16 MB was the best balance of time and peak
 // memory among the thresholds tried (bench/MEASUREMENTS.md).
+//
+// A 4 KB page fault is dear on this VM: about 9 us (2.2 ms a MB, the page-table update is a
+// hypervisor call), against 0.05 ms a MB in 2 MB pages. The heap's padding and the big blocks'
+// own mapping leave few 4 KB pages outside the program's start (bench/MEASUREMENTS.md, "4 KB
+// faults").
 #include "common/startUp.hpp"
 
 #include "core/Threads.hpp"
@@ -27,6 +33,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <malloc.h>
 #include <new>
 #include <omp.h>
@@ -49,7 +56,18 @@ namespace pd
 
 namespace
 {
-const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, 16 << 20) == 1; }();
+constexpr int mmapThresholdBytes = 16 << 20;
+// The heap grows 4 MB beyond each request (glibc's default: 128 kB). glibc advises each growth
+// into huge pages, but a 2 MB page that reaches past the heap's end cannot be one, and a
+// growth of a few hundred kB leaves the heap's last 2 MB page like that: it then faults 4 KB
+// at a time, and stays in 4 KB pages once the heap has grown past it (bench/MEASUREMENTS.md,
+// "4 KB faults").
+constexpr int heapTopPadBytes = 4 << 20;
+const bool fixedMmapThreshold = []
+{
+    return mallopt(M_MMAP_THRESHOLD, mmapThresholdBytes) == 1 &&
+           mallopt(M_TOP_PAD, heapTopPadBytes) == 1;
+}();
 } // namespace
 
 namespace
@@ -121,18 +139,98 @@ void applyRuntimeSettings(char** argv)
 } // namespace pd
 
 #ifndef PD_SANITIZED
+namespace
+{
+
+constexpr std::uintptr_t hugePage = std::uintptr_t{1} << 21;
+
+// Blocks of at least the mmap threshold are mapped here, not by glibc: at a 2 MB boundary and
+// in whole 2 MB pages, with a 64-byte header (so new's 16-byte alignment holds). glibc maps them
+// at any 4 KB boundary, and the partly covered 2 MB pages at either end then fault 4 KB at a
+// time: about 9 us a fault on this VM, 2.2 ms a MB (bench/MEASUREMENTS.md, "4 KB faults").
+constexpr std::size_t bigBlockBytes = pd::mmapThresholdBytes;
+constexpr std::uintptr_t bigBlockHeaderBytes = 64;
+constexpr std::uint64_t bigBlockMagic = 0x70644269674d6170; // "pdBigMap"
+
+struct BigBlockHeader
+{
+    std::uint64_t magic;
+    std::size_t mappedBytes;
+    const void* self;
+};
+
+std::uintptr_t roundUpToHugePage(std::uintptr_t x)
+{
+    return (x + hugePage - 1) & ~(hugePage - 1);
+}
+
+void* mapBigBlock(std::size_t size)
+{
+    if (size > std::numeric_limits<std::size_t>::max() / 2) return nullptr;
+    const std::size_t mapped = roundUpToHugePage(size + bigBlockHeaderBytes);
+    // One huge page more than needed, then the ends trimmed to a 2 MB boundary.
+    void* raw = mmap(nullptr, mapped + hugePage, PROT_READ | PROT_WRITE,
+                     MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) return nullptr;
+    const auto rawBegin = reinterpret_cast<std::uintptr_t>(raw);
+    const std::uintptr_t begin = roundUpToHugePage(rawBegin);
+    if (begin > rawBegin) munmap(raw, begin - rawBegin);
+    const std::uintptr_t end = begin + mapped, rawEnd = rawBegin + mapped + hugePage;
+    if (rawEnd > end) munmap(reinterpret_cast<void*>(end), rawEnd - end);
+    void* block = reinterpret_cast<void*>(begin);
+    madvise(block, mapped, MADV_HUGEPAGE); // advice only
+    auto* header = static_cast<BigBlockHeader*>(block);
+    *header = {bigBlockMagic, mapped, block};
+    return reinterpret_cast<void*>(begin + bigBlockHeaderBytes);
+}
+
+// A block from mapBigBlock? glibc's pointers never sit 64 bytes past a 2 MB boundary with this
+// header before them (its mapped chunks start 16 bytes into a page, and the 64 bytes before a
+// heap chunk's pointer are heap memory holding no such self-reference).
+const BigBlockHeader* bigBlockOf(void* p)
+{
+    const auto at = reinterpret_cast<std::uintptr_t>(p);
+    if ((at & (hugePage - 1)) != bigBlockHeaderBytes) return nullptr;
+    const auto* header = reinterpret_cast<const BigBlockHeader*>(at - bigBlockHeaderBytes);
+    return header->magic == bigBlockMagic && header->self == header ? header : nullptr;
+}
+
+void release(void* p) noexcept
+{
+    if (const BigBlockHeader* header = bigBlockOf(p))
+        munmap(const_cast<BigBlockHeader*>(header), header->mappedBytes);
+    else
+        std::free(p);
+}
+
+} // namespace
+
 void* operator new(std::size_t size)
 {
+    if (size >= bigBlockBytes)
+    {
+        if (void* block = mapBigBlock(size)) return block;
+        throw std::bad_alloc();
+    }
     void* p = std::malloc(size == 0 ? 1 : size);
     if (!p) throw std::bad_alloc();
-    constexpr std::uintptr_t hugePage = std::uintptr_t{1} << 21;
     if (size >= 2 * hugePage)
     {
-        const auto begin = (reinterpret_cast<std::uintptr_t>(p) + hugePage - 1) & ~(hugePage - 1);
+        const auto begin = roundUpToHugePage(reinterpret_cast<std::uintptr_t>(p));
         const auto end = (reinterpret_cast<std::uintptr_t>(p) + size) & ~(hugePage - 1);
         if (end > begin)
             madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // advice only
     }
     return p;
+}
+
+void operator delete(void* p) noexcept
+{
+    release(p);
+}
+
+void operator delete(void* p, std::size_t) noexcept
+{
+    release(p);
 }
 #endif

@@ -26,6 +26,51 @@ TEST(mortonOrder, equalPointsKeepTheirIndexOrder)
     EXPECT_TRUE(mortonOrder(std::vector<Vec3>{}).empty());
 }
 
+// Thousands of scattered points (a long thin box, some repeated): the order is by Z-order key,
+// ties by index, the key made here bit by bit from mortonOrder's quantisation (one scale for
+// all axes, 21 bits each).
+TEST(mortonOrder, sortsScatteredPointsByKeyThenIndex)
+{
+    std::vector<Vec3> pts;
+    std::uint64_t state = 12345;
+    auto uniform = [&]
+    {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        return static_cast<double>(state >> 11) / 9007199254740992.0;
+    };
+    for (int i = 0; i < 6000; ++i)
+        pts.push_back(i % 9 == 8 ? pts[static_cast<std::size_t>(i / 3)]
+                                 : Vec3{-3 + 8 * uniform(), uniform(), 2 + 0.5 * uniform()});
+    Vec3 lo = pts[0];
+    double xHi = pts[0].x;
+    for (const Vec3& p : pts)
+    {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        xHi = std::max(xHi, p.x);
+    }
+    const double scale = 2097151.0 / (xHi - lo.x); // x's extent is the largest
+    auto key = [&](const Vec3& p)
+    {
+        const double c[3] = {(p.x - lo.x) * scale, (p.y - lo.y) * scale, (p.z - lo.z) * scale};
+        std::uint64_t q[3], k = 0;
+        for (int a = 0; a < 3; ++a)
+            q[a] = c[a] > 0 ? static_cast<std::uint64_t>(std::min(c[a], 2097151.0)) : 0;
+        for (int b = 0; b < 21; ++b)
+            for (int a = 0; a < 3; ++a) k |= ((q[a] >> b) & 1) << (3 * b + a);
+        return k;
+    };
+    const std::vector<label> order = mortonOrder(pts);
+    ASSERT_EQ(order.size(), pts.size());
+    std::vector<label> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (label i = 0; i < static_cast<label>(sorted.size()); ++i) ASSERT_EQ(sorted[i], i);
+    for (std::size_t k = 1; k < order.size(); ++k)
+    {
+        const std::uint64_t a = key(pts[order[k - 1]]), b = key(pts[order[k]]);
+        ASSERT_TRUE(a < b || (a == b && order[k - 1] < order[k])) << "at " << k;
+    }
+}
+
 namespace
 {
 
