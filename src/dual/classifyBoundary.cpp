@@ -1,5 +1,6 @@
 #include "dual/Classification.hpp"
 
+#include "core/RadixSort.hpp"
 #include "core/Threads.hpp"
 #include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
@@ -26,7 +27,7 @@ struct BoundaryEdgeRuns
     std::vector<std::size_t> start;  // (nRuns + 1) first side of each run
 };
 
-BoundaryEdgeRuns boundaryEdgeRuns(const Classification& cls, label nInternal)
+BoundaryEdgeRuns boundaryEdgeRuns(const Classification& cls, label nInternal, label nEdges)
 {
     BoundaryEdgeRuns runs;
     auto& edgeFaces = runs.edgeFaces;
@@ -34,9 +35,9 @@ BoundaryEdgeRuns boundaryEdgeRuns(const Classification& cls, label nInternal)
     for (label b = 0; b < cls.boundaryFaceEdges.size(); ++b)
         for (label e : cls.boundaryFaceEdges[b])
             if (e != NO_INDEX) edgeFaces.push_back({e, nInternal + b});
-    std::sort(edgeFaces.begin(), edgeFaces.end(),
-              [](const BoundaryEdgeRuns::EdgeFace& x, const BoundaryEdgeRuns::EdgeFace& y)
-              { return x.edge != y.edge ? x.edge < y.edge : x.face < y.face; });
+    // Listed by face: stable by edge is by edge, then face.
+    radixSortBy(edgeFaces, bitsFor(static_cast<std::uint64_t>(nEdges)),
+                [](const BoundaryEdgeRuns::EdgeFace& x) { return x.edge; });
     for (std::size_t i = 0; i < edgeFaces.size(); ++i)
         if (i == 0 || edgeFaces[i].edge != edgeFaces[i - 1].edge) runs.start.push_back(i);
     runs.start.push_back(edgeFaces.size());
@@ -57,7 +58,8 @@ void classifyEdges(const PolyMesh& mesh, const ClassificationOptions& options,
     // Normals closer than this (sine of the angle) are coplanar: round-off level for meshes
     // whose flat patches are exactly flat, far below any real curvature.
     constexpr double coplanarSine = 1e-10;
-    const BoundaryEdgeRuns runs = boundaryEdgeRuns(cls, nInternal);
+    const BoundaryEdgeRuns runs =
+        boundaryEdgeRuns(cls, nInternal, static_cast<label>(edges.size()));
     const label nRuns = static_cast<label>(runs.start.size()) - 1;
     label nFeatureEdges = 0, nSplitEdges = 0;
     const bool anyKiteFaces = options.kiteFaces && !options.kiteFaces->empty();

@@ -1,11 +1,13 @@
 #include "io/foamMesh.hpp"
 
 #include "core/Error.hpp"
+#include "core/Threads.hpp"
 
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
@@ -337,15 +339,56 @@ void writeFoamMeshFiles(const PolyMesh& mesh, const std::string& dir, const Foam
     const std::string note =
         fmt::format("nPoints:{}  nCells:{}  nFaces:{}  nInternalFaces:{}", mesh.nPoints(),
                     mesh.nCells(), mesh.nFaces(), mesh.nInternalFaces());
-    writePoints(mesh, dir, opt);
-    writeFaces(mesh, dir, opt);
-    labelListFile(dir + "/owner", mesh.owner, opt, "owner", note);
-    labelListFile(dir + "/neighbour", mesh.neighbour, opt, "neighbour", note);
-    writeBoundary(mesh, dir);
-    if (!mesh.cellZones.empty())
-        writeZones(mesh.cellZones, dir + "/cellZones", "regIOobject", false);
-    if (!mesh.faceZones.empty())
-        writeZones(mesh.faceZones, dir + "/faceZones", "regIOobject", true);
+    // Two groups of files of about the same size (the faces; the points and the rest). Binary
+    // or compressed, each file is one thread's work (a copy into the page cache, or zlib), so
+    // the groups go to two threads. Plain ASCII keeps one file at a time: its lists are
+    // formatted by all threads (formatInBlocks).
+    auto pointsAndTheRest = [&]
+    {
+        writePoints(mesh, dir, opt);
+        labelListFile(dir + "/owner", mesh.owner, opt, "owner", note);
+        writeBoundary(mesh, dir);
+        if (!mesh.cellZones.empty())
+            writeZones(mesh.cellZones, dir + "/cellZones", "regIOobject", false);
+        if (!mesh.faceZones.empty())
+            writeZones(mesh.faceZones, dir + "/faceZones", "regIOobject", true);
+    };
+    auto faces = [&]
+    {
+        writeFaces(mesh, dir, opt);
+        labelListFile(dir + "/neighbour", mesh.neighbour, opt, "neighbour", note);
+    };
+    const bool oneFileAtATime = opt.format == FoamFormat::ascii && !opt.compress;
+    if (oneFileAtATime || !worthThreads(mesh.nFaces()))
+    {
+        pointsAndTheRest();
+        faces();
+        return;
+    }
+    std::exception_ptr failed[2];
+#pragma omp parallel sections if (omp_get_max_threads() > 1)
+    {
+#pragma omp section
+        try
+        {
+            pointsAndTheRest();
+        }
+        catch (...)
+        {
+            failed[0] = std::current_exception();
+        }
+#pragma omp section
+        try
+        {
+            faces();
+        }
+        catch (...)
+        {
+            failed[1] = std::current_exception();
+        }
+    }
+    for (const std::exception_ptr& e : failed)
+        if (e) std::rethrow_exception(e);
 }
 
 namespace

@@ -1,3 +1,4 @@
+#include "core/RadixSort.hpp"
 #include "core/Threads.hpp"
 #include "mesh/SpatialOrder.hpp"
 
@@ -27,28 +28,6 @@ struct Keyed
     std::uint64_t key;
     label index;
 };
-
-// By key, ties by index: a radix sort (11 bits a pass over the 63-bit keys, passes where every
-// key has the same digit skipped) is stable, and the items come in index order. Serial, and
-// 6x std::sort's speed (3.2 -> 0.5 ms for the 300k-tet cube's 52k points).
-void sortByKey(std::vector<Keyed>& items)
-{
-    if (items.empty()) return;
-    constexpr int digitBits = 11;
-    constexpr std::size_t nDigits = std::size_t{1} << digitBits;
-    std::vector<Keyed> buffer(items.size());
-    std::vector<std::size_t> start(nDigits + 1);
-    for (int shift = 0; shift < 63; shift += digitBits)
-    {
-        auto digit = [shift](const Keyed& k) { return (k.key >> shift) & (nDigits - 1); };
-        std::fill(start.begin(), start.end(), 0);
-        for (const Keyed& k : items) ++start[digit(k) + 1];
-        if (start[digit(items.front()) + 1] == items.size()) continue;
-        for (std::size_t d = 0; d < nDigits; ++d) start[d + 1] += start[d];
-        for (const Keyed& k : items) buffer[start[digit(k)]++] = k;
-        items.swap(buffer);
-    }
-}
 
 } // namespace
 
@@ -81,7 +60,8 @@ std::vector<label> mortonOrder(std::span<const Vec3> points)
                         spreadBits(cellOf(p.z, lo.z)) << 2,
                     i};
     }
-    sortByKey(keyed);
+    // Stable, on items in index order: ties by index.
+    radixSortBy(keyed, 63, [](const Keyed& k) { return k.key; });
     for (label k = 0; k < n; ++k) order[k] = keyed[k].index;
     return order;
 }
