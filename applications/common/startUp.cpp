@@ -57,17 +57,16 @@ namespace pd
 namespace
 {
 constexpr int mmapThresholdBytes = 16 << 20;
-// The heap grows 4 MB beyond each request (glibc's default: 128 kB). glibc advises each growth
-// into huge pages, but a 2 MB page that reaches past the heap's end cannot be one, and a
+// The heap grows 4 MB beyond each request (glibc's default: 128 kB), through the tunable
+// glibc.malloc.top_pad set for the re-execution (applyRuntimeSettings): glibc advises each
+// growth into huge pages, but a 2 MB page that reaches past the heap's end cannot be one, and a
 // growth of a few hundred kB leaves the heap's last 2 MB page like that: it then faults 4 KB
 // at a time, and stays in 4 KB pages once the heap has grown past it (bench/MEASUREMENTS.md,
-// "4 KB faults").
+// "4 KB faults"). mallopt(M_TOP_PAD) here, after the runtime's first allocations, did not do
+// the same (the 300k-tet file's element arrays still took 3.8 ms of faults, 0.4 ms with the
+// tunable).
 constexpr int heapTopPadBytes = 4 << 20;
-const bool fixedMmapThreshold = []
-{
-    return mallopt(M_MMAP_THRESHOLD, mmapThresholdBytes) == 1 &&
-           mallopt(M_TOP_PAD, heapTopPadBytes) == 1;
-}();
+const bool fixedMmapThreshold = [] { return mallopt(M_MMAP_THRESHOLD, mmapThresholdBytes) == 1; }();
 } // namespace
 
 namespace
@@ -100,15 +99,16 @@ bool reexecWithRuntimeSettings(char** argv)
     constexpr std::uintmax_t tinyInputBytes = 128 << 10;
     if (!namesInputOf(argv, tinyInputBytes)) return false;
     bool changed = false;
-    // glibc's huge-page tunable, appended to the user's other tunables.
+    // glibc's huge-page and heap-padding tunables, appended to the user's other tunables
+    // (one the user sets is left as it is).
     const char* given = std::getenv("GLIBC_TUNABLES");
     const std::string tunables = given ? given : "";
-    if (!given || !std::strstr(given, "glibc.malloc.hugetlb"))
-    {
-        const std::string value =
-            (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
-        changed |= setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0;
-    }
+    std::string value = tunables;
+    for (const std::string& tunable : {std::string("glibc.malloc.hugetlb=1"),
+                                       "glibc.malloc.top_pad=" + std::to_string(heapTopPadBytes)})
+        if (!std::strstr(tunables.c_str(), tunable.substr(0, tunable.find('=')).c_str()))
+            value += (value.empty() ? "" : ":") + tunable;
+    if (value != tunables) changed |= setenv("GLIBC_TUNABLES", value.c_str(), 1) == 0;
     // Passive waits, unless the user chose a policy or libgomp's spin count.
     const bool waitPolicy = !std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT") &&
                             setenv("OMP_WAIT_POLICY", "PASSIVE", 1) == 0;

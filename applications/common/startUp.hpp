@@ -13,7 +13,8 @@ namespace pd
 //  - glibc's tunable glibc.malloc.hugetlb=1 added to GLIBC_TUNABLES, unless that tunable is
 //    already set (to any value, which is also how a user opts out): the whole heap, not just
 //    the biggest arrays, is advised into 2 MB pages (fewer page faults: figures in
-//    bench/MEASUREMENTS.md).
+//    bench/MEASUREMENTS.md); likewise glibc.malloc.top_pad=4194304, so that the heap grows in
+//    steps a 2 MB page fits in (bench/MEASUREMENTS.md, "4 KB faults").
 //  - OMP_WAIT_POLICY=PASSIVE, unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set: OpenMP threads
 //    waiting at a barrier or for the next region sleep instead of spinning. libgomp reads its
 //    environment when it is loaded, before main, so setting it in main changes nothing.
