@@ -11,7 +11,9 @@
 #include <numeric>
 #include <omp.h>
 #include <optional>
+#include <string_view>
 #include <unordered_map>
+#include <vector>
 
 namespace pd
 {
@@ -158,6 +160,41 @@ class LineScanner
     const char* p_;
     const char* end_;
 };
+
+// The first `tag` (a section's end tag) in [begin, end), or nullptr: the threads search one
+// 1 MB window each, round after round, so that the first read of a big section's bytes (from
+// memory, not yet in any cache: 5 ms for the 11 MB of a 300k-tet file's elements) is shared.
+const char* findTag(const char* begin, const char* end, std::string_view tag)
+{
+    auto findIn = [&](const char* from, const char* to) -> const char*
+    {
+        const std::string_view text(from, static_cast<std::size_t>(to - from));
+        const std::size_t at = text.find(tag);
+        return at == std::string_view::npos ? nullptr : from + at;
+    };
+    constexpr std::size_t window = std::size_t{1} << 20;
+    const int nThreads = std::max(1, omp_get_max_threads());
+    const auto length = static_cast<std::size_t>(end - begin);
+    if (nThreads == 1 || length < 2 * window) return findIn(begin, end);
+    const std::size_t round = window * static_cast<std::size_t>(nThreads);
+    std::vector<const char*> found(static_cast<std::size_t>(nThreads));
+    for (std::size_t first = 0; first < length; first += round)
+    {
+#pragma omp parallel for schedule(static, 1)
+        for (int t = 0; t < nThreads; ++t)
+        {
+            const std::size_t from = first + static_cast<std::size_t>(t) * window;
+            // Windows overlap by the tag's length less one: a tag across a seam is found.
+            found[static_cast<std::size_t>(t)] =
+                from < length
+                    ? findIn(begin + from, begin + std::min(length, from + window + tag.size() - 1))
+                    : nullptr;
+        }
+        for (const char* at : found)
+            if (at) return at;
+    }
+    return nullptr;
+}
 
 // The lines of [begin, end) cut into about `parts` chunks at line starts.
 std::vector<const char*> splitLines(const char* begin, const char* end, int parts)
@@ -338,13 +375,9 @@ class GmshReader
     void skipSection(const std::string& name, long startLine)
     {
         const std::string endTag = "$End" + name;
-        const char* p = in_.position();
-        const char* end = in_.end();
-        const std::string_view rest(p, static_cast<std::size_t>(end - p));
-        const std::size_t at = rest.find(endTag);
-        if (at == std::string_view::npos)
-            throw InputError(path_, startLine, "section $" + name + " has no " + endTag);
-        in_.seek(p + at + endTag.size());
+        const char* at = findTag(in_.position(), in_.end(), endTag);
+        if (!at) throw InputError(path_, startLine, "section $" + name + " has no " + endTag);
+        in_.seek(at + endTag.size());
     }
 
     // ---- nodes ----
@@ -717,10 +750,8 @@ class GmshReader
         LineScanner rest(in_.position(), in_.end());
         if (!rest.endLine()) return false;
         begin = rest.position();
-        const std::string_view tail(begin, static_cast<std::size_t>(in_.end() - begin));
-        const std::size_t at = tail.find(endTag);
-        if (at == std::string_view::npos) return false;
-        end = begin + at;
+        end = findTag(begin, in_.end(), endTag);
+        if (!end) return false;
         return end == begin || end[-1] == '\n';
     }
 
@@ -1073,8 +1104,11 @@ class GmshReader
         const label nCells = static_cast<label>(mesh.cellShape.size());
         mesh.cellRegion.assign(nCells, NO_INDEX);
         std::map<int, label> regionIndex;
-        for (label c = 0; c < nCells; ++c)
-            if (cellPhysical_[c] != 0) regionIndex.try_emplace(cellPhysical_[c], 0);
+        // Cells come in runs of one volume: a map lookup per run, not per cell (two per cell
+        // were 0.6 ms of the 300k-tet cube's serial read).
+        for (label c = 0, last = 0; c < nCells; ++c)
+            if (cellPhysical_[c] != 0 && cellPhysical_[c] != last)
+                regionIndex.try_emplace(last = cellPhysical_[c], 0);
         for (auto& [tag, index] : regionIndex)
         {
             index = static_cast<label>(mesh.regionNames.size());
@@ -1082,8 +1116,12 @@ class GmshReader
             mesh.regionNames.push_back(foamWord(
                 nameIt != physicalNames_.end() ? nameIt->second : "zone" + std::to_string(tag)));
         }
-        for (label c = 0; c < nCells; ++c)
-            if (cellPhysical_[c] != 0) mesh.cellRegion[c] = regionIndex[cellPhysical_[c]];
+        for (label c = 0, last = 0, region = NO_INDEX; c < nCells; ++c)
+        {
+            if (cellPhysical_[c] == 0) continue;
+            if (cellPhysical_[c] != last) region = regionIndex[last = cellPhysical_[c]];
+            mesh.cellRegion[c] = region;
+        }
         return mesh;
     }
 

@@ -118,7 +118,7 @@ class Threads(unittest.TestCase):
         base = {k: v for k, v in os.environ.items() if k != "GLIBC_TUNABLES"}
         variants = {"reexec": base,  # no tunables: polyDual re-executes itself with hugetlb=1
                     "other_tunable": dict(base, GLIBC_TUNABLES="glibc.malloc.arena_max=4"),  # appended to
-                    "opted_out": dict(base, GLIBC_TUNABLES="glibc.malloc.hugetlb=0")}  # left alone
+                    "opted_out": dict(base, GLIBC_TUNABLES="glibc.malloc.hugetlb=0")}  # kept (top_pad appended)
         cases = {}
         for name, env in variants.items():
             case = os.path.join(self.work, "reexec_" + name)

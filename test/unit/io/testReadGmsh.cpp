@@ -174,5 +174,40 @@ TEST(ReadGmsh, Msh41MalformedNodeNamesItsLine)
     expectErrorAtLine("bad41.msh", twoTets41, "0 1 0\n", "0 1 y\n", 24);
 }
 
+// Sections of several MB, whose end tags are searched for by all threads in 1 MB windows: a
+// skipped section whose end tag lies across a window's seam or at a round's start, and a node
+// list of 3 MB.
+TEST(ReadGmsh, Msh22EndTagsOfBigSectionsAcrossSearchWindows)
+{
+    constexpr std::size_t window = std::size_t{1} << 20;
+    const std::string text = twoTets22;
+    const std::size_t nodesAt = text.find("$Nodes");
+    for (std::size_t tagAt : {window - 3, 2 * window - 3, 2 * window, 4 * window + 1})
+    {
+        std::string junk = "$Junk\n";
+        const std::string line(63, 'x');
+        while (junk.size() - 6 + line.size() + 1 <= tagAt) junk += line + "\n";
+        junk += std::string(tagAt - (junk.size() - 6), 'y') + "$EndJunk\n";
+        const std::string withJunk = text.substr(0, nodesAt) + junk + text.substr(nodesAt);
+        GmshInfo info;
+        expectTwoTets(readGmsh(writeFile("junk22.msh", withJunk), info));
+    }
+    std::string manyNodes = text.substr(0, nodesAt) + "$Nodes\n150005\n";
+    for (int i = 1; i <= 5; ++i)
+    {
+        const std::size_t at = text.find("\n" + std::to_string(i) + " ", text.find("$Nodes"));
+        manyNodes += text.substr(at + 1, text.find('\n', at + 1) - at);
+    }
+    for (int i = 6; i <= 150005; ++i) manyNodes += std::to_string(i) + " 0.5 0.25 0.125\n";
+    manyNodes += text.substr(text.find("$EndNodes"));
+    ASSERT_GT(manyNodes.size(), 2 * window);
+    GmshInfo info;
+    const ShapeMesh mesh = readGmsh(writeFile("many22.msh", manyNodes), info);
+    EXPECT_EQ(info.nodesRead, 150005);
+    EXPECT_EQ(mesh.points.size(), 150005u);
+    EXPECT_EQ(mesh.points[4].z, 1.0);
+    EXPECT_EQ(mesh.cellShape.size(), 2u);
+}
+
 } // namespace
 } // namespace pd
