@@ -176,9 +176,12 @@ const char* findTag(const char* begin, const char* end, std::string_view tag)
     const int nThreads = std::max(1, omp_get_max_threads());
     const auto length = static_cast<std::size_t>(end - begin);
     if (nThreads == 1 || length < 2 * window) return findIn(begin, end);
+    // The first window alone: most sections end in it, and a round of windows finds a tag in
+    // its first no sooner than one thread does.
+    if (const char* at = findIn(begin, begin + window + tag.size() - 1)) return at;
     const std::size_t round = window * static_cast<std::size_t>(nThreads);
     std::vector<const char*> found(static_cast<std::size_t>(nThreads));
-    for (std::size_t first = 0; first < length; first += round)
+    for (std::size_t first = window; first < length; first += round)
     {
 #pragma omp parallel for schedule(static, 1)
         for (int t = 0; t < nThreads; ++t)
