@@ -735,6 +735,22 @@ InternalSurfaces internalSurfaceLoops(const ShapeMesh& shapes, std::vector<label
     return internalSurface;
 }
 
+// Four labels in ascending order: a sorting network of five compare-exchanges.
+inline void sortFour(label* v)
+{
+    auto order = [&](int i, int j)
+    {
+        const label low = std::min(v[i], v[j]), high = std::max(v[i], v[j]);
+        v[i] = low;
+        v[j] = high;
+    };
+    order(0, 1);
+    order(2, 3);
+    order(0, 2);
+    order(1, 3);
+    order(1, 2);
+}
+
 // The elements know their points: the cellPoints cache comes for free (the central points of
 // the dual read it; building it from the faces costs several random reads per cell). Takes
 // the cells' vertex lists.
@@ -749,7 +765,10 @@ void primeCellPointsFromElements(const PolyMesh& mesh, labelCompactList&& cellVe
     for (label c = 0; c < nCells; ++c)
     {
         auto row = cellPoints[c];
-        std::sort(row.begin(), row.end());
+        if (row.size() == 4)
+            sortFour(row.data()); // a tet: std::sort's call and loop took 6 ms at 300k tets
+        else
+            std::sort(row.begin(), row.end());
         repeated = repeated || std::adjacent_find(row.begin(), row.end()) != row.end();
     }
     if (!repeated) mesh.primeCellPoints(std::move(cellPoints));

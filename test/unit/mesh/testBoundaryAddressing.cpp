@@ -45,6 +45,17 @@ TEST(BoundaryAddressing, primedCellPointsEqualTheBuiltOnes)
     EXPECT_EQ(m.cellPoints(), built);
 }
 
+// The same for tets (sorted by a network of compare-exchanges, not std::sort), whatever the
+// order the elements list their vertices in.
+TEST(BoundaryAddressing, primedCellPointsOfTetsEqualTheBuiltOnes)
+{
+    for (const PolyMesh& m : {test::cubeOfSixTets(), test::twoTets(), test::oneTet()})
+    {
+        const labelCompactList built = buildCellPoints(m.cellFaces(), m.faces, m.nPoints());
+        EXPECT_EQ(m.cellPoints(), built);
+    }
+}
+
 // The inversion for a few points only (the quality stage's candidates) holds the same rows as
 // the whole inversion's, in the order the points were given.
 TEST(BoundaryAddressing, inversionForSomePointsIsTheWholeOnesRows)
