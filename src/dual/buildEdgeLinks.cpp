@@ -83,28 +83,43 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
             upper[at] = side.upper;
             links[at] = side.link;
         });
-    // Each bucket sorted by upper point in a small local copy (buckets hold a few dozen sides);
-    // the edges are numbered in (start, end) order.
+    // Each bucket grouped by upper point, the groups in ascending order and each in the
+    // bucket's (face) order: the edges are numbered in (start, end) order. A bucket holds a few
+    // dozen sides on a handful of uppers, so the uppers are found with a per-thread marker
+    // table and only they are sorted (std::sort of the whole bucket took 16 ms at 300k tets).
     std::vector<label> edgeStart(nPoints + 1, 0);
 #pragma omp parallel if (pd::worthThreads(nPoints))
     {
+        std::vector<label> rankOf(nPoints, NO_INDEX); // upper -> its group, NO_INDEX when unseen
+        std::vector<label> uppers, groupStart;
         std::vector<Side> bucket;
 #pragma omp for schedule(dynamic, 1024)
         for (label p = 0; p < nPoints; ++p)
         {
             const label first = bucketStart[p], last = bucketStart[p + 1];
-            bucket.clear();
-            for (label s = first; s < last; ++s) bucket.push_back({upper[s], links[s]});
-            std::sort(bucket.begin(), bucket.end(),
-                      [](const Side& x, const Side& y) { return x.upper < y.upper; });
-            label n = 0;
-            for (std::size_t i = 0; i < bucket.size(); ++i)
+            uppers.clear();
+            for (label s = first; s < last; ++s)
+                if (rankOf[upper[s]] == NO_INDEX)
+                {
+                    rankOf[upper[s]] = 0;
+                    uppers.push_back(upper[s]);
+                }
+            std::sort(uppers.begin(), uppers.end());
+            const label nGroups = static_cast<label>(uppers.size());
+            groupStart.assign(nGroups + 1, 0);
+            for (label g = 0; g < nGroups; ++g) rankOf[uppers[g]] = g;
+            for (label s = first; s < last; ++s) ++groupStart[rankOf[upper[s]] + 1];
+            for (label g = 0; g < nGroups; ++g) groupStart[g + 1] += groupStart[g];
+            bucket.resize(static_cast<std::size_t>(last - first));
+            for (label s = first; s < last; ++s)
+                bucket[groupStart[rankOf[upper[s]]]++] = {upper[s], links[s]};
+            for (label i = 0; i < last - first; ++i)
             {
-                upper[first + static_cast<label>(i)] = bucket[i].upper;
-                links[first + static_cast<label>(i)] = bucket[i].link;
-                n += (i == 0 || bucket[i].upper != bucket[i - 1].upper) ? 1 : 0;
+                upper[first + i] = bucket[i].upper;
+                links[first + i] = bucket[i].link;
             }
-            edgeStart[p + 1] = n;
+            for (label u : uppers) rankOf[u] = NO_INDEX;
+            edgeStart[p + 1] = nGroups;
         }
     }
     for (label p = 0; p < nPoints; ++p) edgeStart[p + 1] += edgeStart[p];

@@ -24,7 +24,32 @@ std::vector<std::vector<std::pair<label, label>>> sortedRows(const EdgeLinks& li
     return rows;
 }
 
+// Each edge's links as they come.
+std::vector<std::vector<std::pair<label, label>>> rows(const EdgeLinks& links)
+{
+    std::vector<std::vector<std::pair<label, label>>> out(links.offsets.size() - 1);
+    for (std::size_t e = 0; e + 1 < links.offsets.size(); ++e)
+        for (label s = links.offsets[e]; s < links.offsets[e + 1]; ++s)
+            out[e].push_back({links.links[s].before, links.links[s].after});
+    return out;
+}
+
 } // namespace
+
+// Either way each row lists its edge's faces in face order (the edges' pass groups each
+// point's sides by upper point without reordering a group).
+TEST(EdgeLinks, rowsInFaceOrderEitherWay)
+{
+    for (int shape = 0; shape < 2; ++shape)
+    {
+        auto make = [&] { return shape == 0 ? test::hexBlock(3) : test::cubeOfSixTets(); };
+        const PolyMesh fresh = make();
+        const EdgeLinks together = buildEdgeLinks(fresh);
+        const PolyMesh built = make();
+        built.faceEdges();
+        EXPECT_EQ(rows(together), rows(buildEdgeLinks(built))) << "shape " << shape;
+    }
+}
 
 // Built with the edges (one sort) or from a built faceEdges: the same edges and links, and
 // every link is the right-hand crossing of a face of that edge.
