@@ -523,6 +523,55 @@ std::vector<label> cellSlotStart(const ShapeMesh& shapes)
     throw std::logic_error("polyMeshFromShapes: no bad face in the bucket that had one");
 }
 
+// Sorts a bucket of face keys (those of one lowest vertex) by faceKeyLess, a total order on
+// them, so the result is std::sort's: first by the second-lowest vertex, through a per-thread
+// marker table (a bucket holds a few dozen keys on a handful of such vertices), then each run
+// of one second vertex on its own (a few keys). std::sort of the whole bucket took 14 ms of
+// the 300k-tet cube's matching.
+class FaceKeySorter
+{
+  public:
+    explicit FaceKeySorter(label nPoints) : rankOf_(static_cast<std::size_t>(nPoints), NO_INDEX) {}
+
+    void sort(FaceKey* first, FaceKey* last)
+    {
+        auto second = [](const FaceKey& k) { return static_cast<label>(k.rest01 >> 32); };
+        seconds_.clear();
+        for (const FaceKey* k = first; k != last; ++k)
+            if (rankOf_[second(*k)] == NO_INDEX)
+            {
+                rankOf_[second(*k)] = 0;
+                seconds_.push_back(second(*k));
+            }
+        std::sort(seconds_.begin(), seconds_.end());
+        const std::size_t nRuns = seconds_.size();
+        runStart_.assign(nRuns + 1, 0);
+        for (std::size_t r = 0; r < nRuns; ++r) rankOf_[seconds_[r]] = static_cast<label>(r);
+        for (const FaceKey* k = first; k != last; ++k) ++runStart_[rankOf_[second(*k)] + 1];
+        for (std::size_t r = 0; r < nRuns; ++r) runStart_[r + 1] += runStart_[r];
+        sorted_.resize(static_cast<std::size_t>(last - first));
+        for (const FaceKey* k = first; k != last; ++k)
+            sorted_[runStart_[rankOf_[second(*k)]]++] = *k;
+        for (label v : seconds_) rankOf_[v] = NO_INDEX;
+        std::copy(sorted_.begin(), sorted_.end(), first);
+        for (FaceKey* run = first; run != last;)
+        {
+            FaceKey* runEnd = run + 1;
+            while (runEnd != last && second(*runEnd) == second(*run)) ++runEnd;
+            std::sort(run, runEnd,
+                      [](const FaceKey& a, const FaceKey& b)
+                      { return faceKeyLess(a, b); }); // a lambda inlines, a function pointer not
+            run = runEnd;
+        }
+    }
+
+  private:
+    std::vector<label> rankOf_; // (nPoints) a second vertex's run, NO_INDEX when not in the bucket
+    std::vector<label> seconds_;
+    std::vector<std::size_t> runStart_;
+    std::vector<FaceKey> sorted_;
+};
+
 // Groups equal keys: two cell faces make an internal face, one a boundary face (patch from a
 // matching surface element, else defaultFaces). Buckets are independent and every slot is in
 // exactly one group: sorted and matched in parallel.
@@ -545,44 +594,47 @@ FaceMatch matchFaces(const ShapeMesh& shapes, std::span<const label> inputCell,
     label nUnmatched = 0;
     for (bool valid : elementValid) nUnmatched += valid ? 0 : 1;
     label firstBad = labelMax, nDefault = 0, nInternalElements = 0;
-#pragma omp parallel for schedule(dynamic, 512) reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad) if (pd::worthThreads(nPoints))
-    for (label p = 0; p < nPoints; ++p)
+#pragma omp parallel reduction(+ : nUnmatched, nDefault, nInternalElements) reduction(min : firstBad) if (pd::worthThreads(nPoints))
     {
-        FaceKey* first = faceKeys.keys.data() + faceKeys.bucketStart[p];
-        FaceKey* last = faceKeys.keys.data() + faceKeys.bucketStart[p + 1];
-        std::sort(first, last,
-                  [](const FaceKey& a, const FaceKey& b)
-                  { return faceKeyLess(a, b); }); // a lambda inlines, a function pointer does not
-        forEachFaceGroup(first, last,
-                         [&](const FaceGroup& g)
-                         {
-                             if (g.nCellFaces > 2 || g.overlapping())
-                                 firstBad = std::min(firstBad, p);
-                             if (g.nCellFaces == 0 || g.nCellFaces > 2)
+        FaceKeySorter sorter(nPoints);
+#pragma omp for schedule(dynamic, 512)
+        for (label p = 0; p < nPoints; ++p)
+        {
+            FaceKey* first = faceKeys.keys.data() + faceKeys.bucketStart[p];
+            FaceKey* last = faceKeys.keys.data() + faceKeys.bucketStart[p + 1];
+            sorter.sort(first, last);
+            forEachFaceGroup(first, last,
+                             [&](const FaceGroup& g)
                              {
-                                 nUnmatched += g.nCellFaces == 0 ? g.nElements : 0;
-                                 return;
-                             }
-                             if (g.nCellFaces == 2)
-                             {
-                                 partner[match.slotOf(g.cellFace[0])] = g.cellFace[1];
-                                 partner[match.slotOf(g.cellFace[1])] = g.cellFace[0];
-                                 nInternalElements += g.nElements;
-                                 if (g.element != NO_INDEX)
+                                 if (g.nCellFaces > 2 || g.overlapping())
+                                     firstBad = std::min(firstBad, p);
+                                 if (g.nCellFaces == 0 || g.nCellFaces > 2)
                                  {
-#pragma omp critical(taggedInternalFaces)
-                                     match.taggedInternal.push_back(g.element);
+                                     nUnmatched += g.nCellFaces == 0 ? g.nElements : 0;
+                                     return;
                                  }
-                             }
-                             else
-                             {
-                                 partner[match.slotOf(g.cellFace[0])] =
-                                     g.element == NO_INDEX ? NO_INDEX
-                                                           : SurfaceElementCode{g.element}.code();
-                                 nDefault += g.element == NO_INDEX ? 1 : 0;
-                                 nUnmatched += g.nElements > 1 ? g.nElements - 1 : 0;
-                             }
-                         });
+                                 if (g.nCellFaces == 2)
+                                 {
+                                     partner[match.slotOf(g.cellFace[0])] = g.cellFace[1];
+                                     partner[match.slotOf(g.cellFace[1])] = g.cellFace[0];
+                                     nInternalElements += g.nElements;
+                                     if (g.element != NO_INDEX)
+                                     {
+#pragma omp critical(taggedInternalFaces)
+                                         match.taggedInternal.push_back(g.element);
+                                     }
+                                 }
+                                 else
+                                 {
+                                     partner[match.slotOf(g.cellFace[0])] =
+                                         g.element == NO_INDEX
+                                             ? NO_INDEX
+                                             : SurfaceElementCode{g.element}.code();
+                                     nDefault += g.element == NO_INDEX ? 1 : 0;
+                                     nUnmatched += g.nElements > 1 ? g.nElements - 1 : 0;
+                                 }
+                             });
+        }
     }
     if (firstBad != labelMax) throwBadFace(faceKeys, firstBad, shapes, inputCell, fileName);
     report.defaultFaces = nDefault;
