@@ -69,26 +69,38 @@ Vec3 tetCentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Centr
 {
     const Vec3 centroid = (a + b + c + d) / 4.0;
     if (rule == CentreRule::centroid) return centroid;
-    const Vec3 circum = tetCircumcentre(a, b, c, d);
-    if (rule == CentreRule::circumcentre) return circum;
+    if (rule == CentreRule::circumcentre) return tetCircumcentre(a, b, c, d);
 
+    // The hybrid rule. The circumcentre, the barycentric gradients and the inradius are
+    // tetCircumcentre's, tetInradius's and the gradients' own expressions, evaluated once on
+    // the four face vectors they share (a cross product and its operands swapped are exact
+    // negatives): the same bits for a third of the work.
+    const Vec3 u = b - a, v = c - a, w = d - a;
+    const Vec3 faceA = cross(d - b, c - b), faceB = cross(v, w), faceC = cross(w, u),
+               faceD = cross(u, v);
+    const double tripleProduct = dot(u, faceB);
+    Vec3 circum = centroid;
+    {
+        const double det = 2.0 * tripleProduct;
+        const double scale = magSqr(u) + magSqr(v) + magSqr(w);
+        if (!(std::abs(det) <= 1e-14 * scale * std::sqrt(scale)))
+            circum = a + (magSqr(u) * faceB + magSqr(v) * faceC + magSqr(w) * faceD) / det;
+    }
     const Vec3 toCircum = circum - centroid;
     const double dist = mag(toCircum);
-    const double volume6 = 6.0 * tetSignedVolume(a, b, c, d);
+    const double volume6 = 6.0 * (tripleProduct / 6.0);
     if (dist == 0 || volume6 == 0) return centroid;
-    const Vec3 u = toCircum / dist;
+    const Vec3 direction = toCircum / dist;
     // Barycentric coordinate k is the volume of the tet with vertex k replaced by x, over V;
     // its gradient is (face area vector opposite k, pointing inwards) / (3V).
-    const Vec3 gradA = cross(d - b, c - b) / volume6;
-    const Vec3 gradB = cross(c - a, d - a) / volume6;
-    const Vec3 gradC = cross(d - a, b - a) / volume6;
-    const Vec3 gradD = cross(b - a, c - a) / volume6;
-    const double rate[4] = {dot(gradA, u), dot(gradB, u), dot(gradC, u), dot(gradD, u)};
+    const double rate[4] = {dot(faceA / volume6, direction), dot(faceB / volume6, direction),
+                            dot(faceC / volume6, direction), dot(faceD / volume6, direction)};
     const double toBoundary = exitDistance(rate);
     const double circumRadius = mag(circum - a);
-    const double rho =
-        circumRadius > 0 ? std::clamp(3.0 * tetInradius(a, b, c, d) / circumRadius, 0.0, 1.0) : 0.0;
-    return centroid + u * std::min(dist, rho * toBoundary);
+    const double area = 0.5 * (mag(faceD) + mag(faceC) + mag(faceB) + mag(faceA));
+    const double inradius = area > 0 ? 3.0 * std::abs(tripleProduct / 6.0) / area : 0.0;
+    const double rho = circumRadius > 0 ? std::clamp(3.0 * inradius / circumRadius, 0.0, 1.0) : 0.0;
+    return centroid + direction * std::min(dist, rho * toBoundary);
 }
 
 Vec3 triangleCentre(const Vec3& a, const Vec3& b, const Vec3& c, CentreRule rule)
