@@ -143,11 +143,13 @@ namespace
 {
 
 constexpr std::uintptr_t hugePage = std::uintptr_t{1} << 21;
+constexpr std::uintptr_t smallPage = 4096;
 
 // Blocks of at least the mmap threshold are mapped here, not by glibc: at a 2 MB boundary and
-// in whole 2 MB pages, with a 64-byte header (so new's 16-byte alignment holds). glibc maps them
-// at any 4 KB boundary, and the partly covered 2 MB pages at either end then fault 4 KB at a
-// time: about 9 us a fault on this VM, 2.2 ms a MB (bench/MEASUREMENTS.md, "4 KB faults").
+// in 2 MB pages (but the last, see mapBigBlock), with a 64-byte header (so new's 16-byte alignment
+// holds). glibc maps them at any 4 KB boundary, and the partly covered 2 MB pages at either end
+// then fault 4 KB at a time: about 9 us a fault on this VM, 2.2 ms a MB (bench/MEASUREMENTS.md, "4
+// KB faults").
 constexpr std::size_t bigBlockBytes = pd::mmapThresholdBytes;
 constexpr std::uintptr_t bigBlockHeaderBytes = 64;
 constexpr std::uint64_t bigBlockMagic = 0x70644269674d6170; // "pdBigMap"
@@ -167,7 +169,15 @@ std::uintptr_t roundUpToHugePage(std::uintptr_t x)
 void* mapBigBlock(std::size_t size)
 {
     if (size > std::numeric_limits<std::size_t>::max() / 2) return nullptr;
-    const std::size_t mapped = roundUpToHugePage(size + bigBlockHeaderBytes);
+    // The last 2 MB page, partly used, is a huge page when at least half of it is used, else
+    // it is left to 4 KB pages (the kernel makes huge pages only of whole 2 MB ranges of the
+    // mapping): at most 1 MB resident for nothing, or 256 faults of 4 KB, a block. Rounding
+    // every block up cost the 2.2M-tet cube 12 MB at -orthogonalSweeps 1.
+    const std::size_t needed = size + bigBlockHeaderBytes;
+    const std::size_t tail = needed & (hugePage - 1);
+    const std::size_t mapped = tail == 0 || tail >= hugePage / 2
+                                   ? roundUpToHugePage(needed)
+                                   : (needed + smallPage - 1) & ~(smallPage - 1);
     // One huge page more than needed, then the ends trimmed to a 2 MB boundary.
     void* raw = mmap(nullptr, mapped + hugePage, PROT_READ | PROT_WRITE,
                      MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
