@@ -5,6 +5,7 @@
 #include "io/foamWord.hpp"
 
 #include "core/Mask.hpp"
+#include "core/RawVector.hpp"
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -776,7 +777,9 @@ class GmshReader
         // The body ends at the start of the $EndNodes line, so every record ends in a newline.
         if (nodeAt.back() != static_cast<std::size_t>(n)) return false;
         const std::size_t p0 = points_.size();
-        std::vector<std::uint64_t> tags(static_cast<std::size_t>(n));
+        // The tags uninitialised (each is parsed before it is read): their first touch is the
+        // parallel parse's, not a serial zeroing.
+        RawVector<std::uint64_t> tags(static_cast<std::size_t>(n));
         points_.resize(p0 + static_cast<std::size_t>(n));
         Mask chunkOk(nChunks, 1);
 #pragma omp parallel for schedule(static, 1) if (nChunks > 1)
