@@ -647,7 +647,7 @@ FaceMatch matchFaces(const ShapeMesh& shapes, std::span<const label> inputCell,
 // patch starts (the last patch is defaultFaces).
 struct FaceOrder
 {
-    std::vector<label> faceWho;
+    RawVector<label> faceWho;
     std::vector<label> patchStart; // (nPatches + 1)
     label nInternal = 0;
 };
@@ -670,7 +670,10 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
     };
     // Per cell, its owned internal faces and its boundary faces: counted in parallel, so the
     // boundary faces are listed in cell order without a serial scan of every slot.
-    std::vector<label> ownedStart(nCells + 1, 0), boundaryStart(nCells + 1, 0);
+    // Uninitialised (each entry is written below): a serial zeroing of fresh memory would be
+    // the first touch of these 2.3 MB at 300k tets.
+    RawVector<label> ownedStart(nCells + 1), boundaryStart(nCells + 1);
+    ownedStart[0] = boundaryStart[0] = 0;
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
     {
@@ -712,7 +715,7 @@ FaceOrder orderMatchedFaces(const ShapeMesh& shapes, const FaceMatch& match)
     for (label who : boundaryWho) ++patchStart[patchOfSlot(slotOf(who)) + 1];
     patchStart[0] = out.nInternal;
     for (label q = 0; q < nPatches; ++q) patchStart[q + 1] += patchStart[q];
-    std::vector<label>& faceWho = out.faceWho;
+    RawVector<label>& faceWho = out.faceWho;
     faceWho.resize(patchStart.back());
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
