@@ -8,8 +8,8 @@
 // Allocations of 4 MB and more are therefore advised into transparent huge pages (2 MB),
 // which cuts those faults by orders of magnitude (bench/MEASUREMENTS.md); the machine's THP mode is
 // "madvise", so nothing else uses them. Below 16 MB the replacement operator new is malloc and
-// its delete free. Blocks of 16 MB and more are mapped by operator new itself, in whole 2 MB
-// pages from a 2 MB boundary, and unmapped by its delete (mapBigBlock, below). Sanitizer builds
+// its delete free. Blocks of 16 MB and more are mapped by operator new itself, in 2 MB pages
+// from a 2 MB boundary, and unmapped by its delete (mapBigBlock, below). Sanitizer builds
 // keep the stock allocator, whose new/delete bookkeeping they check. Once the programs
 // re-execute with glibc's huge-page tunable (applyRuntimeSettings, below), glibc advises the
 // whole heap itself; the advice here remains for runs without it.
