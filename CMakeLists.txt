@@ -176,7 +176,8 @@ if(POLYDUAL_TESTS)
   # unitTests, which keep the stock allocator.
   file(GLOB_RECURSE application_test_sources CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/test/applications/*.cpp)
-  add_executable(applicationTests ${application_test_sources} ${common_sources})
+  add_executable(applicationTests ${application_test_sources}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/applications/common/startUp.cpp)
   target_include_directories(applicationTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/applications)
   target_link_libraries(applicationTests PRIVATE pd_core GTest::gtest_main)
   gtest_discover_tests(applicationTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -22,13 +22,13 @@ namespace
 constexpr std::size_t megabyte = std::size_t{1} << 20;
 constexpr std::uintptr_t hugePage = std::uintptr_t{1} << 21;
 
-std::uintptr_t offsetInHugePage(const void* p)
+[[maybe_unused]] std::uintptr_t offsetInHugePage(const void* p)
 {
     return reinterpret_cast<std::uintptr_t>(p) & (hugePage - 1);
 }
 
 // The kB of this process's mappings that hold `p` in smaps' AnonHugePages (0 when none).
-long anonHugeKilobytesAt(const void* p)
+[[maybe_unused]] long anonHugeKilobytesAt(const void* p)
 {
     std::ifstream smaps("/proc/self/smaps");
     const auto at = reinterpret_cast<std::uintptr_t>(p);
