@@ -1,7 +1,7 @@
 #pragma once
 // radixSortBy: a stable least-significant-digit radix sort by an unsigned integer key.
 //   items (n)   sorted in place by key(item), equal keys left in their input order
-//   keyBits     the keys are below 2^keyBits
+//   keyBits     the keys are below 2^keyBits (std::bit_width of the key range)
 // Serial, 11 bits a pass (a pass is skipped where every item has the same digit): several
 // times std::sort's speed on the tens of thousands of items it serves (a mesh's points along
 // a curve, its boundary's face sides by edge), with the same result as a sort by (key, input
@@ -34,15 +34,6 @@ template <class T, class Key> void radixSortBy(std::vector<T>& items, int keyBit
         for (const T& item : items) buffer[start[digit(item)]++] = item;
         items.swap(buffer);
     }
-}
-
-// The bits of the largest of n values 0 .. n-1 (at least 1).
-inline int bitsFor(std::uint64_t n)
-{
-    if (n <= 2) return 1;
-    int bits = 1;
-    while (bits < 64 && (n - 1) >> bits) ++bits;
-    return bits;
 }
 
 } // namespace pd

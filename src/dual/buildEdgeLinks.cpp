@@ -1,6 +1,7 @@
 #include "dual/EdgeLinks.hpp"
 
 #include "core/BucketScatter.hpp"
+#include "core/KeyGroups.hpp"
 #include "core/Profile.hpp"
 #include "core/RawVector.hpp"
 #include "core/Threads.hpp"
@@ -85,41 +86,27 @@ EdgeLinks edgesAndLinks(const PolyMesh& mesh, std::vector<Edge>& edges)
         });
     // Each bucket grouped by upper point, the groups in ascending order and each in the
     // bucket's (face) order: the edges are numbered in (start, end) order. A bucket holds a few
-    // dozen sides on a handful of uppers, so the uppers are found with a per-thread marker
-    // table and only they are sorted (std::sort of the whole bucket took 16 ms at 300k tets).
+    // dozen sides on a handful of uppers (KeyGroups: std::sort of the whole bucket took 16 ms
+    // at 300k tets).
     std::vector<label> edgeStart(nPoints + 1, 0);
 #pragma omp parallel if (pd::worthThreads(nPoints))
     {
-        std::vector<label> rankOf(nPoints, NO_INDEX); // upper -> its group, NO_INDEX when unseen
-        std::vector<label> uppers, groupStart;
+        KeyGroups byUpper(nPoints);
         std::vector<Side> bucket;
 #pragma omp for schedule(dynamic, 1024)
         for (label p = 0; p < nPoints; ++p)
         {
-            const label first = bucketStart[p], last = bucketStart[p + 1];
-            uppers.clear();
-            for (label s = first; s < last; ++s)
-                if (rankOf[upper[s]] == NO_INDEX)
-                {
-                    rankOf[upper[s]] = 0;
-                    uppers.push_back(upper[s]);
-                }
-            std::sort(uppers.begin(), uppers.end());
-            const label nGroups = static_cast<label>(uppers.size());
-            groupStart.assign(nGroups + 1, 0);
-            for (label g = 0; g < nGroups; ++g) rankOf[uppers[g]] = g;
-            for (label s = first; s < last; ++s) ++groupStart[rankOf[upper[s]] + 1];
-            for (label g = 0; g < nGroups; ++g) groupStart[g + 1] += groupStart[g];
-            bucket.resize(static_cast<std::size_t>(last - first));
-            for (label s = first; s < last; ++s)
-                bucket[groupStart[rankOf[upper[s]]]++] = {upper[s], links[s]};
-            for (label i = 0; i < last - first; ++i)
+            const label first = bucketStart[p], n = bucketStart[p + 1] - first;
+            byUpper.count(n, [&](label i) { return upper[first + i]; });
+            bucket.resize(static_cast<std::size_t>(n));
+            for (label i = 0; i < n; ++i)
+                bucket[byUpper.take(upper[first + i])] = {upper[first + i], links[first + i]};
+            for (label i = 0; i < n; ++i)
             {
                 upper[first + i] = bucket[i].upper;
                 links[first + i] = bucket[i].link;
             }
-            for (label u : uppers) rankOf[u] = NO_INDEX;
-            edgeStart[p + 1] = nGroups;
+            edgeStart[p + 1] = byUpper.size();
         }
     }
     for (label p = 0; p < nPoints; ++p) edgeStart[p + 1] += edgeStart[p];

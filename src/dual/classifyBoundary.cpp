@@ -6,6 +6,7 @@
 #include "mesh/meshGeometry.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -36,7 +37,7 @@ BoundaryEdgeRuns boundaryEdgeRuns(const Classification& cls, label nInternal, la
         for (label e : cls.boundaryFaceEdges[b])
             if (e != NO_INDEX) edgeFaces.push_back({e, nInternal + b});
     // Listed by face: stable by edge is by edge, then face.
-    radixSortBy(edgeFaces, bitsFor(static_cast<std::uint64_t>(nEdges)),
+    radixSortBy(edgeFaces, static_cast<int>(std::bit_width(static_cast<std::uint64_t>(nEdges))),
                 [](const BoundaryEdgeRuns::EdgeFace& x) { return x.edge; });
     for (std::size_t i = 0; i < edgeFaces.size(); ++i)
         if (i == 0 || edgeFaces[i].edge != edgeFaces[i - 1].edge) runs.start.push_back(i);

@@ -23,12 +23,6 @@ std::uint64_t spreadBits(std::uint64_t x)
     return x;
 }
 
-struct Keyed
-{
-    std::uint64_t key;
-    label index;
-};
-
 } // namespace
 
 std::vector<label> mortonOrder(std::span<const Vec3> points)
@@ -50,6 +44,11 @@ std::vector<label> mortonOrder(std::span<const Vec3> points)
         const double q = (x - low) * scale;
         return q > 0 ? static_cast<std::uint64_t>(std::min(q, 2097151.0))
                      : std::uint64_t{0}; // NaN to 0
+    };
+    struct Keyed
+    {
+        std::uint64_t key;
+        label index;
     };
     std::vector<Keyed> keyed(n);
 #pragma omp parallel for schedule(static) if (pd::worthThreads(n))

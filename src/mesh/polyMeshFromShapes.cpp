@@ -4,6 +4,7 @@
 #include "mesh/SpatialOrder.hpp"
 
 #include "core/BucketScatter.hpp"
+#include "core/KeyGroups.hpp"
 #include "core/Profile.hpp"
 #include "core/RawVector.hpp"
 
@@ -524,36 +525,22 @@ std::vector<label> cellSlotStart(const ShapeMesh& shapes)
 }
 
 // Sorts a bucket of face keys (those of one lowest vertex) by faceKeyLess, a total order on
-// them, so the result is std::sort's: first by the second-lowest vertex, through a per-thread
-// marker table (a bucket holds a few dozen keys on a handful of such vertices), then each run
-// of one second vertex on its own (a few keys). std::sort of the whole bucket took 14 ms of
-// the 300k-tet cube's matching.
+// them, so the result is std::sort's: grouped by the second-lowest vertex (KeyGroups: a bucket
+// holds a few dozen keys on a handful of such vertices), then each group sorted on its own (a
+// few keys). std::sort of the whole bucket took 14 ms of the 300k-tet cube's matching.
 class FaceKeySorter
 {
   public:
-    explicit FaceKeySorter(label nPoints) : rankOf_(static_cast<std::size_t>(nPoints), NO_INDEX) {}
+    explicit FaceKeySorter(label nPoints) : bySecond_(nPoints) {}
 
     void sort(FaceKey* first, FaceKey* last)
     {
         auto second = [](const FaceKey& k) { return static_cast<label>(k.rest01 >> 32); };
-        seconds_.clear();
-        for (const FaceKey* k = first; k != last; ++k)
-            if (rankOf_[second(*k)] == NO_INDEX)
-            {
-                rankOf_[second(*k)] = 0;
-                seconds_.push_back(second(*k));
-            }
-        std::sort(seconds_.begin(), seconds_.end());
-        const std::size_t nRuns = seconds_.size();
-        runStart_.assign(nRuns + 1, 0);
-        for (std::size_t r = 0; r < nRuns; ++r) rankOf_[seconds_[r]] = static_cast<label>(r);
-        for (const FaceKey* k = first; k != last; ++k) ++runStart_[rankOf_[second(*k)] + 1];
-        for (std::size_t r = 0; r < nRuns; ++r) runStart_[r + 1] += runStart_[r];
-        sorted_.resize(static_cast<std::size_t>(last - first));
-        for (const FaceKey* k = first; k != last; ++k)
-            sorted_[runStart_[rankOf_[second(*k)]]++] = *k;
-        for (label v : seconds_) rankOf_[v] = NO_INDEX;
-        std::copy(sorted_.begin(), sorted_.end(), first);
+        const auto n = static_cast<label>(last - first);
+        bySecond_.count(n, [&](label i) { return second(first[i]); });
+        grouped_.resize(static_cast<std::size_t>(n));
+        for (const FaceKey* k = first; k != last; ++k) grouped_[bySecond_.take(second(*k))] = *k;
+        std::copy(grouped_.begin(), grouped_.end(), first);
         for (FaceKey* run = first; run != last;)
         {
             FaceKey* runEnd = run + 1;
@@ -566,10 +553,8 @@ class FaceKeySorter
     }
 
   private:
-    std::vector<label> rankOf_; // (nPoints) a second vertex's run, NO_INDEX when not in the bucket
-    std::vector<label> seconds_;
-    std::vector<std::size_t> runStart_;
-    std::vector<FaceKey> sorted_;
+    KeyGroups bySecond_;
+    std::vector<FaceKey> grouped_;
 };
 
 // Groups equal keys: two cell faces make an internal face, one a boundary face (patch from a

@@ -44,13 +44,3 @@ TEST(radixSortBy, sortsByKeyKeepingEqualKeysInInputOrder)
     radixSortBy(none, 3, [](const Item& x) { return x.key; });
     EXPECT_EQ(one.size(), 1u);
 }
-
-TEST(radixSortBy, bitsForTheLargestOfNValues)
-{
-    EXPECT_EQ(bitsFor(0), 1);
-    EXPECT_EQ(bitsFor(1), 1);
-    EXPECT_EQ(bitsFor(2), 1);
-    EXPECT_EQ(bitsFor(3), 2);
-    EXPECT_EQ(bitsFor(1024), 10);
-    EXPECT_EQ(bitsFor(1025), 11);
-}
