@@ -150,11 +150,30 @@ class DebianPackage(InstalledTree, unittest.TestCase):
         self.assertEqual(self.field("Version"), t.run([os.path.join(t.BIN, "polyDual"), "-version"]).stdout.split()[1])
         self.assertEqual(self.field("Architecture"), t.run(["dpkg", "--print-architecture"]).stdout.strip())
         depends = self.field("Depends")
-        for lib in ("libboost-program-options", "libfmt", "zlib1g", "libc6", "libstdc++6", "libgomp1"):
-            self.assertRegex(depends, r"(^|, )%s[\w.+-]* \(>= " % re.escape(lib), depends)
+        needed = self.packages_of_loaded_libraries()
+        self.assertIn("libc6", needed)
+        for package in needed:
+            self.assertRegex(depends, r"(^|, )%s \(>= " % re.escape(package), depends)
         suggests = [s.strip() for s in self.field("Suggests").split(",")]
         for tool in ("openfoam", "gmsh", "python3-netgen"):
             self.assertIn(tool, suggests)
+
+    def packages_of_loaded_libraries(self):
+        """The Debian packages of the shared libraries the packaged executables load (ldd):
+        libc6 and METIS's with the runtime linked in (POLYDUAL_STATIC_RUNTIME), more without."""
+        packages = set()
+        for name in ("polyDual", "checkPolyMesh"):
+            listing = t.run(["ldd", os.path.join(self.PREFIX, "bin", name)]).stdout
+            for m in re.finditer(r"=> (/\S+) \(", listing):
+                path = m.group(1)
+                for candidate in (path, os.path.realpath(path), "/usr" + path):
+                    q = t.run(["dpkg", "-S", candidate], check=False)
+                    if q.returncode == 0:
+                        packages.add(q.stdout.split(":")[0])
+                        break
+                else:
+                    self.fail("no installed package ships " + path)
+        return packages
 
     def test_dependencies_are_satisfied_on_this_system(self):
         """Every Depends entry names a package installed here at a version it accepts."""
