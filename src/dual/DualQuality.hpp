@@ -115,21 +115,16 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               CompassStep compassStep = CompassStep::best);
 
 // The quality stage's orthogonalisation, for the average non-orthogonality where the target
-// stage (relaxFailingCells) lowers the worst: every point that may move (`freedom`, (nPoints)),
-// one at a time in an order that is the same for any thread count (so is the output: the
-// points of the two halves of the cells by index, apart from those near where the halves
-// meet, move on two threads at once, then those near it; sweepGroups), for at most `sweeps`
-// sweeps, moved within its freedom toward the
-// point equidistant from the centres of its cells. Were those centres to stay, every face
-// through it would then be orthogonal to the line between its cells' centres: at a primal
-// tet's central point that is the circumcentre of the four centres, and with every point so
-// placed the dual would be the centres' Voronoi diagram, faces planar and orthogonal. A move
-// (the whole way, capped at 0.3 of the point's shortest edge, or half of it) is
-// taken only where it lowers the sum of 1 - cos of the non-orthogonality over the internal
-// faces of the cells round the point (checkMesh's average is the arc cosine of the mean
-// cosine), lifts no face score (relaxFailingCells') above the larger of the limits and the
-// worst there, keeps every face sound (as relaxFailingCells' keepFacesSound), turns no convex
-// face corner concave nor a concave one further back, and folds no surface face.
+// stage (relaxFailingCells) lowers the worst. Each of at most `sweeps` steps moves every point
+// that may move (`freedom`, (nPoints)) at once, within its freedom, to the least-squares
+// meeting point of the planes through its internal faces' centres, each normal to the line
+// between the face's cells' centres (capped at 0.3 of its shortest edge): were the centres to
+// stay, every face through it would be orthogonal. Then, face by face, where a face got worse
+// than before (non-orthogonality or skewness above the larger of its own and half the limits,
+// a pyramid or face tet no longer positive, flatness below the lower of 0.8 and its own, a
+// convex corner turned concave or a concave one further back) the moves of its points (or of
+// its cells' points) are halved, three times, then taken back, until no face is. Each point's
+// move reads only the geometry before the step: the output is the same on any thread count.
 RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
                                 const QualityLimits& limits, int sweeps);
 

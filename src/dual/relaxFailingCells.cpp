@@ -1,7 +1,6 @@
-// relaxFailingCells: the repair's final stage, moving the free points of the cells that still
-// fail the quality limits; and orthogonalisePoints, the quality stage's sweeps of every free
-// point toward orthogonal faces. One point mover serves both: the same freedoms, guards and
-// lazily refreshed geometry.
+// relaxFailingCells: the repair's final stage (and the quality stage's target search), moving
+// the free points of the cells that still fail the limits one at a time by compass search,
+// with lazily refreshed geometry.
 #include "dual/DualQuality.hpp"
 
 #include "check/checks.hpp"
@@ -45,10 +44,9 @@ struct ScoreFloor
 // search neither trades one for the other up to its limit, nor stops just below it), and
 // beyond any angle when a pyramid is not positive. A face below `floor` scores `floor`: its
 // callers need only the scores above a margin, and that spares most faces their arc cosine
-// and the walk round their points. With `cosineOut`, an internal face's cosine of its
-// non-orthogonality goes there too (as misalignmentOf computes it, bit for bit).
+// and the walk round their points.
 double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits, label f,
-                 const ScoreFloor& floor, double* cosineOut = nullptr)
+                 const ScoreFloor& floor)
 {
     const label own = mesh.owner[f];
     const Vec3& S = g.faceAreas[f];
@@ -66,7 +64,6 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
         if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) score = 1000;
         d = Cn - g.cellCentres[own];
         const double cosine = check::nonOrthogonalityCosine(d, S);
-        if (cosineOut) *cosineOut = cosine;
         if (!(cosine > floor.cosine))
             score =
                 std::max(score, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
@@ -119,21 +116,6 @@ class PointMover
         shared_->rowOfPoint.assign(static_cast<std::size_t>(mesh.nPoints()), NO_INDEX);
     }
 
-    // A mover of `primary`'s mesh and geometry sharing its prepared points, their faces and its
-    // record of the faces' figures, with its own scratch: for a second thread moving points
-    // whose cells, and the cells next to them, no point the primary moves meanwhile has.
-    struct Sharing
-    {
-    };
-    PointMover(const PointMover& primary, Sharing)
-        : mesh_(primary.mesh_), g_(primary.g_), limits_(primary.limits_),
-          keepFacesSound_(primary.keepFacesSound_), firstImprovement_(primary.firstImprovement_),
-          surfaceFace_(primary.surfaceFace_), faceStale_(primary.faceStale_.size(), 0),
-          cellStale_(primary.cellStale_.size(), 0), shiftOfCell_(primary.shiftOfCell_.size(), 0),
-          shared_(primary.shared_)
-    {
-    }
-
     // The points relax may be asked to move next: their faces found (by one pass over the
     // faces, not the whole mesh's pointFaces, which on the 2.2M-tet cube took longer than the
     // quality stage's search and a seventh of its memory).
@@ -151,29 +133,6 @@ class PointMover
     // The points prepareFor was given last, in its order (the caller's list moved in, not
     // copied: all the dual's points for orthogonalise).
     const std::vector<label>& preparedPoints() const { return shared_->pointsPrepared; }
-    // (preparedPoints) the faces of each, ascending.
-    const labelCompactList& preparedFaces() const { return shared_->facesOfPoints; }
-
-    // The prepared points reordered by `group` ((preparedPoints) 0, 1 or 2), in place (their
-    // faces stay found: the list's memory is not needed twice), each group in its order: the
-    // three groups' points.
-    std::array<std::span<const label>, 3> groupPrepared(const Mask& group)
-    {
-        std::vector<label>& points = shared_->pointsPrepared;
-        PD_ASSERT(group.size() == points.size());
-        std::array<std::size_t, 4> start{};
-        for (std::uint8_t g : group) ++start[g + 1];
-        for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-        std::array<std::size_t, 3> next{start[0], start[1], start[2]};
-        std::vector<label> ordered(points.size());
-        for (std::size_t i = 0; i < points.size(); ++i) ordered[next[group[i]]++] = points[i];
-        points.swap(ordered);
-        const std::span<const label> all(points);
-        return {all.subspan(start[0], start[1] - start[0]),
-                all.subspan(start[1], start[2] - start[1]),
-                all.subspan(start[2], start[3] - start[2])};
-    }
-
     // Moves point p by compass search, within its freedom, to lower its patch's score; true if
     // it moved.
     bool relax(label p, const PointFreedom& freedom)
@@ -212,229 +171,7 @@ class PointMover
         return !(mesh_.points[p] == start);
     }
 
-    // Moves point p, within its freedom, toward the point equidistant from the centres of the
-    // cells around it (where every face through p would be orthogonal to the line between its
-    // cells' centres, were those centres to stay), as far as that lowers the sum of 1 - cos of
-    // the non-orthogonality over the patch's internal faces (checkMesh's average is the arc
-    // cosine of the mean cosine) without lifting the patch's worst score above the larger of
-    // the limit and its own, keeping the faces sound, turning no face corner back and folding
-    // no surface face. True if it moved.
-    bool orthogonalise(label p, const PointFreedom& freedom)
-    {
-        if (freedom.kind == PointFreedom::fixed) return false;
-        collectPatch(p);
-        Vec3 target;
-        if (!equidistantPoint(p, target)) return false;
-        Vec3 move = target - mesh_.points[p];
-        if (freedom.kind == PointFreedom::inPlane)
-            move -= dot(move, freedom.axis) * freedom.axis;
-        else if (freedom.kind == PointFreedom::alongLine)
-            move = dot(move, freedom.axis) * freedom.axis;
-        const double cap = 0.3 * shortestEdgeAt(p);
-        if (mag(move) > cap) move *= cap / mag(move);
-        if (!(mag(move) > 0)) return false;
-        collectSurfaceCorners(p);
-        collectFaceCorners(p);
-        // The figures of the patch's faces as they are, from the record: a point's move changes
-        // those of its patch's faces only, and they are recorded when it is taken.
-        double before = 0, worstBefore = 0;
-        soundBefore_.clear();
-        for (label f : faces_)
-        {
-            const FaceFigures& figures = shared_->figures[f];
-            worstBefore = std::max(worstBefore, figures.score);
-            if (f < mesh_.nInternalFaces()) before += figures.misalignment;
-            soundBefore_.push_back(figures.soundness);
-        }
-        const ScoreFloor allowed(std::max(worstBefore, limits_.maxNonOrthogonality));
-        const Vec3 start = mesh_.points[p];
-        centresBefore_.clear();
-        for (label c : cells_) centresBefore_.push_back(g_.cellCentres[c]);
-        markFacesOfPoint(p);
-        for (double fraction : {1.0, 0.5})
-        {
-            moveTo(p, start + fraction * move);
-            if (foldsSurface(p) || turnsCornersBack()) continue;
-            const double after = trialMisalignment(allowed);
-            if (!(after < before * (1 - 1e-9))) continue;
-            recordCentreShifts();
-            const bool sound = !keepFacesSound_ || facesStaySound(&trialFigures_);
-            clearCentreShifts();
-            if (!sound) continue;
-            refreshStale();
-            for (std::size_t i = 0; i < faces_.size(); ++i)
-                shared_->figures[faces_[i]] = trialFigures_[i];
-            return true;
-        }
-        moveTo(p, start);
-        refreshStale();
-        return false;
-    }
-
-    // faceOfMovedPoint_: for each face of the patch (faces_, ascending), whether p is on it.
-    void markFacesOfPoint(label p)
-    {
-        const auto atP = facesAt(p);
-        faceOfMovedPoint_.assign(faces_.size(), 0);
-        std::size_t k = 0;
-        for (std::size_t i = 0; i < faces_.size() && k < atP.size(); ++i)
-        {
-            while (k < atP.size() && atP[k] < faces_[i]) ++k;
-            if (k < atP.size() && atP[k] == faces_[i]) faceOfMovedPoint_[i] = 1;
-        }
-    }
-
-    // orthogonalise's record of every face's figures, made from the geometry as it is (up to
-    // date: the mesh's own, fresh), before the first point.
-    void recordFaceFigures()
-    {
-        const label nFaces = mesh_.nFaces();
-        std::vector<FaceFigures>& figures = shared_->figures;
-        figures.resize(static_cast<std::size_t>(nFaces));
-        shiftOfCell_.assign(static_cast<std::size_t>(mesh_.nCells()), 0);
-#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
-        for (label f = 0; f < nFaces; ++f)
-            figures[f] = {misalignmentOf(f), faceScore(mesh_, g_, limits_, f, margin_),
-                          soundnessOf(f, true)};
-    }
-
   private:
-    // The point equidistant (least squares, nearest p where that leaves a choice) from the
-    // centres of the cells round p: the circumcentre of the four centres round a primal tet's
-    // central point.
-    bool equidistantPoint(label p, Vec3& target)
-    {
-        if (cells_.size() < 2) return false;
-        for (label c : cells_) refreshCell(c);
-        Vec3 mean;
-        double meanSquare = 0;
-        for (label c : cells_)
-        {
-            mean += g_.cellCentres[c];
-            meanSquare += dot(g_.cellCentres[c], g_.cellCentres[c]);
-        }
-        const double n = static_cast<double>(cells_.size());
-        mean /= n;
-        meanSquare /= n;
-        double m[3][3] = {};
-        Vec3 rhs;
-        for (label c : cells_)
-        {
-            const Vec3 a = g_.cellCentres[c] - mean;
-            const double b = 0.5 * (dot(g_.cellCentres[c], g_.cellCentres[c]) - meanSquare);
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) m[i][j] += a[i] * a[j];
-            rhs += b * a;
-        }
-        // A pull toward p itself: where the centres leave a direction free (fewer than four,
-        // or nearly coplanar), the point stays put along it.
-        const double pull = 1e-3 * (m[0][0] + m[1][1] + m[2][2]) / 3;
-        for (int i = 0; i < 3; ++i) m[i][i] += pull;
-        rhs += pull * mesh_.points[p];
-        return solveSymmetric3(m, rhs, target);
-    }
-
-    static bool solveSymmetric3(const double m[3][3], const Vec3& rhs, Vec3& x)
-    {
-        const auto det3 = [](const double a[3][3])
-        {
-            return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                   a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                   a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-        };
-        const double det = det3(m);
-        if (!(std::abs(det) > 0)) return false;
-        for (int k = 0; k < 3; ++k)
-        {
-            double a[3][3];
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) a[i][j] = j == k ? rhs[i] : m[i][j];
-            x[k] = det3(a) / det;
-        }
-        return std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z);
-    }
-
-    // 1 - cos of an internal face's non-orthogonality (its geometry and its cells' up to
-    // date), 0 for a boundary face.
-    double misalignmentOf(label f) const
-    {
-        if (f >= mesh_.nInternalFaces()) return 0;
-        const Vec3 d = g_.cellCentres[mesh_.neighbour[f]] - g_.cellCentres[mesh_.owner[f]];
-        const Vec3& S = g_.faceAreas[f];
-        return 1 - check::nonOrthogonalityCosine(d, S);
-    }
-
-    // After a trial move: the sum over the patch's internal faces of 1 - cos of their
-    // non-orthogonality (checkMesh's average is the arc cosine of the mean cosine), the faces'
-    // figures in trialFigures_; infinite as soon as a face scores above `allowed` (a trial
-    // that lifts a face past what is allowed). The scores recorded are at the margin's floor,
-    // as recordFaceFigures makes them: above `allowed` exactly where they are at its floor.
-    double trialMisalignment(const ScoreFloor& allowed)
-    {
-        double sum = 0;
-        trialFigures_.resize(faces_.size());
-        for (std::size_t i = 0; i < faces_.size(); ++i)
-        {
-            const label f = faces_[i];
-            refreshAround(f);
-            FaceFigures& figures = trialFigures_[i];
-            double cosine = 1;
-            figures.score = faceScore(mesh_, g_, limits_, f, margin_, &cosine);
-            if (figures.score > allowed.degrees) return std::numeric_limits<double>::infinity();
-            // misalignmentOf(f), from the cosine the score computed.
-            figures.misalignment = f < mesh_.nInternalFaces() ? 1 - cosine : 0;
-            sum += figures.misalignment;
-        }
-        return sum;
-    }
-
-    // Every corner of each face through p, and how far it turns the face's way now (the sine of
-    // its turn about the face's normal): a move must keep a convex corner convex and turn a
-    // concave one no further back (checkMesh -allGeometry's concave faces). All of them, since
-    // the move turns the face's normal too.
-    void collectFaceCorners(label p)
-    {
-        faceCorners_.clear();
-        for (label f : facesAt(p))
-        {
-            const auto face = mesh_.faces[f];
-            const std::size_t n = face.size();
-            for (std::size_t i = 0; i < n; ++i)
-            {
-                FaceCorner c{f, face[(i + n - 1) % n], face[i], face[(i + 1) % n], 0};
-                c.lowest = std::min(0.0, turnOf(c));
-                faceCorners_.push_back(c);
-            }
-        }
-    }
-
-    struct FaceCorner
-    {
-        label face, before, at, after;
-        double lowest; // the lowest turn allowed: 0 (not included) or the concave turn before
-    };
-
-    // The face's geometry up to date.
-    double turnOf(const FaceCorner& c) const
-    {
-        const Vec3& x = mesh_.points[c.at];
-        const Vec3 in = x - mesh_.points[c.before];
-        const Vec3 out = mesh_.points[c.after] - x;
-        const Vec3& area = g_.faceAreas[c.face];
-        return dot(cross(in, out), area) / (mag(in) * mag(out) * mag(area) + ROOTVSMALL);
-    }
-
-    bool turnsCornersBack()
-    {
-        return std::any_of(faceCorners_.begin(), faceCorners_.end(),
-                           [&](const FaceCorner& c)
-                           {
-                               refreshFace(c.face);
-                               const double turn = turnOf(c);
-                               return c.lowest < 0 ? turn < c.lowest : !(turn > 0);
-                           });
-    }
-
     // The faces using p (ascending), a point prepareFor was given.
     std::span<const label> facesAt(label p) const
     {
@@ -632,42 +369,11 @@ class PointMover
     // cells' centres up to date).
     struct Soundness
     {
-        Soundness() = default;
-        Soundness(bool positive, double flat, double ownerLowest, double neighbourLowest)
-            : flatness(flat), ownerHeight(lowerBound(ownerLowest)),
-              neighbourHeight(lowerBound(neighbourLowest)), tetsPositive(positive)
-        {
-        }
         double flatness = 0;
-        // The lowest height of the face-tet apexes, the owner's and the neighbour's centre,
-        // over their triangles, or less (a lower bound: rounded down to a float, which keeps
-        // orthogonalise's record of every face of the 2.2M-tet cube 21 MB smaller, and where
-        // orthogonalise kept it without recomputing): a centre that moves by less leaves
-        // every tet positive.
-        float ownerHeight = 0, neighbourHeight = 0;
         bool tetsPositive = false;
-
-        static float lowerBound(double height)
-        {
-            const float rounded = static_cast<float>(height);
-            return static_cast<double>(rounded) > height
-                       ? std::nextafter(rounded, -std::numeric_limits<float>::infinity())
-                       : rounded;
-        }
     };
 
-    // A face's figures as orthogonalise reads them: its misalignment (misalignmentOf), score
-    // at the margin's floor and soundness.
-    struct FaceFigures
-    {
-        double misalignment;
-        double score;
-        Soundness soundness;
-    };
-
-    // With `heights`, the tets' heights too (what orthogonalise's records keep; the target's
-    // search does not read them).
-    Soundness soundnessOf(label f, bool heights = false) const
+    Soundness soundnessOf(label f) const
     {
         const Vec3& xf = g_.faceCentres[f];
         const Vec3 towardOwner = xf - g_.cellCentres[mesh_.owner[f]];
@@ -676,70 +382,18 @@ class PointMover
         const auto face = mesh_.faces[f];
         bool positive = true;
         double sumOfAreas = 0;
-        double ownerHeight = std::numeric_limits<double>::infinity();
-        double neighbourHeight = internal ? ownerHeight : 0;
         for (std::size_t i = 0; i < face.size(); ++i)
         {
             const Vec3& a = mesh_.points[face[i]];
             const Vec3& b = mesh_.points[face[(i + 1) % face.size()]];
             const Vec3 triangle = cross(a - xf, b - xf);
-            const double twiceArea = mag(triangle);
-            sumOfAreas += twiceArea;
-            const double towardOwnerHeight = dot(triangle, towardOwner);
-            if (!(towardOwnerHeight > 0)) positive = false;
-            if (heights)
-                ownerHeight =
-                    std::min(ownerHeight, twiceArea > 0 ? towardOwnerHeight / twiceArea : 0);
-            if (!internal) continue;
-            const double towardNeighbourHeight = dot(triangle, towardNeighbour);
-            if (!(towardNeighbourHeight > 0)) positive = false;
-            if (heights)
-                neighbourHeight = std::min(neighbourHeight,
-                                           twiceArea > 0 ? towardNeighbourHeight / twiceArea : 0);
+            sumOfAreas += mag(triangle);
+            if (!(dot(triangle, towardOwner) > 0)) positive = false;
+            if (internal && !(dot(triangle, towardNeighbour) > 0)) positive = false;
         }
         // The cross products are twice the triangles' areas; faceAreas holds the area itself.
         const double flatness = sumOfAreas > 0 ? 2 * mag(g_.faceAreas[f]) / sumOfAreas : 0;
-        return {positive, flatness, ownerHeight, neighbourHeight};
-    }
-
-    // The soundness of the patch's face i after orthogonalise's trial move, from its record
-    // where that settles it: a face away from the moved point keeps its points, so its
-    // flatness, and its tets stay positive if neither centre moved as far as their heights.
-    // The same verdicts as soundnessOf, which the others get.
-    Soundness soundnessAfterMove(std::size_t i) const
-    {
-        const label f = faces_[i];
-        const Soundness& before = soundBefore_[i];
-        if (faceOfMovedPoint_[i] || !before.tetsPositive) return soundnessOf(f, true);
-        const double ownerHeight = before.ownerHeight - centreShift(mesh_.owner[f]);
-        const double neighbourHeight =
-            f < mesh_.nInternalFaces() ? before.neighbourHeight - centreShift(mesh_.neighbour[f])
-                                       : 1;
-        if (!(ownerHeight > 0 && neighbourHeight > 0)) return soundnessOf(f, true);
-        return {true, before.flatness, ownerHeight, neighbourHeight};
-    }
-
-    // How far cell c's centre moved in the trial (0 outside the patch's cells): from
-    // recordCentreShifts, which the trial's soundness reads for every face of the patch.
-    double centreShift(label c) const
-    {
-        return shiftOfCell_[c];
-    }
-
-    // The trial's centre shifts, its cells' geometry up to date (trialMisalignment refreshed
-    // every face of the patch and so every cell).
-    void recordCentreShifts()
-    {
-        for (std::size_t k = 0; k < cells_.size(); ++k)
-        {
-            PD_DEBUG_ASSERT(!cellStale_[cells_[k]]);
-            shiftOfCell_[cells_[k]] = mag(g_.cellCentres[cells_[k]] - centresBefore_[k]);
-        }
-    }
-
-    void clearCentreShifts()
-    {
-        for (label c : cells_) shiftOfCell_[c] = 0;
+        return {flatness, positive};
     }
 
     void recordSoundness()
@@ -748,17 +402,15 @@ class PointMover
         for (label f : faces_) soundBefore_.push_back(soundnessOf(f));
     }
 
-    // Whether no face of the patch turned unsound since soundBefore_ was recorded; with
-    // `record`, their soundness now goes into it (as far as the test went).
-    bool facesStaySound(std::vector<FaceFigures>* record = nullptr)
+    // Whether no face of the patch turned unsound since soundBefore_ was recorded.
+    bool facesStaySound()
     {
         constexpr double warpedBelow = 0.8;
         for (std::size_t i = 0; i < faces_.size(); ++i)
         {
             const label f = faces_[i];
             refreshAround(f);
-            const Soundness now = record ? soundnessAfterMove(i) : soundnessOf(f);
-            if (record) (*record)[i].soundness = now;
+            const Soundness now = soundnessOf(f);
             const Soundness& before = soundBefore_[i];
             if (before.tetsPositive && !now.tetsPositive) return false;
             if (now.flatness < std::min(before.flatness, warpedBelow)) return false;
@@ -879,20 +531,13 @@ class PointMover
     std::vector<label> mergeScratch_; // collectPatch's
     std::vector<std::pair<double, label>> scored_;
     std::vector<SurfaceCorner> corners_;
-    std::vector<FaceCorner> faceCorners_;   // orthogonalise's
-    std::vector<FaceFigures> trialFigures_; // (faces_) a trial's
-    std::vector<Vec3> centresBefore_;       // (cells_) before orthogonalise's trials
-    std::vector<double> shiftOfCell_;       // (nCells) recordCentreShifts', 0 between trials
-    Mask faceOfMovedPoint_;                 // (faces_) markFacesOfPoint
-    std::vector<Soundness> soundBefore_;    // (faces_) at the start of the point's search
-    // What movers of one mesh share (see the Sharing constructor): the points prepareFor was
-    // given, their faces, and orthogonalise's record of every face's figures.
+    std::vector<Soundness> soundBefore_; // (faces_) at the start of the point's search
+    // The points prepareFor was given and their faces.
     struct SharedRecord
     {
         std::vector<label> rowOfPoint; // (nPoints) pointsPrepared's row in facesOfPoints
         std::vector<label> pointsPrepared;
         labelCompactList facesOfPoints;
-        std::vector<FaceFigures> figures; // (nFaces) recordFaceFigures
     };
     std::shared_ptr<SharedRecord> shared_;
 };
@@ -916,91 +561,7 @@ void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& re
         }
 }
 
-// orthogonalisePoints' groups of `points` (ascending; their faces: (points) facesOfPoints),
-// the same for any thread count: 0 for a point whose cells, and the cells next to those, all
-// lie in the first half of the cells by index; 1 for one wholly in the second half so; 2 for
-// the rest. The dual's cells follow the primal points' space-filling curve (-numbering
-// spatial), so the halves are two lumps of the domain and group 2 the points near where they
-// meet. A point of group 0 and one of group 1 share no cell and no face, and neither's move
-// reads what the other's writes: the two groups can move at once, and then group 2.
-Mask sweepGroups(const PolyMesh& mesh, const std::vector<label>& points,
-                 const labelCompactList& facesOfPoints)
-{
-    const label half = mesh.nCells() / 2;
-    const auto halfOf = [&](label c) -> std::uint8_t { return c < half ? 0 : 1; };
-    Mask nearOtherHalf(mesh.nCells(), 0);
-    for (label f = 0; f < mesh.nInternalFaces(); ++f)
-        if (halfOf(mesh.owner[f]) != halfOf(mesh.neighbour[f]))
-            nearOtherHalf[mesh.owner[f]] = nearOtherHalf[mesh.neighbour[f]] = 1;
-    constexpr std::uint8_t none = 3, between = 2;
-    Mask group(points.size(), none);
-    for (std::size_t i = 0; i < points.size(); ++i)
-    {
-        for (label f : facesOfPoints[static_cast<label>(i)])
-        {
-            const label cells[2] = {mesh.owner[f],
-                                    f < mesh.nInternalFaces() ? mesh.neighbour[f] : NO_INDEX};
-            for (label c : cells)
-            {
-                if (c == NO_INDEX) continue;
-                const std::uint8_t here = nearOtherHalf[c] ? between : halfOf(c);
-                group[i] = group[i] == none || group[i] == here ? here : between;
-            }
-        }
-        if (group[i] == none) group[i] = between;
-    }
-    return group;
-}
-
 } // namespace
-
-RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
-                                const QualityLimits& limits, int sweeps)
-{
-    RelaxReport report;
-    LocalGeometry g = mesh.takeGeometry();
-    Mask moved(mesh.nPoints(), false);
-    PointMover mover(mesh, g, limits, true, true);
-    std::vector<label> movable;
-    for (label p = 0; p < mesh.nPoints(); ++p)
-        if (freedom.kind(p) != PointFreedom::fixed) movable.push_back(p);
-    mover.prepareFor(std::move(movable));
-    mover.recordFaceFigures();
-    const std::array<std::span<const label>, 3> groups =
-        mover.groupPrepared(sweepGroups(mesh, mover.preparedPoints(), mover.preparedFaces()));
-    PointMover second(mover, PointMover::Sharing{});
-    (void)mesh.cellFaces(); // built here, not by both threads at once
-    const auto move = [&](PointMover& by, std::span<const label> points)
-    {
-        label count = 0;
-        for (label p : points)
-            if (by.orthogonalise(p, freedom[p])) moved[p] = 1, ++count;
-        return count;
-    };
-    // Both groups at once only where they are worth a region and the process has the threads
-    // (a team of its threads: the two sections take two of them).
-    const bool inParallel =
-        pd::worthThreads(static_cast<std::int64_t>(groups[0].size() + groups[1].size())) &&
-        omp_get_max_threads() > 1;
-    for (int sweep = 0; sweep < sweeps; ++sweep)
-    {
-        label first = 0, other = 0;
-#pragma omp parallel sections if (inParallel)
-        {
-#pragma omp section
-            first = move(mover, groups[0]);
-#pragma omp section
-            other = move(second, groups[1]);
-        }
-        const label between = move(mover, groups[2]);
-        ++report.sweeps;
-        if (first + other + between == 0) break;
-    }
-    countMoved(moved, freedom, report);
-    mesh.restoreGeometry(std::move(g));
-    PD_PARANOID_ASSERT(geometryMatchesPoints(mesh));
-    return report;
-}
 
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps, bool keepFacesSound,

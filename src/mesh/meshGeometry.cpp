@@ -19,6 +19,31 @@ void computeFaceGeometry(const labelCompactList& faces, const std::vector<Vec3>&
         faceCentreAndArea(faces[f], points, faceCentres[f], faceAreas[f]);
 }
 
+void cellCentreAndVolume(label c, const std::vector<label>& owner, std::span<const label> cf,
+                         const std::vector<Vec3>& faceCentres, const std::vector<Vec3>& faceAreas,
+                         Vec3& cellCentre, double& cellVolume)
+{
+    constexpr double VSMALL = 1e-300;
+    Vec3 estimate;
+    for (label f : cf) estimate += faceCentres[f];
+    if (!cf.empty()) estimate /= static_cast<double>(cf.size());
+    Vec3 centre;
+    double volume = 0;
+    for (std::size_t i = 0; i < cf.size(); ++i)
+    {
+        const label f = cf[i];
+        // The owner's side, unless c is (also) the neighbour: a face listed twice in the
+        // row (owner == neighbour, a broken mesh) counts once from each side, as OpenFOAM's.
+        const bool ownSide = owner[f] == c && !(i > 0 && cf[i - 1] == f);
+        const double pyr3Vol = ownSide ? dot(faceAreas[f], faceCentres[f] - estimate)
+                                       : dot(faceAreas[f], estimate - faceCentres[f]);
+        centre += pyr3Vol * (0.75 * faceCentres[f] + 0.25 * estimate);
+        volume += pyr3Vol;
+    }
+    cellCentre = std::abs(volume) > VSMALL ? centre / volume : estimate;
+    cellVolume = volume / 3.0;
+}
+
 void computeCellGeometry(const std::vector<label>& owner, const labelCompactList& cellFaces,
                          const std::vector<Vec3>& faceCentres, const std::vector<Vec3>& faceAreas,
                          std::vector<Vec3>& cellCentres, std::vector<double>& cellVolumes)
@@ -28,30 +53,10 @@ void computeCellGeometry(const std::vector<label>& owner, const labelCompactList
     const label nCells = cellFaces.size();
     cellCentres.resize(nCells);
     cellVolumes.resize(nCells);
-    constexpr double VSMALL = 1e-300;
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
     for (label c = 0; c < nCells; ++c)
-    {
-        const auto cf = cellFaces[c];
-        Vec3 estimate;
-        for (label f : cf) estimate += faceCentres[f];
-        if (!cf.empty()) estimate /= static_cast<double>(cf.size());
-        Vec3 centre;
-        double volume = 0;
-        for (std::size_t i = 0; i < cf.size(); ++i)
-        {
-            const label f = cf[i];
-            // The owner's side, unless c is (also) the neighbour: a face listed twice in the
-            // row (owner == neighbour, a broken mesh) counts once from each side, as OpenFOAM's.
-            const bool ownSide = owner[f] == c && !(i > 0 && cf[i - 1] == f);
-            const double pyr3Vol = ownSide ? dot(faceAreas[f], faceCentres[f] - estimate)
-                                           : dot(faceAreas[f], estimate - faceCentres[f]);
-            centre += pyr3Vol * (0.75 * faceCentres[f] + 0.25 * estimate);
-            volume += pyr3Vol;
-        }
-        cellCentres[c] = std::abs(volume) > VSMALL ? centre / volume : estimate;
-        cellVolumes[c] = volume / 3.0;
-    }
+        cellCentreAndVolume(c, owner, cellFaces[c], faceCentres, faceAreas, cellCentres[c],
+                            cellVolumes[c]);
 }
 
 void computeBoundaryFaceGeometry(const labelCompactList& faces, label nInternalFaces,

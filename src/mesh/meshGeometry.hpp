@@ -4,6 +4,7 @@
 #include "core/CompactList.hpp"
 #include "core/Vec3.hpp"
 
+#include <span>
 #include <vector>
 
 namespace pd
@@ -12,6 +13,12 @@ namespace pd
 // faceCentres, faceAreas: (nFaces).
 void computeFaceGeometry(const labelCompactList& faces, const std::vector<Vec3>& points,
                          std::vector<Vec3>& faceCentres, std::vector<Vec3>& faceAreas);
+
+// One cell's centre and volume from its faces' geometry (what computeCellGeometry does for
+// every cell, bit for bit): for a caller that moves points and keeps its cells up to date.
+void cellCentreAndVolume(label c, const std::vector<label>& owner, std::span<const label> cellFaces,
+                         const std::vector<Vec3>& faceCentres, const std::vector<Vec3>& faceAreas,
+                         Vec3& centre, double& volume);
 
 // cellCentres, cellVolumes: (nCells), from the face geometry; cellFaces as buildCellFaces makes it.
 void computeCellGeometry(const std::vector<label>& owner, const labelCompactList& cellFaces,

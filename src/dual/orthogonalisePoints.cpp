@@ -1,0 +1,430 @@
+// orthogonalisePoints: the quality stage's orthogonalisation, every point that may move at
+// once (a Jacobi step), then the moves round each face they made worse taken back.
+#include "dual/DualQuality.hpp"
+
+#include "check/checks.hpp"
+#include "core/Mask.hpp"
+#include "core/Profile.hpp"
+#include "core/Threads.hpp"
+#include "geometry/Polygon.hpp"
+#include "mesh/meshGeometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <numeric>
+
+namespace pd
+{
+
+namespace
+{
+
+// A face may get worse up to this fraction of the stage's limits (30 deg and a skewness of 1.7
+// at the default target of 60 deg): below it the moves trade a little on one face for a lot on
+// its neighbours; above it a face is held where it was.
+constexpr double worseningFloor = 0.5;
+// A move shorter than this fraction of the point's shortest edge is round-off, not a move.
+constexpr double negligibleMove = 1e-9;
+// A move is capped at this fraction of the point's shortest edge: the step's planes are those
+// of the faces as they are, and a long move turns them.
+constexpr double moveCap = 0.3;
+// The pull toward the point itself where its planes leave a direction free, relative to their
+// mean weight (three planes at right angles weigh 1 each way).
+constexpr double pull = 1e-3;
+// A move round a face it made worse is halved this many times before it is taken back.
+constexpr std::uint8_t maxHalvings = 3;
+
+// What a move must not make worse, per face: its non-orthogonality (cosine; 1 on the
+// boundary), skewness (or the floor, where it is below), pyramids and face tets (positive
+// toward both centres) and flatness. Floats, rounded the way that allows the figure itself (so
+// a face that did not change is never worse), to keep the record of the 2.2M-tet cube's 2.6M
+// faces at 42 MB.
+struct FaceFigures
+{
+    float cosine = 1;
+    float skewness = 0;
+    float flatness = 1;
+    bool pyramidsPositive = true;
+    bool tetsPositive = true;
+};
+
+float roundedDown(double x)
+{
+    const float f = static_cast<float>(x);
+    return static_cast<double>(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity())
+                                      : f;
+}
+
+float roundedUp(double x)
+{
+    const float f = static_cast<float>(x);
+    return static_cast<double>(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity())
+                                      : f;
+}
+
+// The sine of a face corner's turn about the face's normal (negative: concave).
+double cornerTurn(const Vec3& before, const Vec3& at, const Vec3& after, const Vec3& area)
+{
+    const Vec3 in = at - before, out = after - at;
+    return dot(cross(in, out), area) / (mag(in) * mag(out) * mag(area) + ROOTVSMALL);
+}
+
+class OrthogonalisingStep
+{
+  public:
+    OrthogonalisingStep(PolyMesh& mesh, PolyMesh::Geometry& g, const PointFreedoms& freedom,
+                        const QualityLimits& limits)
+        : mesh_(mesh), g_(g), freedom_(freedom), pointFaces_(mesh.pointFaces()),
+          cellFaces_(mesh.cellFaces()),
+          cosineFloor_(
+              std::cos(worseningFloor * limits.maxNonOrthogonality * std::numbers::pi / 180)),
+          skewnessFloor_(worseningFloor * limits.maxSkewness)
+    {
+    }
+
+    // One step: every point toward its target, then back where its faces got worse. The
+    // points that moved and stayed moved.
+    label step(Mask& moved)
+    {
+        {
+            PD_PROFILE("record");
+            recordFigures();
+        }
+        const std::vector<Vec3> start = mesh_.points;
+        Mask movedNow(mesh_.nPoints(), 0);
+        {
+            PD_PROFILE("targets");
+            moveToTargets(start, movedNow);
+        }
+        computeFaceGeometry(mesh_.faces, mesh_.points, g_.faceCentres, g_.faceAreas);
+        computeCellGeometry(mesh_.owner, cellFaces_, g_.faceCentres, g_.faceAreas, g_.cellCentres,
+                            g_.cellVolumes);
+        PD_PROFILE("take back");
+        std::vector<label> toTest(mesh_.nFaces());
+        std::iota(toTest.begin(), toTest.end(), 0);
+        while (!toTest.empty()) toTest = takeBackAround(worseFaces(toTest), start, movedNow);
+        label count = 0;
+        for (label p = 0; p < mesh_.nPoints(); ++p)
+            if (movedNow[p]) moved[p] = 1, ++count;
+        return count;
+    }
+
+  private:
+    void recordFigures()
+    {
+        const label nFaces = mesh_.nFaces();
+        before_.resize(nFaces);
+        turnsBefore_.resize(mesh_.faces.values.size());
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
+        for (label f = 0; f < nFaces; ++f)
+        {
+            const Now now = figuresOf(f, skewnessFloor_);
+            before_[f] = {roundedDown(now.cosine), roundedUp(now.skewness),
+                          roundedDown(now.flatness), now.pyramidsPositive, now.tetsPositive};
+            const auto face = mesh_.faces[f];
+            const label first = mesh_.faces.offsets[f];
+            for (std::size_t i = 0; i < face.size(); ++i)
+                turnsBefore_[first + i] = static_cast<float>(turnAt(f, i));
+        }
+    }
+
+    // The face's figures now; its skewness only where it is above `skewnessAllowed` (else
+    // that), which spares most faces the walk round their points.
+    struct Now
+    {
+        double cosine = 1, skewness = 0, flatness = 1;
+        bool pyramidsPositive = true, tetsPositive = true;
+    };
+    Now figuresOf(label f, double skewnessAllowed) const
+    {
+        Now out;
+        const label own = mesh_.owner[f];
+        const bool internal = f < mesh_.nInternalFaces();
+        const Vec3& S = g_.faceAreas[f];
+        const Vec3& xf = g_.faceCentres[f];
+        const Vec3 Cpf = xf - g_.cellCentres[own];
+        out.pyramidsPositive = dot(S, Cpf) / 3 > 1e-10 * std::abs(g_.cellVolumes[own]);
+        Vec3 d, towardNeighbour;
+        if (internal)
+        {
+            const label nei = mesh_.neighbour[f];
+            const Vec3& Cn = g_.cellCentres[nei];
+            towardNeighbour = Cn - xf;
+            if (!(dot(S, towardNeighbour) / 3 > 1e-10 * std::abs(g_.cellVolumes[nei])))
+                out.pyramidsPositive = false;
+            d = Cn - g_.cellCentres[own];
+            out.cosine = check::nonOrthogonalityCosine(d, S);
+        }
+        else
+        {
+            const Vec3 n = normalised(S);
+            d = n * dot(n, Cpf);
+        }
+        // check::skewness is at most |sv| / (floorFactor |d|).
+        const double floorFactor = internal ? 0.2 : 0.4;
+        const Vec3 sv = Cpf - (dot(S, Cpf) / (dot(S, d) + ROOTVSMALL)) * d;
+        out.skewness =
+            mag(sv) / (floorFactor * mag(d) + ROOTVSMALL) <= skewnessAllowed
+                ? skewnessAllowed
+                : check::skewness(mesh_.faces[f], mesh_.points, xf, S, Cpf, d, floorFactor);
+        // The face's tets from its centre, toward the owner's centre and the neighbour's.
+        const auto face = mesh_.faces[f];
+        double sumOfAreas = 0;
+        for (std::size_t i = 0; i < face.size(); ++i)
+        {
+            const Vec3& a = mesh_.points[face[i]];
+            const Vec3& b = mesh_.points[face[(i + 1) % face.size()]];
+            const Vec3 triangle = cross(a - xf, b - xf);
+            sumOfAreas += mag(triangle);
+            if (!(dot(triangle, Cpf) > 0)) out.tetsPositive = false;
+            if (internal && !(dot(triangle, towardNeighbour) > 0)) out.tetsPositive = false;
+        }
+        out.flatness = sumOfAreas > 0 ? 2 * mag(S) / sumOfAreas : 0;
+        return out;
+    }
+
+    double turnAt(label f, std::size_t i) const
+    {
+        const auto face = mesh_.faces[f];
+        const std::size_t n = face.size();
+        return cornerTurn(mesh_.points[face[(i + n - 1) % n]], mesh_.points[face[i]],
+                          mesh_.points[face[(i + 1) % n]], g_.faceAreas[f]);
+    }
+
+    // Worse than before, beyond what worseningFloor allows.
+    bool worse(label f) const
+    {
+        const FaceFigures& was = before_[f];
+        const Now now = figuresOf(f, std::max<double>(was.skewness, skewnessFloor_));
+        if (was.pyramidsPositive && !now.pyramidsPositive) return true;
+        if (was.tetsPositive && !now.tetsPositive) return true;
+        if (now.cosine < std::min<double>(was.cosine, cosineFloor_)) return true;
+        if (now.skewness > std::max<double>(was.skewness, skewnessFloor_)) return true;
+        if (now.flatness < std::min(0.8, static_cast<double>(was.flatness))) return true;
+        const auto face = mesh_.faces[f];
+        const std::size_t n = face.size();
+        const label first = mesh_.faces.offsets[f];
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            const double turnBefore = turnsBefore_[first + i];
+            // A convex corner stays convex (its sign is enough); a concave one turns no
+            // further back.
+            if (turnBefore > 1e-6)
+            {
+                const Vec3& at = mesh_.points[face[i]];
+                const Vec3 in = at - mesh_.points[face[(i + n - 1) % n]];
+                const Vec3 out = mesh_.points[face[(i + 1) % n]] - at;
+                if (!(dot(cross(in, out), g_.faceAreas[f]) > 0)) return true;
+            }
+            else if (turnAt(f, i) < turnBefore - 1e-6)
+                return true;
+        }
+        return false;
+    }
+
+    std::vector<label> worseFaces(const std::vector<label>& candidates) const
+    {
+        const std::int64_t n = static_cast<std::int64_t>(candidates.size());
+        Mask isWorse(candidates.size(), 0);
+#pragma omp parallel for schedule(static) if (pd::worthThreads(n))
+        for (std::int64_t i = 0; i < n; ++i) isWorse[i] = worse(candidates[i]);
+        std::vector<label> out;
+        for (std::int64_t i = 0; i < n; ++i)
+            if (isWorse[i]) out.push_back(candidates[i]);
+        return out;
+    }
+
+    // Every point moved at once toward the least-squares meeting point of the planes through
+    // its internal faces' centres, each normal to the line between the face's cells' centres:
+    // there each face through it would be orthogonal, were the centres to stay. Planes through
+    // the faces' own centres turn the faces about them (the serial sweep this replaced aimed at
+    // the point equidistant from the cells' centres, which moves the faces themselves and
+    // fights the centres' own moves: 5.6 deg on the cube at size 0.05 at once, against 4.1).
+    void moveToTargets(const std::vector<Vec3>& start, Mask& movedNow)
+    {
+        const label nPoints = mesh_.nPoints();
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nPoints))
+        for (label p = 0; p < nPoints; ++p)
+        {
+            const PointFreedom freedom = freedom_[p];
+            if (freedom.kind == PointFreedom::fixed) continue;
+            Vec3 move;
+            double shortest;
+            if (!targetMove(p, start, move, shortest)) continue;
+            if (freedom.kind == PointFreedom::inPlane)
+                move -= dot(move, freedom.axis) * freedom.axis;
+            else if (freedom.kind == PointFreedom::alongLine)
+                move = dot(move, freedom.axis) * freedom.axis;
+            if (!(mag(move) > negligibleMove * shortest)) continue;
+            if (mag(move) > moveCap * shortest) move *= moveCap * shortest / mag(move);
+            mesh_.points[p] = start[p] + move;
+            movedNow[p] = 1;
+        }
+    }
+
+    // The move to p's target, and p's shortest edge.
+    bool targetMove(label p, const std::vector<Vec3>& start, Vec3& move, double& shortest) const
+    {
+        double m[3][3] = {};
+        Vec3 rhs;
+        int planes = 0;
+        shortest = std::numeric_limits<double>::infinity();
+        const Vec3& x = start[p];
+        for (label f : pointFaces_[p])
+        {
+            const auto face = mesh_.faces[f];
+            const std::size_t n = face.size();
+            const std::size_t i = std::find(face.begin(), face.end(), p) - face.begin();
+            shortest = std::min({shortest, mag(start[face[(i + 1) % n]] - x),
+                                 mag(start[face[(i + n - 1) % n]] - x)});
+            if (f >= mesh_.nInternalFaces()) continue;
+            const Vec3 d = g_.cellCentres[mesh_.neighbour[f]] - g_.cellCentres[mesh_.owner[f]];
+            if (!(mag(d) > 0)) continue;
+            const Vec3 normal = d / mag(d);
+            const double offset = dot(normal, g_.faceCentres[f]);
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) m[a][b] += normal[a] * normal[b];
+            rhs += offset * normal;
+            ++planes;
+        }
+        if (planes < 2) return false;
+        const double weight = pull * (m[0][0] + m[1][1] + m[2][2]) / 3;
+        for (int a = 0; a < 3; ++a) m[a][a] += weight;
+        rhs += weight * x;
+        Vec3 target;
+        if (!solveSymmetric3(m, rhs, target)) return false;
+        move = target - x;
+        return true;
+    }
+
+    static bool solveSymmetric3(const double m[3][3], const Vec3& rhs, Vec3& x)
+    {
+        const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        const double scale = m[0][0] + m[1][1] + m[2][2];
+        if (!(std::abs(det) > 1e-12 * scale * scale * scale)) return false;
+        for (int k = 0; k < 3; ++k)
+        {
+            double a[3][3];
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) a[i][j] = j == k ? rhs[i] : m[i][j];
+            const double detK = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                                a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                                a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+            x[k] = detK / det;
+        }
+        return true;
+    }
+
+    // The moves round the faces `worse` halved, after halvings taken back (the face's own
+    // moved points where it has some, else those of its cells), the geometry made up to date
+    // round them; the faces whose figures that changed, to test again. Halving first: a point
+    // taken back all the way leaves the faces it shares with points still moved in a state
+    // neither before nor after, which cascaded on a strongly scrambled block (every move
+    // taken back at a floor of 5 deg).
+    std::vector<label> takeBackAround(const std::vector<label>& worse,
+                                      const std::vector<Vec3>& start, Mask& movedNow)
+    {
+        if (worse.empty()) return {};
+        std::vector<label> back;
+        for (label f : worse)
+        {
+            const std::size_t first = back.size();
+            for (label p : mesh_.faces[f])
+                if (movedNow[p]) back.push_back(p);
+            if (back.size() > first) continue;
+            const label cells[2] = {mesh_.owner[f],
+                                    f < mesh_.nInternalFaces() ? mesh_.neighbour[f] : NO_INDEX};
+            for (label c : cells)
+                if (c != NO_INDEX)
+                    for (label cf : cellFaces_[c])
+                        for (label p : mesh_.faces[cf])
+                            if (movedNow[p]) back.push_back(p);
+        }
+        sortUnique(back);
+        for (label p : back)
+        {
+            // movedNow: 1 + the halvings so far.
+            if (movedNow[p] > maxHalvings)
+            {
+                movedNow[p] = 0;
+                mesh_.points[p] = start[p];
+            }
+            else
+            {
+                ++movedNow[p];
+                mesh_.points[p] = start[p] + 0.5 * (mesh_.points[p] - start[p]);
+            }
+        }
+        std::vector<label> faces, cells;
+        for (label p : back)
+            for (label f : pointFaces_[p]) faces.push_back(f);
+        sortUnique(faces);
+        for (label f : faces)
+        {
+            faceCentreAndArea(mesh_.faces[f], mesh_.points, g_.faceCentres[f], g_.faceAreas[f]);
+            cells.push_back(mesh_.owner[f]);
+            if (f < mesh_.nInternalFaces()) cells.push_back(mesh_.neighbour[f]);
+        }
+        sortUnique(cells);
+        std::vector<label> retest;
+        for (label c : cells)
+        {
+            cellCentreAndVolume(c, mesh_.owner, cellFaces_[c], g_.faceCentres, g_.faceAreas,
+                                g_.cellCentres[c], g_.cellVolumes[c]);
+            for (label f : cellFaces_[c]) retest.push_back(f);
+        }
+        sortUnique(retest);
+        return retest;
+    }
+
+    static void sortUnique(std::vector<label>& v)
+    {
+        std::sort(v.begin(), v.end());
+        v.erase(std::unique(v.begin(), v.end()), v.end());
+    }
+
+    PolyMesh& mesh_;
+    PolyMesh::Geometry& g_;
+    const PointFreedoms& freedom_;
+    const labelCompactList& pointFaces_;
+    const labelCompactList& cellFaces_;
+    const double cosineFloor_, skewnessFloor_;
+    std::vector<FaceFigures> before_; // (nFaces) at the start of the step
+    std::vector<float> turnsBefore_;  // (faces' values) each corner's turn then
+};
+
+} // namespace
+
+RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
+                                const QualityLimits& limits, int sweeps)
+{
+    RelaxReport report;
+    // The addressing first: the mesh's caches, built before its geometry is taken.
+    (void)mesh.pointFaces();
+    (void)mesh.cellFaces();
+    PolyMesh::Geometry g = mesh.takeGeometry();
+    Mask moved(mesh.nPoints(), 0);
+    {
+        OrthogonalisingStep mover(mesh, g, freedom, limits);
+        for (int sweep = 0; sweep < sweeps; ++sweep)
+        {
+            ++report.sweeps;
+            if (mover.step(moved) == 0) break;
+        }
+    }
+    for (label p = 0; p < mesh.nPoints(); ++p)
+        if (moved[p])
+        {
+            ++report.movedPoints;
+            if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
+        }
+    mesh.restoreGeometry(std::move(g));
+    return report;
+}
+
+} // namespace pd
