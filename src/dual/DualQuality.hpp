@@ -7,6 +7,7 @@
 
 #include "core/Mask.hpp"
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace pd
@@ -113,6 +114,20 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps = 8,
                               bool keepFacesSound = false,
                               CompassStep compassStep = CompassStep::best);
+
+// A face's tets from its centre (triangle by triangle of its loop, `centre` as apex): whether
+// each is positive toward the owner's centre (`towardOwner`: face centre minus owner centre)
+// and, for an internal face, the neighbour's (`towardNeighbour`: neighbour centre minus face
+// centre); and its flatness, checkMesh's (|area| over the sum of the triangles' areas: 1 flat,
+// near 0 folded).
+struct FaceSoundness
+{
+    double flatness = 0;
+    bool tetsPositive = true;
+};
+FaceSoundness faceSoundness(std::span<const label> face, const std::vector<Vec3>& points,
+                            const Vec3& centre, const Vec3& area, const Vec3& towardOwner,
+                            const Vec3* towardNeighbour);
 
 // The quality stage's orthogonalisation, for the average non-orthogonality where the target
 // stage (relaxFailingCells) lowers the worst. Each of at most `sweeps` steps moves every point

@@ -170,19 +170,10 @@ class OrthogonalisingStep
             mag(sv) / (floorFactor * mag(d) + ROOTVSMALL) <= skewnessAllowed
                 ? skewnessAllowed
                 : check::skewness(mesh_.faces[f], mesh_.points, xf, S, Cpf, d, floorFactor);
-        // The face's tets from its centre, toward the owner's centre and the neighbour's.
-        const auto face = mesh_.faces[f];
-        double sumOfAreas = 0;
-        for (std::size_t i = 0; i < face.size(); ++i)
-        {
-            const Vec3& a = mesh_.points[face[i]];
-            const Vec3& b = mesh_.points[face[(i + 1) % face.size()]];
-            const Vec3 triangle = cross(a - xf, b - xf);
-            sumOfAreas += mag(triangle);
-            if (!(dot(triangle, Cpf) > 0)) out.tetsPositive = false;
-            if (internal && !(dot(triangle, towardNeighbour) > 0)) out.tetsPositive = false;
-        }
-        out.flatness = sumOfAreas > 0 ? 2 * mag(S) / sumOfAreas : 0;
+        const FaceSoundness sound = faceSoundness(mesh_.faces[f], mesh_.points, xf, S, Cpf,
+                                                  internal ? &towardNeighbour : nullptr);
+        out.tetsPositive = sound.tetsPositive;
+        out.flatness = sound.flatness;
         return out;
     }
 

@@ -367,33 +367,16 @@ class PointMover
 
     // Whether a face passes the face-tet test, and its flatness (the face's geometry and its
     // cells' centres up to date).
-    struct Soundness
-    {
-        double flatness = 0;
-        bool tetsPositive = false;
-    };
+    using Soundness = FaceSoundness;
 
     Soundness soundnessOf(label f) const
     {
         const Vec3& xf = g_.faceCentres[f];
-        const Vec3 towardOwner = xf - g_.cellCentres[mesh_.owner[f]];
         const bool internal = f < mesh_.nInternalFaces();
         const Vec3 towardNeighbour = internal ? g_.cellCentres[mesh_.neighbour[f]] - xf : Vec3{};
-        const auto face = mesh_.faces[f];
-        bool positive = true;
-        double sumOfAreas = 0;
-        for (std::size_t i = 0; i < face.size(); ++i)
-        {
-            const Vec3& a = mesh_.points[face[i]];
-            const Vec3& b = mesh_.points[face[(i + 1) % face.size()]];
-            const Vec3 triangle = cross(a - xf, b - xf);
-            sumOfAreas += mag(triangle);
-            if (!(dot(triangle, towardOwner) > 0)) positive = false;
-            if (internal && !(dot(triangle, towardNeighbour) > 0)) positive = false;
-        }
-        // The cross products are twice the triangles' areas; faceAreas holds the area itself.
-        const double flatness = sumOfAreas > 0 ? 2 * mag(g_.faceAreas[f]) / sumOfAreas : 0;
-        return {flatness, positive};
+        return faceSoundness(mesh_.faces[f], mesh_.points, xf, g_.faceAreas[f],
+                             xf - g_.cellCentres[mesh_.owner[f]],
+                             internal ? &towardNeighbour : nullptr);
     }
 
     void recordSoundness()
