@@ -24,8 +24,13 @@ namespace
 
 // A face may get worse up to this fraction of the stage's limits (30 deg and a skewness of 1.7
 // at the default target of 60 deg): below it the moves trade a little on one face for a lot on
-// its neighbours; above it a face is held where it was.
+// its neighbours; above it a face is held near where it was.
 constexpr double worseningFloor = 0.5;
+// Above the floor a face may get worse by this many degrees in a step, up to the worst of the
+// mesh before it: held at its own angle exactly, the faces between 30 and 60 deg of a coarse
+// mesh held their neighbours' moves back (the cylinder's 25k-cell dual: 18.7 -> 16.9 deg, with
+// 3 deg of leeway 13.8, where the mesh's worst did not rise).
+constexpr double stepToleranceDegrees = 3;
 // A move shorter than this fraction of the point's shortest edge is round-off, not a move.
 constexpr double negligibleMove = 1e-9;
 // A move is capped at this fraction of the point's shortest edge: the step's planes are those
@@ -118,16 +123,32 @@ class OrthogonalisingStep
         const label nFaces = mesh_.nFaces();
         before_.resize(nFaces);
         turnsBefore_.resize(mesh_.faces.values.size());
-#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
+        std::vector<double> cosines(static_cast<std::size_t>(nFaces));
+        double worstCosine = 1;
+#pragma omp parallel for schedule(static) reduction(min : worstCosine) if (pd::worthThreads(nFaces))
         for (label f = 0; f < nFaces; ++f)
         {
             const Now now = figuresOf(f, skewnessFloor_);
-            before_[f] = {roundedDown(now.cosine), roundedUp(now.skewness),
-                          roundedDown(now.flatness), now.pyramidsPositive, now.tetsPositive};
+            cosines[f] = now.cosine;
+            worstCosine = std::min(worstCosine, now.cosine);
+            before_[f] = {0, roundedUp(now.skewness), roundedDown(now.flatness),
+                          now.pyramidsPositive, now.tetsPositive};
             const auto face = mesh_.faces[f];
             const label first = mesh_.faces.offsets[f];
             for (std::size_t i = 0; i < face.size(); ++i)
                 turnsBefore_[first + i] = static_cast<float>(turnAt(f, i));
+        }
+        // The angle a face may reach: its own plus a step's tolerance, but not past the worst
+        // of the mesh before, nor below the floor. cos(a + t) = cos a cos t - sin a sin t.
+        const double cosTolerance = std::cos(stepToleranceDegrees * std::numbers::pi / 180);
+        const double sinTolerance = std::sin(stepToleranceDegrees * std::numbers::pi / 180);
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
+        for (label f = 0; f < nFaces; ++f)
+        {
+            const double c = std::clamp(cosines[f], -1.0, 1.0);
+            const double raised = c * cosTolerance - std::sqrt(1 - c * c) * sinTolerance;
+            const double allowed = std::min(cosineFloor_, std::max(raised, worstCosine));
+            before_[f].cosine = roundedDown(std::min(allowed, c));
         }
     }
 
@@ -192,7 +213,7 @@ class OrthogonalisingStep
         const Now now = figuresOf(f, std::max<double>(was.skewness, skewnessFloor_));
         if (was.pyramidsPositive && !now.pyramidsPositive) return true;
         if (was.tetsPositive && !now.tetsPositive) return true;
-        if (now.cosine < std::min<double>(was.cosine, cosineFloor_)) return true;
+        if (now.cosine < was.cosine) return true;
         if (now.skewness > std::max<double>(was.skewness, skewnessFloor_)) return true;
         if (now.flatness < std::min(0.8, static_cast<double>(was.flatness))) return true;
         const auto face = mesh_.faces[f];

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -110,21 +111,30 @@ std::vector<bool> convexCorners(const PolyMesh& m)
 
 } // namespace
 
-// Every point moves at once and the moves round a face that got worse are taken back: no face
-// ends above the larger of its angle before and half the limit (30 deg), no corner turns
-// concave, every pyramid stays positive. The block's points pushed by up to 0.6 of the spacing,
-// some moves cross the floor (without the taking back, face 38563 ends at 32.8 deg from 32.6).
-TEST(orthogonalisePoints, makesNoFaceWorseThanItsFloor)
+// Every point moves at once and the moves round a face that got worse are taken back: after a
+// step no face is above the larger of half the limit (30 deg) and its angle before plus 3 deg
+// (nor above the block's worst before); no corner turns concave, every pyramid stays positive.
+// The block's points pushed by up to 0.6 of the spacing, some moves cross that: without the
+// taking back, face 451 ends at 39.1 deg where 37.6 are allowed.
+TEST(orthogonalisePoints, makesNoFaceWorseThanAllowed)
 {
     PolyMesh m = scrambledBlock(1.2);
     const std::vector<double> before = check::checkNonOrthogonality(m).cosine;
     const std::vector<bool> convexBefore = convexCorners(m);
-    const RelaxReport report = orthogonalisePoints(m, pointFreedoms(m), {60, 4}, 2);
+    const RelaxReport report = orthogonalisePoints(m, pointFreedoms(m), {60, 4}, 1);
     EXPECT_GT(report.movedPoints, 10000);
     const std::vector<double> after = check::checkNonOrthogonality(m).cosine;
-    const double floorCosine = std::cos(30 * std::numbers::pi / 180);
+    const double degree = std::numbers::pi / 180;
+    const double worstBefore = *std::min_element(before.begin(), before.end());
+    double worstAfter = 1;
     for (label f = 0; f < m.nInternalFaces(); ++f)
-        EXPECT_GE(after[f], std::min(before[f], floorCosine)) << "face " << f;
+    {
+        const double raised = std::cos(std::acos(std::clamp(before[f], -1.0, 1.0)) + 3 * degree);
+        const double allowed = std::min(std::cos(30 * degree), std::max(raised, worstBefore));
+        EXPECT_GE(after[f], allowed - 1e-12) << "face " << f;
+        worstAfter = std::min(worstAfter, after[f]);
+    }
+    EXPECT_GE(worstAfter, worstBefore - 1e-12);
     const std::vector<bool> convexAfter = convexCorners(m);
     ASSERT_EQ(convexAfter.size(), convexBefore.size());
     for (std::size_t k = 0; k < convexBefore.size(); ++k)
