@@ -193,7 +193,7 @@ po::options_description visibleOptions(Settings& s)
         "the quality stage's orthogonalisation, for a lower average non-orthogonality: N steps, "
         "each moving every dual point that may move at once toward where the faces through it "
         "would be orthogonal, then taking back the moves round each face they made worse (0: "
-        "off; 1 takes checkMesh's average on the 37k-tet cube from 6.9 to 3.9 deg, for about "
+        "off; 1 takes checkMesh's average on the 37k-tet cube from 6.9 to 3.8 deg, for about "
         "0.5 microseconds a tet per step)")(
         "dolfyn", po::value(&s.dolfynName)->value_name("name"),
         "also write DOLFYN files <name>.dge (and <name>.vrt/.cel/.bnd/.inp for "
