@@ -31,6 +31,10 @@ constexpr double worseningFloor = 0.5;
 // mesh held their neighbours' moves back (the cylinder's 25k-cell dual: 18.7 -> 16.9 deg, with
 // 3 deg of leeway 13.8, where the mesh's worst did not rise).
 constexpr double stepToleranceDegrees = 3;
+// ... and not past 10 deg below the limit, where the target stage's search takes over (its
+// margin): with the mesh's worst before as the only bound, fragments_5_s0's faces rose toward
+// its 69.9 deg and the target stage then left its worst at 59.8 where it reaches 58.9 alone.
+constexpr double capBelowLimitDegrees = 10;
 // A move shorter than this fraction of the point's shortest edge is round-off, not a move.
 constexpr double negligibleMove = 1e-9;
 // A move is capped at this fraction of the point's shortest edge: the step's planes are those
@@ -86,6 +90,9 @@ class OrthogonalisingStep
           cellFaces_(mesh.cellFaces()),
           cosineFloor_(
               std::cos(worseningFloor * limits.maxNonOrthogonality * std::numbers::pi / 180)),
+          cosineCap_(std::cos(std::max(worseningFloor * limits.maxNonOrthogonality,
+                                       limits.maxNonOrthogonality - capBelowLimitDegrees) *
+                              std::numbers::pi / 180)),
           skewnessFloor_(worseningFloor * limits.maxSkewness)
     {
     }
@@ -139,7 +146,9 @@ class OrthogonalisingStep
                 turnsBefore_[first + i] = static_cast<float>(turnAt(f, i));
         }
         // The angle a face may reach: its own plus a step's tolerance, but not past the worst
-        // of the mesh before, nor below the floor. cos(a + t) = cos a cos t - sin a sin t.
+        // of the mesh before nor the cap (a face above them stays at its own), and the floor
+        // in any case. cos(a + t) = cos a cos t - sin a sin t.
+        const double capCosine = std::max(worstCosine, cosineCap_);
         const double cosTolerance = std::cos(stepToleranceDegrees * std::numbers::pi / 180);
         const double sinTolerance = std::sin(stepToleranceDegrees * std::numbers::pi / 180);
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
@@ -147,7 +156,7 @@ class OrthogonalisingStep
         {
             const double c = std::clamp(cosines[f], -1.0, 1.0);
             const double raised = c * cosTolerance - std::sqrt(1 - c * c) * sinTolerance;
-            const double allowed = std::min(cosineFloor_, std::max(raised, worstCosine));
+            const double allowed = std::min(cosineFloor_, std::max(raised, capCosine));
             before_[f].cosine = roundedDown(std::min(allowed, c));
         }
     }
@@ -405,7 +414,7 @@ class OrthogonalisingStep
     const PointFreedoms& freedom_;
     const labelCompactList& pointFaces_;
     const labelCompactList& cellFaces_;
-    const double cosineFloor_, skewnessFloor_;
+    const double cosineFloor_, cosineCap_, skewnessFloor_;
     std::vector<FaceFigures> before_; // (nFaces) at the start of the step
     std::vector<float> turnsBefore_;  // (faces' values) each corner's turn then
 };
