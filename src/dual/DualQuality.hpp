@@ -135,12 +135,13 @@ FaceSoundness faceSoundness(std::span<const label> face, const std::vector<Vec3>
 // meeting point of the planes through its internal faces' centres, each normal to the line
 // between the face's cells' centres (capped at 0.3 of its shortest edge): were the centres to
 // stay, every face through it would be orthogonal. Then, face by face, where a face got worse
-// than allowed (non-orthogonality above the larger of half the limit and its own plus 3 deg, or
-// above the mesh's worst before; skewness above the larger of half the limit and its own; a
-// pyramid or face tet no longer positive, flatness below the lower of 0.8 and its own, a
-// convex corner turned concave or a concave one further back) the moves of its points (or of
-// its cells' points) are halved, three times, then taken back, until no face is. Each point's
-// move reads only the geometry before the step: the output is the same on any thread count.
+// than allowed (non-orthogonality above the larger of half the limit and its own plus 3 deg,
+// the 3 deg only up to 10 below the limit and the mesh's worst before; skewness above the
+// larger of half the limit and its own; a pyramid or face tet no longer positive; flatness
+// below the lower of 0.8 and its own; a convex corner turned concave or a concave one further
+// back) the moves of its points (or of its cells' points) are halved, three times, then taken
+// back, until no face is. Each point's move reads only the geometry before the step: the
+// output is the same on any thread count.
 RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
                                 const QualityLimits& limits, int sweeps);
 
