@@ -29,7 +29,7 @@ constexpr double worseningFloor = 0.5;
 // Above the floor a face may get worse by this many degrees in a step, up to the worst of the
 // mesh before it: held at its own angle exactly, the faces between 30 and 60 deg of a coarse
 // mesh held their neighbours' moves back (the cylinder's 25k-cell dual: 18.7 -> 16.9 deg, with
-// 3 deg of leeway 13.8, where the mesh's worst did not rise).
+// 3 deg of leeway 14.0, where the mesh's worst did not rise).
 constexpr double stepToleranceDegrees = 3;
 // ... and not past 10 deg below the limit, where the target stage's search takes over (its
 // margin): with the mesh's worst before as the only bound, fragments_5_s0's faces rose toward
@@ -46,14 +46,14 @@ constexpr double pull = 1e-3;
 // A move round a face it made worse is halved this many times before it is taken back.
 constexpr std::uint8_t maxHalvings = 3;
 
-// What a move must not make worse, per face: its non-orthogonality (cosine; 1 on the
-// boundary), skewness (or the floor, where it is below), pyramids and face tets (positive
-// toward both centres) and flatness. Floats, rounded the way that allows the figure itself (so
-// a face that did not change is never worse), to keep the record of the 2.2M-tet cube's 2.6M
-// faces at 42 MB.
+// What a move must not make worse, per face: the lowest cosine of its non-orthogonality
+// allowed (1 on the boundary), its skewness before (or the floor, where it is below), pyramids
+// and face tets (positive toward both centres) and flatness. Floats, rounded the way that
+// allows the figure itself (so a face that did not change is never worse), to keep the record
+// of the 2.2M-tet cube's 2.6M faces at 42 MB.
 struct FaceFigures
 {
-    float cosine = 1;
+    float allowedCosine = 1;
     float skewness = 0;
     float flatness = 1;
     bool pyramidsPositive = true;
@@ -157,7 +157,7 @@ class OrthogonalisingStep
             const double c = std::clamp(cosines[f], -1.0, 1.0);
             const double raised = c * cosTolerance - std::sqrt(1 - c * c) * sinTolerance;
             const double allowed = std::min(cosineFloor_, std::max(raised, capCosine));
-            before_[f].cosine = roundedDown(std::min(allowed, c));
+            before_[f].allowedCosine = roundedDown(std::min(allowed, c));
         }
     }
 
@@ -222,7 +222,7 @@ class OrthogonalisingStep
         const Now now = figuresOf(f, std::max<double>(was.skewness, skewnessFloor_));
         if (was.pyramidsPositive && !now.pyramidsPositive) return true;
         if (was.tetsPositive && !now.tetsPositive) return true;
-        if (now.cosine < was.cosine) return true;
+        if (now.cosine < was.allowedCosine) return true;
         if (now.skewness > std::max<double>(was.skewness, skewnessFloor_)) return true;
         if (now.flatness < std::min(0.8, static_cast<double>(was.flatness))) return true;
         const auto face = mesh_.faces[f];
