@@ -50,7 +50,7 @@ add_compile_definitions(PD_ASSERT_LEVEL=${POLYDUAL_ASSERT_LEVEL})
 
 # The runtime linked in (Release, not sanitized): libstdc++, libgcc, libgomp, Boost's
 # program_options and zlib from their static archives, fmt header-only. The executables then
-# load only libc, libm and METIS, which Debian ships shared only: a start takes 0.74x the time
+# load only libc, libm and METIS, which Debian ships shared only: a start takes 0.73x the time
 # (ld.so's relocations of libstdc++ and the mapping of six libraries gone), and polyDual starts
 # twice on most inputs (the re-execution with glibc's tunables, applications/common/startUp.cpp).
 # The .deb's dependencies shrink to match (dpkg-shlibdeps).

@@ -115,6 +115,12 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               bool keepFacesSound = false,
                               CompassStep compassStep = CompassStep::best);
 
+// The points `moved` (nPoints) counted into the report, those on a surface apart.
+void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& report);
+// Whether the mesh's cached geometry is what its points give now, bit for bit (the paranoid
+// check of the point movers, which hand their geometry back).
+bool geometryMatchesPoints(const PolyMesh& mesh);
+
 // A face's tets from its centre (triangle by triangle of its loop, `centre` as apex): whether
 // each is positive toward the owner's centre (`towardOwner`: face centre minus owner centre)
 // and, for an internal face, the neighbour's (`towardNeighbour`: neighbour centre minus face

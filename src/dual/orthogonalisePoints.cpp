@@ -3,6 +3,7 @@
 #include "dual/DualQuality.hpp"
 
 #include "check/checks.hpp"
+#include "core/Assert.hpp"
 #include "core/Mask.hpp"
 #include "core/Profile.hpp"
 #include "core/Threads.hpp"
@@ -323,9 +324,13 @@ class OrthogonalisingStep
 
     static bool solveSymmetric3(const double m[3][3], const Vec3& rhs, Vec3& x)
     {
-        const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+        const auto det3 = [](const double a[3][3])
+        {
+            return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                   a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                   a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+        };
+        const double det = det3(m);
         const double scale = m[0][0] + m[1][1] + m[2][2];
         if (!(std::abs(det) > 1e-12 * scale * scale * scale)) return false;
         for (int k = 0; k < 3; ++k)
@@ -333,10 +338,7 @@ class OrthogonalisingStep
             double a[3][3];
             for (int i = 0; i < 3; ++i)
                 for (int j = 0; j < 3; ++j) a[i][j] = j == k ? rhs[i] : m[i][j];
-            const double detK = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
-                                a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-                                a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-            x[k] = detK / det;
+            x[k] = det3(a) / det;
         }
         return true;
     }
@@ -438,13 +440,9 @@ RelaxReport orthogonalisePoints(PolyMesh& mesh, const PointFreedoms& freedom,
             if (mover.step(moved) == 0) break;
         }
     }
-    for (label p = 0; p < mesh.nPoints(); ++p)
-        if (moved[p])
-        {
-            ++report.movedPoints;
-            if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
-        }
+    countMoved(moved, freedom, report);
     mesh.restoreGeometry(std::move(g));
+    PD_PARANOID_ASSERT(geometryMatchesPoints(mesh));
     return report;
 }
 

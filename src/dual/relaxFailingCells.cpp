@@ -525,15 +525,15 @@ class PointMover
     std::shared_ptr<SharedRecord> shared_;
 };
 
-// Whether the mesh's cached geometry is what its points give now, bit for bit.
-[[maybe_unused]] bool geometryMatchesPoints(const PolyMesh& mesh)
+} // namespace
+
+bool geometryMatchesPoints(const PolyMesh& mesh)
 {
     const PolyMesh fresh = mesh.copyWithoutCaches();
     return fresh.faceCentres() == mesh.faceCentres() && fresh.faceAreas() == mesh.faceAreas() &&
            fresh.cellCentres() == mesh.cellCentres() && fresh.cellVolumes() == mesh.cellVolumes();
 }
 
-// The points `moved` (nPoints) counted into the report, those on a surface apart.
 void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& report)
 {
     for (label p = 0; p < freedom.size(); ++p)
@@ -543,8 +543,6 @@ void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& re
             if (freedom.kind(p) != PointFreedom::free) ++report.movedSurfacePoints;
         }
 }
-
-} // namespace
 
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps, bool keepFacesSound,
