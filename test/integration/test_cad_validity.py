@@ -261,7 +261,7 @@ class QualityStage(unittest.TestCase):
     def test_orthogonalisation_lowers_the_average(self):
         """-orthogonalSweeps 1 moves every dual point that may move toward orthogonal faces: on
         fragments_5_s0 (bodies sharing faces, so interfaces too) checkMesh's average
-        non-orthogonality falls by more than 15 % (11.5 -> 9.2 deg), its maximum is no higher than the
+        non-orthogonality falls by more than 15 % (11.6 -> 8.8 deg), its maximum is no higher than the
         default's, the mesh is still OK with the volume exact and the same topology, the
         summary states the average before and after as checkMesh finds them, and the output
         is the same on one thread as on two."""
