@@ -293,15 +293,17 @@ class OrthogonalisingStep
         double m[3][3] = {};
         Vec3 rhs;
         int planes = 0;
-        shortest = std::numeric_limits<double>::infinity();
+        // The shortest edge's square, one root at the end: the root is monotonic, so the
+        // same length as the shortest of the roots.
+        double shortestSquared = std::numeric_limits<double>::infinity();
         const Vec3& x = start[p];
         for (label f : pointFaces_[p])
         {
             const auto face = mesh_.faces[f];
             const std::size_t n = face.size();
             const std::size_t i = std::find(face.begin(), face.end(), p) - face.begin();
-            shortest = std::min({shortest, mag(start[face[(i + 1) % n]] - x),
-                                 mag(start[face[(i + n - 1) % n]] - x)});
+            shortestSquared = std::min({shortestSquared, magSqr(start[face[(i + 1) % n]] - x),
+                                        magSqr(start[face[(i + n - 1) % n]] - x)});
             if (f >= mesh_.nInternalFaces()) continue;
             const Vec3 d = g_.cellCentres[mesh_.neighbour[f]] - g_.cellCentres[mesh_.owner[f]];
             if (!(mag(d) > 0)) continue;
@@ -312,6 +314,7 @@ class OrthogonalisingStep
             rhs += offset * normal;
             ++planes;
         }
+        shortest = std::sqrt(shortestSquared);
         if (planes < 2) return false;
         const double weight = pull * (m[0][0] + m[1][1] + m[2][2]) / 3;
         for (int a = 0; a < 3; ++a) m[a][a] += weight;
@@ -387,20 +390,30 @@ class OrthogonalisingStep
         for (label p : back)
             for (label f : pointFaces_[p]) faces.push_back(f);
         sortUnique(faces);
+        const auto nFaces = static_cast<std::int64_t>(faces.size());
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
+        for (std::int64_t i = 0; i < nFaces; ++i)
+        {
+            const label f = faces[i];
+            faceCentreAndArea(mesh_.faces[f], mesh_.points, g_.faceCentres[f], g_.faceAreas[f]);
+        }
         for (label f : faces)
         {
-            faceCentreAndArea(mesh_.faces[f], mesh_.points, g_.faceCentres[f], g_.faceAreas[f]);
             cells.push_back(mesh_.owner[f]);
             if (f < mesh_.nInternalFaces()) cells.push_back(mesh_.neighbour[f]);
         }
         sortUnique(cells);
-        std::vector<label> retest;
-        for (label c : cells)
+        const auto nCells = static_cast<std::int64_t>(cells.size());
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nCells))
+        for (std::int64_t i = 0; i < nCells; ++i)
         {
+            const label c = cells[i];
             cellCentreAndVolume(c, mesh_.owner, cellFaces_[c], g_.faceCentres, g_.faceAreas,
                                 g_.cellCentres[c], g_.cellVolumes[c]);
-            for (label f : cellFaces_[c]) retest.push_back(f);
         }
+        std::vector<label> retest;
+        for (label c : cells)
+            for (label f : cellFaces_[c]) retest.push_back(f);
         sortUnique(retest);
         return retest;
     }

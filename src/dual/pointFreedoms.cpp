@@ -3,11 +3,13 @@
 #include "dual/DualQuality.hpp"
 
 #include "core/Assert.hpp"
+#include "core/Threads.hpp"
 #include "geometry/Polygon.hpp"
 
 #include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string_view>
 
 namespace pd
@@ -154,10 +156,27 @@ PointFreedom freedomOnSurfaces(const PolyMesh& mesh, const Surfaces& surfaces, l
 PointFreedoms pointFreedoms(const PolyMesh& mesh)
 {
     const Surfaces surfaces = surfacesOf(mesh);
-    PointFreedoms freedom(mesh.nPoints());
+    // Only the points of surface faces (a few percent of a volume mesh's) have anything to
+    // analyse; the others are free. Their freedoms are found in parallel, then set in order.
+    Mask onSurface(mesh.nPoints(), 0);
+    for (label f = 0; f < mesh.nFaces(); ++f)
+        if (surfaces.face[f])
+            for (label p : mesh.faces[f]) onSurface[p] = 1;
+    std::vector<label> surfacePoints;
     for (label p = 0; p < mesh.nPoints(); ++p)
-        freedom.set(p, surfaces.pinned[p] ? PointFreedom{PointFreedom::fixed, {}}
-                                          : freedomOnSurfaces(mesh, surfaces, p));
+        if (onSurface[p] || surfaces.pinned[p]) surfacePoints.push_back(p);
+    (void)mesh.pointFaces(); // built before the threads read it
+    const auto nSurface = static_cast<std::int64_t>(surfacePoints.size());
+    std::vector<PointFreedom> found(surfacePoints.size());
+#pragma omp parallel for schedule(dynamic, 256) if (pd::worthThreads(nSurface))
+    for (std::int64_t i = 0; i < nSurface; ++i)
+    {
+        const label p = surfacePoints[i];
+        found[i] = surfaces.pinned[p] ? PointFreedom{PointFreedom::fixed, {}}
+                                      : freedomOnSurfaces(mesh, surfaces, p);
+    }
+    PointFreedoms freedom(mesh.nPoints());
+    for (std::int64_t i = 0; i < nSurface; ++i) freedom.set(surfacePoints[i], found[i]);
     return freedom;
 }
 

@@ -1,5 +1,12 @@
 #include "mesh/Addressing.hpp"
 
+#include "core/Chunks.hpp"
+#include "core/RawVector.hpp"
+#include "core/Threads.hpp"
+
+#include <algorithm>
+#include <omp.h>
+
 namespace pd
 {
 
@@ -8,16 +15,52 @@ labelCompactList invertCompactList(const labelCompactList& list, label nTargets)
     return invertCompactList(list, nTargets, 0, list.size());
 }
 
+// Count then fill, the rows cut into one chunk per thread: each chunk counts its values per
+// target, the counts are summed target-major (chunk 0's rows first in every target), and each
+// chunk fills at its own cursors. Every target's rows come out ascending, as from one serial
+// pass, on any thread count. One table of counts per chunk (4 bytes a target), not per fixed
+// chunk as bucketScatter keeps: its eight would be 74 MB for the 2.2M-tet cube's dual points.
 labelCompactList invertCompactList(const labelCompactList& list, label nTargets, label firstRow,
                                    label lastRow)
 {
-    CompactListBuilder<label> builder(nTargets);
-    for (label r = firstRow; r < lastRow; ++r)
-        for (label v : list[r]) builder.count(v);
-    builder.startFill();
-    for (label r = firstRow; r < lastRow; ++r)
-        for (label v : list[r]) builder.fill(v, r);
-    return builder.finish();
+    const label nRows = lastRow - firstRow;
+    const label nValues = list.offsets[lastRow] - list.offsets[firstRow];
+    const int nChunks = pd::worthThreads(nValues) ? std::max(1, omp_get_max_threads()) : 1;
+    auto chunkRow = [&](int k) { return firstRow + pd::chunkBegin(nRows, k, nChunks); };
+    // cursor[k * nTargets + v]: chunk k's count of v, then its next position for v.
+    RawVector<label> cursor(static_cast<std::size_t>(nChunks) * static_cast<std::size_t>(nTargets));
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
+    for (int k = 0; k < nChunks; ++k)
+    {
+        label* count = cursor.data() + static_cast<std::size_t>(k) * nTargets;
+        std::fill(count, count + nTargets, 0);
+        for (label r = chunkRow(k); r < chunkRow(k + 1); ++r)
+            for (label v : list[r]) ++count[v];
+    }
+    labelCompactList out;
+    out.offsets.resize(static_cast<std::size_t>(nTargets) + 1);
+    label total = 0;
+    for (label v = 0; v < nTargets; ++v)
+    {
+        out.offsets[v] = total;
+        for (int k = 0; k < nChunks; ++k)
+        {
+            label& c = cursor[static_cast<std::size_t>(k) * nTargets + v];
+            const label n = c;
+            c = total;
+            total += n;
+        }
+    }
+    out.offsets[nTargets] = total;
+    out.values.resize(static_cast<std::size_t>(total));
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
+    for (int k = 0; k < nChunks; ++k)
+    {
+        label* at = cursor.data() + static_cast<std::size_t>(k) * nTargets;
+        for (label r = chunkRow(k); r < chunkRow(k + 1); ++r)
+            for (label v : list[r]) out.values[at[v]++] = r;
+    }
+    return out;
 }
 
 labelCompactList invertCompactListFor(const labelCompactList& list,
