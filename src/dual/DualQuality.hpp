@@ -7,6 +7,7 @@
 
 #include "core/Mask.hpp"
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -125,7 +126,8 @@ bool geometryMatchesPoints(const PolyMesh& mesh);
 // each is positive toward the owner's centre (`towardOwner`: face centre minus owner centre)
 // and, for an internal face, the neighbour's (`towardNeighbour`: neighbour centre minus face
 // centre); and its flatness, checkMesh's (|area| over the sum of the triangles' areas: 1 flat,
-// near 0 folded).
+// near 0 folded). A caller that needs the flatness only below `flatnessEnough` gets 1 where the
+// triangles' squares bound it above that, without their roots (most faces).
 struct FaceSoundness
 {
     double flatness = 0;
@@ -133,7 +135,8 @@ struct FaceSoundness
 };
 FaceSoundness faceSoundness(std::span<const label> face, const std::vector<Vec3>& points,
                             const Vec3& centre, const Vec3& area, const Vec3& towardOwner,
-                            const Vec3* towardNeighbour);
+                            const Vec3* towardNeighbour,
+                            double flatnessEnough = std::numeric_limits<double>::infinity());
 
 // The quality stage's orthogonalisation, for the average non-orthogonality where the target
 // stage (relaxFailingCells) lowers the worst. Each of at most `sweeps` steps moves every point

@@ -23,6 +23,10 @@ namespace pd
 namespace
 {
 
+// A face may lose flatness down to this (checkMesh's warped faces), or its own where lower.
+constexpr double flatnessFloor = 0.8;
+// A corner whose turn's sine is above this is convex (then only its sign is watched).
+constexpr double convexTurn = 1e-6;
 // A face may get worse up to this fraction of the stage's limits (30 deg and a skewness of 1.7
 // at the default target of 60 deg): below it the moves trade a little on one face for a lot on
 // its neighbours; above it a face is held near where it was.
@@ -144,7 +148,7 @@ class OrthogonalisingStep
             const auto face = mesh_.faces[f];
             const label first = mesh_.faces.offsets[f];
             for (std::size_t i = 0; i < face.size(); ++i)
-                turnsBefore_[first + i] = static_cast<float>(turnAt(f, i));
+                turnsBefore_[first + i] = recordedTurn(f, i);
         }
         // The angle a face may reach: its own plus a step's tolerance, but not past the worst
         // of the mesh before nor the cap (a face above them stays at its own), and the floor
@@ -202,7 +206,8 @@ class OrthogonalisingStep
                 ? skewnessAllowed
                 : check::skewness(mesh_.faces[f], mesh_.points, xf, S, Cpf, d, floorFactor);
         const FaceSoundness sound = faceSoundness(mesh_.faces[f], mesh_.points, xf, S, Cpf,
-                                                  internal ? &towardNeighbour : nullptr);
+                                                  internal ? &towardNeighbour : nullptr,
+                                                  flatnessFloor);
         out.tetsPositive = sound.tetsPositive;
         out.flatness = sound.flatness;
         return out;
@@ -216,6 +221,25 @@ class OrthogonalisingStep
                           mesh_.points[face[(i + 1) % n]], g_.faceAreas[f]);
     }
 
+    // A corner's turn as worse() reads it: its sine, or 1 for a corner the squares alone show
+    // to be convex beyond doubt (twice convexTurn; worse() then watches only its sign), which
+    // spares most corners their three roots.
+    float recordedTurn(label f, std::size_t i) const
+    {
+        const auto face = mesh_.faces[f];
+        const std::size_t n = face.size();
+        const Vec3& at = mesh_.points[face[i]];
+        const Vec3 in = at - mesh_.points[face[(i + n - 1) % n]];
+        const Vec3 out = mesh_.points[face[(i + 1) % n]] - at;
+        const Vec3& area = g_.faceAreas[f];
+        const double turn = dot(cross(in, out), area);
+        const double clearly = 2 * convexTurn;
+        if (turn > 0 &&
+            turn * turn > clearly * clearly * magSqr(in) * magSqr(out) * magSqr(area))
+            return 1;
+        return static_cast<float>(turnAt(f, i));
+    }
+
     // Worse than before, beyond what worseningFloor allows.
     bool worse(label f) const
     {
@@ -225,7 +249,8 @@ class OrthogonalisingStep
         if (was.tetsPositive && !now.tetsPositive) return true;
         if (now.cosine < was.allowedCosine) return true;
         if (now.skewness > std::max<double>(was.skewness, skewnessFloor_)) return true;
-        if (now.flatness < std::min(0.8, static_cast<double>(was.flatness))) return true;
+        if (now.flatness < std::min(flatnessFloor, static_cast<double>(was.flatness)))
+            return true;
         const auto face = mesh_.faces[f];
         const std::size_t n = face.size();
         const label first = mesh_.faces.offsets[f];
@@ -234,14 +259,14 @@ class OrthogonalisingStep
             const double turnBefore = turnsBefore_[first + i];
             // A convex corner stays convex (its sign is enough); a concave one turns no
             // further back.
-            if (turnBefore > 1e-6)
+            if (turnBefore > convexTurn)
             {
                 const Vec3& at = mesh_.points[face[i]];
                 const Vec3 in = at - mesh_.points[face[(i + n - 1) % n]];
                 const Vec3 out = mesh_.points[face[(i + 1) % n]] - at;
                 if (!(dot(cross(in, out), g_.faceAreas[f]) > 0)) return true;
             }
-            else if (turnAt(f, i) < turnBefore - 1e-6)
+            else if (turnAt(f, i) < turnBefore - convexTurn)
                 return true;
         }
         return false;
