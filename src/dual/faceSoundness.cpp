@@ -41,8 +41,7 @@ FaceSoundness faceSoundness(std::span<const label> face, const std::vector<Vec3>
         if (bounded)
             sumOfAreas += mag(triangle[i]);
         else
-            sumOfAreas +=
-                mag(cross(points[face[i]] - centre, points[face[(i + 1) % n]] - centre));
+            sumOfAreas += mag(cross(points[face[i]] - centre, points[face[(i + 1) % n]] - centre));
     }
     out.flatness = sumOfAreas > 0 ? 2 * mag(area) / sumOfAreas : 0;
     return out;

@@ -205,9 +205,9 @@ class OrthogonalisingStep
             mag(sv) / (floorFactor * mag(d) + ROOTVSMALL) <= skewnessAllowed
                 ? skewnessAllowed
                 : check::skewness(mesh_.faces[f], mesh_.points, xf, S, Cpf, d, floorFactor);
-        const FaceSoundness sound = faceSoundness(mesh_.faces[f], mesh_.points, xf, S, Cpf,
-                                                  internal ? &towardNeighbour : nullptr,
-                                                  flatnessFloor);
+        const FaceSoundness sound =
+            faceSoundness(mesh_.faces[f], mesh_.points, xf, S, Cpf,
+                          internal ? &towardNeighbour : nullptr, flatnessFloor);
         out.tetsPositive = sound.tetsPositive;
         out.flatness = sound.flatness;
         return out;
@@ -234,8 +234,7 @@ class OrthogonalisingStep
         const Vec3& area = g_.faceAreas[f];
         const double turn = dot(cross(in, out), area);
         const double clearly = 2 * convexTurn;
-        if (turn > 0 &&
-            turn * turn > clearly * clearly * magSqr(in) * magSqr(out) * magSqr(area))
+        if (turn > 0 && turn * turn > clearly * clearly * magSqr(in) * magSqr(out) * magSqr(area))
             return 1;
         return static_cast<float>(turnAt(f, i));
     }
@@ -249,8 +248,7 @@ class OrthogonalisingStep
         if (was.tetsPositive && !now.tetsPositive) return true;
         if (now.cosine < was.allowedCosine) return true;
         if (now.skewness > std::max<double>(was.skewness, skewnessFloor_)) return true;
-        if (now.flatness < std::min(flatnessFloor, static_cast<double>(was.flatness)))
-            return true;
+        if (now.flatness < std::min(flatnessFloor, static_cast<double>(was.flatness))) return true;
         const auto face = mesh_.faces[f];
         const std::size_t n = face.size();
         const label first = mesh_.faces.offsets[f];

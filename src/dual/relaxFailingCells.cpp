@@ -171,7 +171,6 @@ class PointMover
         return !(mesh_.points[p] == start);
     }
 
-  private:
     // The faces using p (ascending), a point prepareFor was given.
     std::span<const label> facesAt(label p) const
     {
@@ -179,6 +178,7 @@ class PointMover
         return shared_->facesOfPoints[shared_->rowOfPoint[p]];
     }
 
+  private:
     // One compass step from `here`: the first direction (from the last one taken on) whose move
     // is better than `current`, taken. True if one was.
     bool stepToFirstBetter(label p, const Vec3& here, double step,
@@ -544,6 +544,33 @@ void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& re
         }
 }
 
+namespace
+{
+
+// The faces of the cells that use the points (each a point `mover` was prepared for),
+// ascending: those whose scores the points' moves can change.
+std::vector<label> facesOfCellsAt(const PolyMesh& mesh, const PointMover& mover,
+                                  const std::vector<label>& points)
+{
+    std::vector<label> cells;
+    for (label p : points)
+        for (label f : mover.facesAt(p))
+        {
+            cells.push_back(mesh.owner[f]);
+            if (f < mesh.nInternalFaces()) cells.push_back(mesh.neighbour[f]);
+        }
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    std::vector<label> faces;
+    for (label c : cells)
+        for (label f : mesh.cellFaces()[c]) faces.push_back(f);
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    return faces;
+}
+
+} // namespace
+
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps, bool keepFacesSound,
                               CompassStep compassStep)
@@ -556,6 +583,9 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
     const ScoreFloor atLimit(limits.maxNonOrthogonality);
     Mask onFailingFace(mesh.nPoints(), 0);
     Mask failing(nFaces, 0);
+    // After the first sweep only the faces of the cells round the points the last one moved
+    // can have changed: their scores alone are taken again.
+    std::vector<label> rescore;
     for (int sweep = 0; sweep < maxSweeps; ++sweep)
     {
         // The points of the cells of the faces that fail, that may move; those of the failing
@@ -566,9 +596,20 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         {
             PD_PROFILE("find failing faces");
             // Each face's score is read-only work: in parallel, the flags gathered in order.
+            if (sweep == 0)
+            {
 #pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
-            for (label f = 0; f < nFaces; ++f)
-                failing[f] = failsLimits(faceScore(mesh, g, limits, f, atLimit), limits);
+                for (label f = 0; f < nFaces; ++f)
+                    failing[f] = failsLimits(faceScore(mesh, g, limits, f, atLimit), limits);
+            }
+            else
+            {
+                const auto nRescore = static_cast<std::int64_t>(rescore.size());
+#pragma omp parallel for schedule(static) if (pd::worthThreads(nRescore))
+                for (std::int64_t i = 0; i < nRescore; ++i)
+                    failing[rescore[i]] =
+                        failsLimits(faceScore(mesh, g, limits, rescore[i], atLimit), limits);
+            }
         }
         for (label f = 0; f < nFaces; ++f)
         {
@@ -588,17 +629,18 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         std::stable_partition(candidates.begin(), candidates.end(),
                               [&](label p) { return onFailingFace[p] != 0; });
         if (candidates.empty()) break;
-        bool any = false;
         PD_PROFILE("move points");
         mover.prepareFor(std::move(candidates));
+        std::vector<label> movedNow;
         for (label p : mover.preparedPoints())
             if (mover.relax(p, freedom[p]))
             {
                 moved[p] = 1;
-                any = true;
+                movedNow.push_back(p);
             }
         ++report.sweeps;
-        if (!any) break;
+        if (movedNow.empty()) break;
+        rescore = facesOfCellsAt(mesh, mover, movedNow);
     }
     countMoved(moved, freedom, report);
     // The geometry is up to date with the points (each search refreshes what it left stale),

@@ -66,15 +66,48 @@ labelCompactList invertCompactList(const labelCompactList& list, label nTargets,
 labelCompactList invertCompactListFor(const labelCompactList& list,
                                       const std::vector<label>& rowOfTarget, label nRows)
 {
-    CompactListBuilder<label> builder(nRows);
-    for (label r = 0; r < list.size(); ++r)
-        for (label v : list[r])
-            if (rowOfTarget[v] != NO_INDEX) builder.count(rowOfTarget[v]);
-    builder.startFill();
-    for (label r = 0; r < list.size(); ++r)
-        for (label v : list[r])
-            if (rowOfTarget[v] != NO_INDEX) builder.fill(rowOfTarget[v], r);
-    return builder.finish();
+    // As invertCompactList, over the list's rows in a chunk per thread, with counts per row of
+    // the result (a few thousand): a scan of every face for a handful of points, in parallel.
+    const label nListRows = list.size();
+    const int nChunks = pd::worthThreads(static_cast<std::int64_t>(list.values.size()))
+                            ? std::max(1, omp_get_max_threads())
+                            : 1;
+    auto chunkRow = [&](int k) { return pd::chunkBegin(nListRows, k, nChunks); };
+    std::vector<label> cursor(static_cast<std::size_t>(nChunks) * static_cast<std::size_t>(nRows),
+                              0);
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
+    for (int k = 0; k < nChunks; ++k)
+    {
+        label* count = cursor.data() + static_cast<std::size_t>(k) * nRows;
+        for (label r = chunkRow(k); r < chunkRow(k + 1); ++r)
+            for (label v : list[r])
+                if (rowOfTarget[v] != NO_INDEX) ++count[rowOfTarget[v]];
+    }
+    labelCompactList out;
+    out.offsets.resize(static_cast<std::size_t>(nRows) + 1);
+    label total = 0;
+    for (label row = 0; row < nRows; ++row)
+    {
+        out.offsets[row] = total;
+        for (int k = 0; k < nChunks; ++k)
+        {
+            label& c = cursor[static_cast<std::size_t>(k) * nRows + row];
+            const label n = c;
+            c = total;
+            total += n;
+        }
+    }
+    out.offsets[nRows] = total;
+    out.values.resize(static_cast<std::size_t>(total));
+#pragma omp parallel for schedule(static, 1) if (nChunks > 1)
+    for (int k = 0; k < nChunks; ++k)
+    {
+        label* at = cursor.data() + static_cast<std::size_t>(k) * nRows;
+        for (label r = chunkRow(k); r < chunkRow(k + 1); ++r)
+            for (label v : list[r])
+                if (rowOfTarget[v] != NO_INDEX) out.values[at[rowOfTarget[v]]++] = r;
+    }
+    return out;
 }
 
 } // namespace pd
