@@ -16,6 +16,24 @@ double skewness(std::span<const label> face, const std::vector<Vec3>& points, co
     return mag(sv) / fd;
 }
 
+double faceSkewnessAbove(const PolyMesh& mesh, label f, double atMost)
+{
+    const auto& S = mesh.faceAreas();
+    const auto& xf = mesh.faceCentres();
+    const auto& C = mesh.cellCentres();
+    const Vec3 Cpf = xf[f] - C[mesh.owner[f]];
+    const bool internal = f < mesh.nInternalFaces();
+    const Vec3 n = internal ? Vec3{} : normalised(S[f]);
+    const Vec3 d = internal ? C[mesh.neighbour[f]] - C[mesh.owner[f]] : n * dot(n, Cpf);
+    const double floorFactor = internal ? 0.2 : 0.4;
+    // skewness's own first steps: its normaliser is at least this floor, the division
+    // monotonic, so the quotient bounds the figure.
+    const Vec3 sv = Cpf - (dot(S[f], Cpf) / (dot(S[f], d) + ROOTVSMALL)) * d;
+    const double bound = mag(sv) / (floorFactor * mag(d) + ROOTVSMALL);
+    if (bound <= atMost) return bound;
+    return skewness(mesh.faces[f], mesh.points, xf[f], S[f], Cpf, d, floorFactor);
+}
+
 double faceSkewness(const PolyMesh& mesh, label f)
 {
     const auto& S = mesh.faceAreas();

@@ -27,6 +27,9 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
         if (!(V[c] > 0)) q.bad[c] = true;
     const double cosLimit = std::cos(limits.maxNonOrthogonality * std::numbers::pi / 180.0);
     // Faces in parallel (each writes only its own flag), cells flagged serially afterwards.
+    // A face's skewness is walked out only where its bound is above the thread's highest so
+    // far or the limit: the others can change neither the maximum nor the failing faces, so
+    // the figures are the same on any thread count.
     Mask faceBad(nFaces, 0);
     double minCos = 1, maxSkew = 0;
     label nPyr = 0, nOrtho = 0, nSkew = 0;
@@ -53,12 +56,12 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
                 bad = true;
                 ++nOrtho;
             }
-            skew = check::faceSkewness(m, f);
+            skew = check::faceSkewnessAbove(m, f, std::min(maxSkew, limits.maxSkewness));
         }
         else
         {
             nPyr += bad ? 1 : 0;
-            skew = check::faceSkewness(m, f);
+            skew = check::faceSkewnessAbove(m, f, std::min(maxSkew, limits.maxSkewness));
         }
         maxSkew = std::max(maxSkew, skew);
         if (skew > limits.maxSkewness)

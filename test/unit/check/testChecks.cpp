@@ -321,3 +321,32 @@ TEST(Checks, jsonAndVtuAreWritten)
               std::string::npos);
     EXPECT_NE(text.find("\"ok\": false"), std::string::npos);
 }
+
+// faceSkewnessAbove: the exact figure where it may be above the bound asked for, else a value
+// between the exact figure and that bound; on a skewed mesh (a hex block's points displaced).
+TEST(Checks, faceSkewnessAboveBoundsTheFigureOrGivesIt)
+{
+    for (PolyMesh (*make)() :
+         {test::cubeOfSixTets, test::twoTets, +[] { return test::hexBlock(3); }})
+    {
+        PolyMesh m = make();
+        for (std::size_t p = 0; p < m.points.size(); ++p)
+            m.points[p] += Vec3{0.03 * std::sin(7.0 * p), 0.02 * std::cos(5.0 * p), 0.01 * p};
+        m.clearDerived();
+        (void)m.cellCentres();
+        for (label f = 0; f < m.nFaces(); ++f)
+        {
+            const double exact = faceSkewness(m, f);
+            EXPECT_EQ(faceSkewnessAbove(m, f, -1), exact) << "face " << f;
+            for (double atMost : {0.0, 0.5 * exact, exact, 2 * exact, 1e300})
+            {
+                const double got = faceSkewnessAbove(m, f, atMost);
+                EXPECT_GE(got, exact) << "face " << f;
+                if (got != exact)
+                {
+                    EXPECT_LE(got, atMost) << "face " << f;
+                }
+            }
+        }
+    }
+}
