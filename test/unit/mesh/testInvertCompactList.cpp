@@ -62,3 +62,26 @@ TEST(InvertCompactList, sameOnAnyThreadCount)
     }
     omp_set_num_threads(threads);
 }
+
+// The rows for a few targets only: those of the whole inversion, renumbered, on any thread count.
+TEST(InvertCompactList, forAFewTargetsSameOnAnyThreadCount)
+{
+    const PolyMesh m = test::hexBlock(24);
+    const auto all = invertedByDefinition(m.faces, m.nPoints(), 0, m.nFaces());
+    std::vector<label> rowOfPoint(static_cast<std::size_t>(m.nPoints()), NO_INDEX);
+    std::vector<std::vector<label>> expected;
+    for (label p = 0; p < m.nPoints(); p += 37)
+    {
+        rowOfPoint[p] = static_cast<label>(expected.size());
+        expected.push_back(all[p]);
+    }
+    const int threads = omp_get_max_threads();
+    for (int n : {1, 2, 3})
+    {
+        omp_set_num_threads(n);
+        expectSameRows(
+            invertCompactListFor(m.faces, rowOfPoint, static_cast<label>(expected.size())),
+            expected);
+    }
+    omp_set_num_threads(threads);
+}
