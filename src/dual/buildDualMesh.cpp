@@ -582,6 +582,10 @@ void prepareInputs(const PolyMesh& primal, const DualOptions& options, DualInput
     report.featurePoints = in.cls.nFeaturePoints;
     report.splitEdges = in.cls.nSplitEdges;
     placeCentralPoints(primal, options, in, report);
+    // Read by the central points only: dropped before the assembly, whose arrays then reuse its
+    // memory (42 MB of the 2.2M-tet cube's peak; each fresh MB is 1.3-1.5 ms of the kernel's on
+    // a machine whose host has reclaimed it, bench/MEASUREMENTS.md).
+    primal.releaseCellPoints();
     in.cutFaces = &options.cutFaces;
 }
 

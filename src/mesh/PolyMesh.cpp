@@ -48,6 +48,11 @@ void PolyMesh::releaseDerived() const
     derived_.reset();
 }
 
+void PolyMesh::releaseCellPoints() const
+{
+    if (derived_) derived_->cellPoints.reset();
+}
+
 void PolyMesh::primeEdges(std::vector<Edge> edges) const
 {
     PD_ASSERT(!derived().edges);

@@ -133,6 +133,9 @@ class PolyMesh
     // references obtained before the call dangle after it, and the call must not run while
     // another thread uses the mesh.
     void releaseDerived() const;
+    // The same for the cellPoints cache alone (rebuilt on demand), with the same caveats: the
+    // central points read it once, and the dual's assembly, the run's peak, does not.
+    void releaseCellPoints() const;
 
   private:
     struct Derived;
