@@ -16,35 +16,50 @@ double skewness(std::span<const label> face, const std::vector<Vec3>& points, co
     return mag(sv) / fd;
 }
 
-double faceSkewnessAbove(const PolyMesh& mesh, label f, double atMost)
+double skewnessBound(const Vec3& S, const Vec3& Cpf, const Vec3& d, double floorFactor)
+{
+    const Vec3 sv = Cpf - (dot(S, Cpf) / (dot(S, d) + ROOTVSMALL)) * d;
+    return mag(sv) / (floorFactor * mag(d) + ROOTVSMALL);
+}
+
+namespace
+{
+
+// What skewness takes for face f besides its loop: Cpf, d (to the neighbour's centre, or on the
+// boundary to the owner's mirror image) and the normalisation floor.
+struct SkewnessFrame
+{
+    Vec3 Cpf, d;
+    double floorFactor;
+};
+
+SkewnessFrame skewnessFrame(const PolyMesh& mesh, label f)
 {
     const auto& S = mesh.faceAreas();
-    const auto& xf = mesh.faceCentres();
     const auto& C = mesh.cellCentres();
-    const Vec3 Cpf = xf[f] - C[mesh.owner[f]];
-    const bool internal = f < mesh.nInternalFaces();
-    const Vec3 n = internal ? Vec3{} : normalised(S[f]);
-    const Vec3 d = internal ? C[mesh.neighbour[f]] - C[mesh.owner[f]] : n * dot(n, Cpf);
-    const double floorFactor = internal ? 0.2 : 0.4;
-    // skewness's own first steps: its normaliser is at least this floor, the division
-    // monotonic, so the quotient bounds the figure.
-    const Vec3 sv = Cpf - (dot(S[f], Cpf) / (dot(S[f], d) + ROOTVSMALL)) * d;
-    const double bound = mag(sv) / (floorFactor * mag(d) + ROOTVSMALL);
+    const Vec3 Cpf = mesh.faceCentres()[f] - C[mesh.owner[f]];
+    if (f < mesh.nInternalFaces()) return {Cpf, C[mesh.neighbour[f]] - C[mesh.owner[f]], 0.2};
+    const Vec3 n = normalised(S[f]);
+    return {Cpf, n * dot(n, Cpf), 0.4};
+}
+
+} // namespace
+
+double faceSkewnessAbove(const PolyMesh& mesh, label f, double atMost)
+{
+    const SkewnessFrame frame = skewnessFrame(mesh, f);
+    const Vec3& S = mesh.faceAreas()[f];
+    const double bound = skewnessBound(S, frame.Cpf, frame.d, frame.floorFactor);
     if (bound <= atMost) return bound;
-    return skewness(mesh.faces[f], mesh.points, xf[f], S[f], Cpf, d, floorFactor);
+    return skewness(mesh.faces[f], mesh.points, mesh.faceCentres()[f], S, frame.Cpf, frame.d,
+                    frame.floorFactor);
 }
 
 double faceSkewness(const PolyMesh& mesh, label f)
 {
-    const auto& S = mesh.faceAreas();
-    const auto& xf = mesh.faceCentres();
-    const auto& C = mesh.cellCentres();
-    const Vec3 Cpf = xf[f] - C[mesh.owner[f]];
-    if (f < mesh.nInternalFaces())
-        return skewness(mesh.faces[f], mesh.points, xf[f], S[f], Cpf,
-                        C[mesh.neighbour[f]] - C[mesh.owner[f]], 0.2);
-    const Vec3 n = normalised(S[f]);
-    return skewness(mesh.faces[f], mesh.points, xf[f], S[f], Cpf, n * dot(n, Cpf), 0.4);
+    const SkewnessFrame frame = skewnessFrame(mesh, f);
+    return skewness(mesh.faces[f], mesh.points, mesh.faceCentres()[f], mesh.faceAreas()[f],
+                    frame.Cpf, frame.d, frame.floorFactor);
 }
 
 SkewnessReport checkSkewness(const PolyMesh& mesh, double threshold)

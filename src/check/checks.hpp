@@ -187,10 +187,13 @@ struct SkewnessReport
 SkewnessReport checkSkewness(const PolyMesh& mesh, double threshold = 4);
 // The skewness of one face (the mesh's geometry must be built: not thread-safe otherwise).
 double faceSkewness(const PolyMesh& mesh, label f);
-// faceSkewness where it may be above `atMost`; elsewhere a bound on it no higher than `atMost`
-// (|sv| over the normalisation's floor, which the exact figure's walk round the face's points
-// can only raise): for a maximum over faces, or a test against a limit, that needs no walk.
+// faceSkewness where it may be above `atMost`; elsewhere its skewnessBound, no higher than
+// `atMost`: for a maximum over faces, or a test against a limit, that needs no walk.
 double faceSkewnessAbove(const PolyMesh& mesh, label f, double atMost);
+// skewness's first steps: |sv| over the normalisation's floor, a bound on the figure that its
+// walk round the face's points can only lower (the normaliser only grows, the division is
+// monotonic), bit for bit what skewness divides.
+double skewnessBound(const Vec3& S, const Vec3& Cpf, const Vec3& d, double floorFactor);
 // primitiveMeshTools::faceSkewness of the face (vertex loop, centre xf, area vector S) given
 // Cpf (owner centre to face centre), d (owner to neighbour centre, or on the boundary to the
 // owner's mirror image) and the normalisation floor (0.2 |d| inside, 0.4 |d| on the boundary).

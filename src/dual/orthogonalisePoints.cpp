@@ -200,9 +200,8 @@ class OrthogonalisingStep
         }
         // check::skewness is at most |sv| / (floorFactor |d|).
         const double floorFactor = internal ? 0.2 : 0.4;
-        const Vec3 sv = Cpf - (dot(S, Cpf) / (dot(S, d) + ROOTVSMALL)) * d;
         out.skewness =
-            mag(sv) / (floorFactor * mag(d) + ROOTVSMALL) <= skewnessAllowed
+            check::skewnessBound(S, Cpf, d, floorFactor) <= skewnessAllowed
                 ? skewnessAllowed
                 : check::skewness(mesh_.faces[f], mesh_.points, xf, S, Cpf, d, floorFactor);
         const FaceSoundness sound =

@@ -78,8 +78,7 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
     const double floorFactor = internal ? 0.2 : 0.4;
     const auto scaled = [&](double skew)
     { return skew / limits.maxSkewness * limits.maxNonOrthogonality; };
-    const Vec3 sv = Cpf - (dot(S, Cpf) / (dot(S, d) + ROOTVSMALL)) * d;
-    if (scaled(mag(sv) / (floorFactor * mag(d) + ROOTVSMALL)) <= score) return score;
+    if (scaled(check::skewnessBound(S, Cpf, d, floorFactor)) <= score) return score;
     const double skew = check::skewness(mesh.faces[f], mesh.points, xf, S, Cpf, d, floorFactor);
     return std::max(score, scaled(skew));
 }
