@@ -1,6 +1,8 @@
 // faceSoundness: a face's tets from its centre and its flatness, what the quality stage keeps.
 #include "dual/DualQuality.hpp"
 
+#include <cmath>
+
 namespace pd
 {
 
@@ -10,38 +12,39 @@ FaceSoundness faceSoundness(std::span<const label> face, const std::vector<Vec3>
 {
     FaceSoundness out;
     const std::size_t n = face.size();
-    // The cross products are twice the triangles' areas; `area` is the area itself.
-    Vec3 triangle[16];
-    double sumOfSquares = 0;
-    const bool bounded = n <= 16 && flatnessEnough <= 1;
+    // The cross products are twice the triangles' areas; `area` is the area itself. Their
+    // roots wait (squares kept) only where a bound may spare them.
+    constexpr std::size_t maxDeferred = 16;
+    const bool deferRoots = n <= maxDeferred && flatnessEnough <= 1;
+    double square[maxDeferred];
+    double sumOfSquares = 0, sumOfAreas = 0;
     for (std::size_t i = 0; i < n; ++i)
     {
         const Vec3& a = points[face[i]];
         const Vec3& b = points[face[(i + 1) % n]];
-        const Vec3 t = cross(a - centre, b - centre);
-        if (!(dot(t, towardOwner) > 0)) out.tetsPositive = false;
-        if (towardNeighbour && !(dot(t, *towardNeighbour) > 0)) out.tetsPositive = false;
-        if (bounded)
+        const Vec3 triangle = cross(a - centre, b - centre);
+        if (!(dot(triangle, towardOwner) > 0)) out.tetsPositive = false;
+        if (towardNeighbour && !(dot(triangle, *towardNeighbour) > 0)) out.tetsPositive = false;
+        const double s = magSqr(triangle);
+        if (deferRoots)
         {
-            triangle[i] = t;
-            sumOfSquares += magSqr(t);
+            square[i] = s;
+            sumOfSquares += s;
         }
-    }
-    // The sum of n roots is at most the root of n times the sum of their squares: where that
-    // bounds the flatness above flatnessEnough (with 1 % to spare for round-off), no root.
-    if (bounded && static_cast<double>(n) * sumOfSquares * flatnessEnough * flatnessEnough <=
-                       0.99 * 4 * magSqr(area))
-    {
-        out.flatness = 1;
-        return out;
-    }
-    double sumOfAreas = 0;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-        if (bounded)
-            sumOfAreas += mag(triangle[i]);
         else
-            sumOfAreas += mag(cross(points[face[i]] - centre, points[face[(i + 1) % n]] - centre));
+            sumOfAreas += std::sqrt(s);
+    }
+    if (deferRoots)
+    {
+        // The sum of n roots is at most the root of n times the sum of their squares: where
+        // that bounds the flatness above flatnessEnough (1 % to spare for round-off), no root.
+        if (static_cast<double>(n) * sumOfSquares * flatnessEnough * flatnessEnough <=
+            0.99 * 4 * magSqr(area))
+        {
+            out.flatness = 1;
+            return out;
+        }
+        for (std::size_t i = 0; i < n; ++i) sumOfAreas += std::sqrt(square[i]);
     }
     out.flatness = sumOfAreas > 0 ? 2 * mag(area) / sumOfAreas : 0;
     return out;

@@ -79,11 +79,16 @@ float roundedUp(double x)
                                       : f;
 }
 
-// The sine of a face corner's turn about the face's normal (negative: concave).
-double cornerTurn(const Vec3& before, const Vec3& at, const Vec3& after, const Vec3& area)
+// A face corner's edges: into it and out of it, along the face's loop.
+struct CornerEdges
 {
-    const Vec3 in = at - before, out = after - at;
-    return dot(cross(in, out), area) / (mag(in) * mag(out) * mag(area) + ROOTVSMALL);
+    Vec3 in, out;
+};
+
+// The sine of a face corner's turn about the face's normal (negative: concave).
+double cornerTurn(const CornerEdges& e, const Vec3& area)
+{
+    return dot(cross(e.in, e.out), area) / (mag(e.in) * mag(e.out) * mag(area) + ROOTVSMALL);
 }
 
 class OrthogonalisingStep
@@ -212,12 +217,17 @@ class OrthogonalisingStep
         return out;
     }
 
-    double turnAt(label f, std::size_t i) const
+    CornerEdges cornerAt(label f, std::size_t i) const
     {
         const auto face = mesh_.faces[f];
         const std::size_t n = face.size();
-        return cornerTurn(mesh_.points[face[(i + n - 1) % n]], mesh_.points[face[i]],
-                          mesh_.points[face[(i + 1) % n]], g_.faceAreas[f]);
+        const Vec3& at = mesh_.points[face[i]];
+        return {at - mesh_.points[face[(i + n - 1) % n]], mesh_.points[face[(i + 1) % n]] - at};
+    }
+
+    double turnAt(label f, std::size_t i) const
+    {
+        return cornerTurn(cornerAt(f, i), g_.faceAreas[f]);
     }
 
     // A corner's turn as worse() reads it: its sine, or 1 for a corner the squares alone show
@@ -225,17 +235,14 @@ class OrthogonalisingStep
     // spares most corners their three roots.
     float recordedTurn(label f, std::size_t i) const
     {
-        const auto face = mesh_.faces[f];
-        const std::size_t n = face.size();
-        const Vec3& at = mesh_.points[face[i]];
-        const Vec3 in = at - mesh_.points[face[(i + n - 1) % n]];
-        const Vec3 out = mesh_.points[face[(i + 1) % n]] - at;
+        const CornerEdges e = cornerAt(f, i);
         const Vec3& area = g_.faceAreas[f];
-        const double turn = dot(cross(in, out), area);
+        const double turn = dot(cross(e.in, e.out), area);
         const double clearly = 2 * convexTurn;
-        if (turn > 0 && turn * turn > clearly * clearly * magSqr(in) * magSqr(out) * magSqr(area))
+        if (turn > 0 &&
+            turn * turn > clearly * clearly * magSqr(e.in) * magSqr(e.out) * magSqr(area))
             return 1;
-        return static_cast<float>(turnAt(f, i));
+        return static_cast<float>(cornerTurn(e, area));
     }
 
     // Worse than before, beyond what worseningFloor allows.
@@ -258,10 +265,8 @@ class OrthogonalisingStep
             // further back.
             if (turnBefore > convexTurn)
             {
-                const Vec3& at = mesh_.points[face[i]];
-                const Vec3 in = at - mesh_.points[face[(i + n - 1) % n]];
-                const Vec3 out = mesh_.points[face[(i + 1) % n]] - at;
-                if (!(dot(cross(in, out), g_.faceAreas[f]) > 0)) return true;
+                const CornerEdges e = cornerAt(f, i);
+                if (!(dot(cross(e.in, e.out), g_.faceAreas[f]) > 0)) return true;
             }
             else if (turnAt(f, i) < turnBefore - convexTurn)
                 return true;
