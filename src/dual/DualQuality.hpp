@@ -8,7 +8,9 @@
 #include "core/Mask.hpp"
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace pd
@@ -83,6 +85,40 @@ class PointFreedoms
 // Each point's freedom in `mesh`.
 PointFreedoms pointFreedoms(const PolyMesh& mesh);
 
+// What the quality stage keeps of its first look at every face (relaxFailingCells), so that the
+// assessment after its moves (assessAfterMoves) need not go over every face again: the faces
+// whose figures may still be the mesh's worst afterwards, with those figures, and the faces
+// the moves changed. Figures bit for bit assessCells'.
+struct FaceWatch
+{
+    QualityLimits limits;     // the repair's, which allPassed is judged by
+    double cosineBelow = 1;   // internal faces whose non-orthogonality cosine is below it
+    double skewnessAbove = 0; // faces whose skewness bound (check::skewnessBound) is above it
+    std::vector<std::pair<label, double>> cosines; // (face, cosine)
+    std::vector<std::pair<double, label>> bounds;  // (skewness bound, face)
+    // No face had a pyramid not positive or a non-orthogonality above the limit, no cell a
+    // volume not positive (the skewness of the faces kept is judged afterwards).
+    bool allPassed = true;
+    std::vector<label> changedFaces; // the faces of the cells round the points moved, ascending
+
+    FaceWatch(const QualityLimits& repairLimits, double angleFrom, double skewnessFrom);
+    // A part for one thread: the same thresholds, nothing seen yet.
+    FaceWatch part() const;
+    // Face f's figures, as assessCells has them (cosine 1 on the boundary).
+    void note(label f, bool pyramidsPositive, double cosine, double skewnessBound);
+    // Cell c's volume.
+    void noteCell(label c, double volume);
+    // Another part's notes, in any order.
+    void merge(const FaceWatch& part);
+};
+
+// assessCells' figures for `mesh` after the points round `watch.changedFaces` moved, from the
+// watch taken before (the mesh then as it was but for those faces, the geometry cached up to
+// date): the changed faces assessed again and the others' figures from the watch. Nothing
+// where that cannot tell the figures: the worst face is no longer one of those watched, or a
+// face or cell failed before.
+std::optional<CellQuality> assessAfterMoves(const PolyMesh& mesh, const FaceWatch& watch);
+
 // Free for a point inside the volume, fixed for a point of a boundary or faceZone face:
 // pointFreedoms without the surfaces' analysis.
 PointFreedoms interiorPointFreedoms(const PolyMesh& mesh);
@@ -111,10 +147,13 @@ enum class CompassStep : std::uint8_t
     best,
     firstBetter
 };
+// With `watch`, its first look at the faces is kept there (FaceWatch), and the faces its moves
+// changed.
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps = 8,
                               bool keepFacesSound = false,
-                              CompassStep compassStep = CompassStep::best);
+                              CompassStep compassStep = CompassStep::best,
+                              FaceWatch* watch = nullptr);
 
 // The points `moved` (nPoints) counted into the report, those on a surface apart.
 void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& report);

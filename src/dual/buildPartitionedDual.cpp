@@ -11,7 +11,9 @@
 
 #include "core/Mask.hpp"
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -501,6 +503,9 @@ struct RelaxRun
     // the one that leaves fewer failing is kept (seed 19's swept_8_s0: 2 cells left inverted
     // by the first, none by the best).
     bool bestWhereCellsStillFail = true;
+    // The finished mesh's first look at the faces kept there, and the faces the moves changed
+    // (relaxFailingCells), for the assessment after them (without bestWhereCellsStillFail).
+    FaceWatch* watch = nullptr;
 };
 
 // What relaxPoints did: the points moved in the finished mesh and the regions' meshes, and,
@@ -524,7 +529,8 @@ RelaxReport relaxMesh(PolyMesh& mesh, const std::vector<label>& keptCells, const
         for (label p : mesh.cellPoints()[c]) freedom.fix(p);
     std::vector<Vec3> start = run.bestWhereCellsStillFail ? mesh.points : std::vector<Vec3>{};
     const RelaxReport first = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
-                                                run.keepFacesSound, CompassStep::firstBetter);
+                                                run.keepFacesSound, CompassStep::firstBetter,
+                                                run.bestWhereCellsStillFail ? nullptr : run.watch);
     if (!run.bestWhereCellsStillFail) return first;
     after = assessCells(mesh, run.relaxTo);
     if (after->nBad == 0) return first;
@@ -958,17 +964,32 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
         return;
     PD_PROFILE("quality");
     const QualityLimits target = qualityStageLimits(options);
+    // The faces that may be the worst after the stage: those above its margin (10 below the
+    // target), and the skewness of those above three quarters of the mesh's worst or of the
+    // target's, the lower. The stage lowers the faces above the target and lifts none above it.
+    FaceWatch watch(options.limits, options.qualityTarget - 10,
+                    0.75 * std::min(report.maxSkewness, target.maxSkewness));
     const RelaxRun run{.relaxTo = target,
                        .maxSweeps = options.qualitySweeps,
                        .surfacePointsToo = false,
                        .regionMeshesToo = false,
                        .keepFacesSound = true,
-                       .bestWhereCellsStillFail = false};
+                       .bestWhereCellsStillFail = false,
+                       .watch = out.regionMeshes.empty() ? &watch : nullptr};
     const RelaxReport moved = relaxPoints(out, run).moved;
     report.qualityMovedPoints = moved.movedPoints;
     // Nothing moved: the figures, assessed on this mesh by the repair, stand.
     if (moved.movedPoints == 0) return;
-    assessInto(written, options.limits, report);
+    auto T0 = std::chrono::steady_clock::now();
+    const std::optional<CellQuality> after =
+        run.watch ? assessAfterMoves(out.mesh, watch) : std::nullopt;
+    fprintf(
+        stderr, "TT after %.2f\n",
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - T0).count());
+    if (after)
+        report.setFigures(*after);
+    else
+        assessInto(written, options.limits, report);
     if (options.orthogonalSweeps > 0)
         report.averageNonOrthogonality = averageNonOrthogonality(written);
 }

@@ -45,8 +45,9 @@ struct ScoreFloor
 // beyond any angle when a pyramid is not positive. A face below `floor` scores `floor`: its
 // callers need only the scores above a margin, and that spares most faces their arc cosine
 // and the walk round their points.
+// With `watch`, the face's figures are noted there too (the first pass of the quality stage).
 double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits, label f,
-                 const ScoreFloor& floor)
+                 const ScoreFloor& floor, FaceWatch* watch = nullptr)
 {
     const label own = mesh.owner[f];
     const Vec3& S = g.faceAreas[f];
@@ -54,16 +55,17 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
     const Vec3 Cpf = xf - g.cellCentres[own];
     double score = floor.degrees;
     const double pyrOwn = dot(S, Cpf) / 3;
-    if (!(pyrOwn > 1e-10 * std::abs(g.cellVolumes[own]))) score = 1000;
+    bool pyramidsPositive = pyrOwn > 1e-10 * std::abs(g.cellVolumes[own]);
     Vec3 d;
+    double cosine = 1;
     const bool internal = f < mesh.nInternalFaces();
     if (internal)
     {
         const label nei = mesh.neighbour[f];
         const Vec3& Cn = g.cellCentres[nei];
-        if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) score = 1000;
+        if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) pyramidsPositive = false;
         d = Cn - g.cellCentres[own];
-        const double cosine = check::nonOrthogonalityCosine(d, S);
+        cosine = check::nonOrthogonalityCosine(d, S);
         if (!(cosine > floor.cosine))
             score =
                 std::max(score, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
@@ -73,12 +75,15 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
         const Vec3 n = normalised(S);
         d = n * dot(n, Cpf);
     }
+    if (!pyramidsPositive) score = 1000;
     // check::skewness is at most |sv| / (floorFactor |d|): past that bound only when it can
     // score above the floor.
     const double floorFactor = internal ? 0.2 : 0.4;
     const auto scaled = [&](double skew)
     { return skew / limits.maxSkewness * limits.maxNonOrthogonality; };
-    if (scaled(check::skewnessBound(S, Cpf, d, floorFactor)) <= score) return score;
+    const double bound = check::skewnessBound(S, Cpf, d, floorFactor);
+    if (watch) watch->note(f, pyramidsPositive, cosine, bound);
+    if (scaled(bound) <= score) return score;
     const double skew = check::skewness(mesh.faces[f], mesh.points, xf, S, Cpf, d, floorFactor);
     return std::max(score, scaled(skew));
 }
@@ -109,8 +114,8 @@ class PointMover
                bool firstImprovement)
         : mesh_(mesh), g_(g), limits_(limits), keepFacesSound_(keepFacesSound),
           firstImprovement_(firstImprovement), surfaceFace_(surfaceFaces(mesh)),
-          faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0),
-          shared_(std::make_shared<SharedRecord>())
+          mayBeNearLimit_(mesh.nFaces(), 1), faceStale_(mesh.nFaces(), 0),
+          cellStale_(mesh.nCells(), 0), shared_(std::make_shared<SharedRecord>())
     {
         shared_->rowOfPoint.assign(static_cast<std::size_t>(mesh.nPoints()), NO_INDEX);
     }
@@ -129,6 +134,34 @@ class PointMover
             mesh_.faces, shared.rowOfPoint, static_cast<label>(shared.pointsPrepared.size()));
     }
 
+    // prepareFor for points inside the volume (PointFreedom::free), each given with a cell of
+    // its own (`seedCell`): their faces found from that cell, cell by cell through the faces
+    // at the point (round a point inside the volume its cells are joined by them), where a few
+    // points need not a pass over every face (the quality stage's: 2k points of the 300k-tet
+    // cube's 362k faces).
+    void prepareAround(std::vector<label> points, const std::vector<label>& seedCell)
+    {
+        SharedRecord& shared = *shared_;
+        for (label p : shared.pointsPrepared) shared.rowOfPoint[p] = NO_INDEX;
+        shared.pointsPrepared = std::move(points);
+        labelCompactList faces;
+        faces.reserve(static_cast<label>(shared.pointsPrepared.size()),
+                      8 * shared.pointsPrepared.size());
+        std::vector<label> row, cellsToVisit, cellsSeen;
+        for (std::size_t i = 0; i < shared.pointsPrepared.size(); ++i)
+        {
+            const label p = shared.pointsPrepared[i];
+            shared.rowOfPoint[p] = static_cast<label>(i);
+            facesRound(p, seedCell[i], row, cellsToVisit, cellsSeen);
+            faces.appendRow(row.begin(), row.end());
+        }
+        shared.facesOfPoints = std::move(faces);
+        PD_PARANOID_ASSERT(shared.facesOfPoints.values ==
+                           invertCompactListFor(mesh_.faces, shared.rowOfPoint,
+                                                static_cast<label>(shared.pointsPrepared.size()))
+                               .values);
+    }
+
     // The points prepareFor was given last, in its order (the caller's list moved in, not
     // copied: all the dual's points for orthogonalise).
     const std::vector<label>& preparedPoints() const { return shared_->pointsPrepared; }
@@ -136,11 +169,16 @@ class PointMover
     // it moved.
     bool relax(label p, const PointFreedom& freedom)
     {
-        collectPatch(p);
         // Most candidates find their patch mended by the moves before them (97 % of the quality
-        // stage's on the 2.2M-tet cube at target 35): told by their faces' scores alone, before
-        // the search's set-up scores and sorts them all.
-        if (patchClearOfLimit()) return false;
+        // stage's on the 2.2M-tet cube at target 35): told by the faces near the limit, or by
+        // their faces' scores, before the search's set-up scores and sorts them all.
+        if (noFaceNearLimitRound(p)) return false;
+        collectPatch(p);
+        if (patchClearOfLimit())
+        {
+            for (label f : faces_) mayBeNearLimit_[f] = 0;
+            return false;
+        }
         collectSurfaceCorners(p);
         const std::vector<Vec3> directions = directionsFor(freedom);
         double step = 0.1 * shortestEdgeAt(p);
@@ -167,8 +205,18 @@ class PointMover
             }
         }
         refreshStale();
-        return !(mesh_.points[p] == start);
+        if (mesh_.points[p] == start) return false;
+        // The move changed every face of the patch (its cells'), and those alone.
+        const double clearBelow = limits_.maxNonOrthogonality - 1;
+        for (label f : faces_) mayBeNearLimit_[f] = !(scoreOf(f) < clearBelow);
+        return true;
     }
+
+    // (nFaces) the faces whose score may be a degree below the limit or above it: set by the
+    // caller from its scores before the sweep, and kept by relax for the faces it scores (a
+    // move changes only its patch's). A patch with none of them is clear of the limit without
+    // its faces scored again.
+    Mask& mayBeNearLimit() { return mayBeNearLimit_; }
 
     // The faces using p (ascending), a point prepareFor was given.
     std::span<const label> facesAt(label p) const
@@ -178,6 +226,53 @@ class PointMover
     }
 
   private:
+    // Whether no face of the cells round p may be near the limit (mayBeNearLimit): then
+    // patchClearOfLimit holds.
+    bool noFaceNearLimitRound(label p) const
+    {
+        const auto& cellFaces = mesh_.cellFaces();
+        for (label f : facesAt(p))
+        {
+            const label cells[2] = {mesh_.owner[f],
+                                    f < mesh_.nInternalFaces() ? mesh_.neighbour[f] : NO_INDEX};
+            for (label c : cells)
+                if (c != NO_INDEX)
+                    for (label cf : cellFaces[c])
+                        if (mayBeNearLimit_[cf]) return false;
+        }
+        return true;
+    }
+
+    // The faces using p (ascending) into `faces`, found from `seed`, a cell using p, through
+    // the cells that share a face using p.
+    void facesRound(label p, label seed, std::vector<label>& faces,
+                    std::vector<label>& cellsToVisit, std::vector<label>& cellsSeen) const
+    {
+        faces.clear();
+        cellsToVisit.assign(1, seed);
+        cellsSeen.assign(1, seed);
+        while (!cellsToVisit.empty())
+        {
+            const label c = cellsToVisit.back();
+            cellsToVisit.pop_back();
+            for (label f : mesh_.cellFaces()[c])
+            {
+                const auto loop = mesh_.faces[f];
+                if (std::find(loop.begin(), loop.end(), p) == loop.end()) continue;
+                faces.push_back(f);
+                const label other = mesh_.owner[f] == c && f < mesh_.nInternalFaces()
+                                        ? mesh_.neighbour[f]
+                                        : mesh_.owner[f];
+                if (std::find(cellsSeen.begin(), cellsSeen.end(), other) != cellsSeen.end())
+                    continue;
+                cellsSeen.push_back(other);
+                cellsToVisit.push_back(other);
+            }
+        }
+        std::sort(faces.begin(), faces.end());
+        faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    }
+
     // One compass step from `here`: the first direction (from the last one taken on) whose move
     // is better than `current`, taken. True if one was.
     bool stepToFirstBetter(label p, const Vec3& here, double step,
@@ -507,6 +602,7 @@ class PointMover
     const bool firstImprovement_; // else the best of all directions, at each step
     const ScoreFloor margin_{limits_.maxNonOrthogonality - 10};
     Mask surfaceFace_;
+    Mask mayBeNearLimit_;
     Mask faceStale_, cellStale_;
     std::vector<label> staleFaces_, staleCells_;
     std::vector<label> cells_, faces_;
@@ -570,9 +666,69 @@ std::vector<label> facesOfCellsAt(const PolyMesh& mesh, const PointMover& mover,
 
 } // namespace
 
+namespace
+{
+
+// The mover prepared for the candidates (point, a cell of it), in their order: round each point
+// where they are all inside the volume and a few against the faces (each point's cells and
+// their faces, about 60 faces' loops read, against every face's loop), else by the pass over
+// the faces.
+void prepare(PointMover& mover, const PolyMesh& mesh, const PointFreedoms& freedom,
+             const std::vector<std::pair<label, label>>& candidates)
+{
+    std::vector<label> points, seedCells;
+    points.reserve(candidates.size());
+    seedCells.reserve(candidates.size());
+    for (const auto& [p, c] : candidates)
+    {
+        points.push_back(p);
+        seedCells.push_back(c);
+    }
+    const bool inside = std::all_of(points.begin(), points.end(),
+                                    [&](label p) { return freedom.kind(p) == PointFreedom::free; });
+    if (inside && 16 * static_cast<label>(points.size()) < mesh.nFaces())
+        mover.prepareAround(std::move(points), seedCells);
+    else
+        mover.prepareFor(std::move(points));
+}
+
+// Which faces fail `limits` (faceScore) into `failing`, and which score a degree below the
+// limit or above into `nearLimit` (from a floor just below that: the scores above it are
+// those a floor at the limit gives, so the failing faces are the same); with `watch`, every
+// face and cell noted there too. In parallel, in one pass over the geometry.
+void findFailingFaces(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimits& limits,
+                      Mask& failing, Mask& nearLimit, FaceWatch* watch)
+{
+    const ScoreFloor belowNear(limits.maxNonOrthogonality - 1 - 1e-6);
+    const label nFaces = mesh.nFaces();
+    const label nCells = mesh.nCells();
+#pragma omp parallel if (pd::worthThreads(nFaces))
+    {
+        std::optional<FaceWatch> part;
+        if (watch) part = watch->part();
+        FaceWatch* notes = part ? &*part : nullptr;
+#pragma omp for schedule(static) nowait
+        for (label f = 0; f < nFaces; ++f)
+        {
+            const double score = faceScore(mesh, g, limits, f, belowNear, notes);
+            failing[f] = failsLimits(score, limits);
+            nearLimit[f] = score > belowNear.degrees;
+        }
+        if (watch)
+        {
+#pragma omp for schedule(static) nowait
+            for (label c = 0; c < nCells; ++c) part->noteCell(c, g.cellVolumes[c]);
+#pragma omp critical(pdFaceWatchMerge)
+            watch->merge(*part);
+        }
+    }
+}
+
+} // namespace
+
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps, bool keepFacesSound,
-                              CompassStep compassStep)
+                              CompassStep compassStep, FaceWatch* watch)
 {
     RelaxReport report;
     LocalGeometry g = mesh.takeGeometry();
@@ -590,17 +746,13 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         // The points of the cells of the faces that fail, that may move; those of the failing
         // faces themselves first, which turn the faces and mostly mend them, so that the others
         // mostly find their patch mended and stop at once.
-        std::vector<label> candidates;
+        std::vector<std::pair<label, label>> candidates; // (point, a cell of it)
         std::fill(onFailingFace.begin(), onFailingFace.end(), 0);
         {
             PD_PROFILE("find failing faces");
             // Each face's score is read-only work: in parallel, the flags gathered in order.
             if (sweep == 0)
-            {
-#pragma omp parallel for schedule(static) if (pd::worthThreads(nFaces))
-                for (label f = 0; f < nFaces; ++f)
-                    failing[f] = failsLimits(faceScore(mesh, g, limits, f, atLimit), limits);
-            }
+                findFailingFaces(mesh, g, limits, failing, mover.mayBeNearLimit(), watch);
             else
             {
                 const auto nRescore = static_cast<std::int64_t>(rescore.size());
@@ -621,15 +773,21 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                     // Through the cell's faces: cellPoints would be built for the whole mesh.
                     for (label cf : mesh.cellFaces()[c])
                         for (label p : mesh.faces[cf])
-                            if (freedom.kind(p) != PointFreedom::fixed) candidates.push_back(p);
+                            if (freedom.kind(p) != PointFreedom::fixed)
+                                candidates.emplace_back(p, c);
         }
+        // By point, each with the lowest of its cells (any would do).
         std::sort(candidates.begin(), candidates.end());
-        candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+        candidates.erase(std::unique(candidates.begin(), candidates.end(),
+                                     [](const auto& a, const auto& b)
+                                     { return a.first == b.first; }),
+                         candidates.end());
         std::stable_partition(candidates.begin(), candidates.end(),
-                              [&](label p) { return onFailingFace[p] != 0; });
+                              [&](const auto& candidate)
+                              { return onFailingFace[candidate.first] != 0; });
         if (candidates.empty()) break;
         PD_PROFILE("move points");
-        mover.prepareFor(std::move(candidates));
+        prepare(mover, mesh, freedom, candidates);
         std::vector<label> movedNow;
         for (label p : mover.preparedPoints())
             if (mover.relax(p, freedom[p]))
@@ -640,6 +798,14 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         ++report.sweeps;
         if (movedNow.empty()) break;
         rescore = facesOfCellsAt(mesh, mover, movedNow);
+        if (watch)
+            watch->changedFaces.insert(watch->changedFaces.end(), rescore.begin(), rescore.end());
+    }
+    if (watch)
+    {
+        std::vector<label>& changed = watch->changedFaces;
+        std::sort(changed.begin(), changed.end());
+        changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
     }
     countMoved(moved, freedom, report);
     // The geometry is up to date with the points (each search refreshes what it left stale),
