@@ -18,8 +18,7 @@ double skewness(std::span<const label> face, const std::vector<Vec3>& points, co
 
 double skewnessBound(const Vec3& S, const Vec3& Cpf, const Vec3& d, double floorFactor)
 {
-    const Vec3 sv = Cpf - (dot(S, Cpf) / (dot(S, d) + ROOTVSMALL)) * d;
-    return mag(sv) / (floorFactor * mag(d) + ROOTVSMALL);
+    return mag(skewnessVector(S, Cpf, d)) / (floorFactor * mag(d) + ROOTVSMALL);
 }
 
 namespace
@@ -49,6 +48,9 @@ double faceSkewnessAbove(const PolyMesh& mesh, label f, double atMost)
 {
     const SkewnessFrame frame = skewnessFrame(mesh, f);
     const Vec3& S = mesh.faceAreas()[f];
+    if (skewnessBoundSurelyBelow(skewnessVector(S, frame.Cpf, frame.d), frame.d, frame.floorFactor,
+                                 atMost))
+        return atMost;
     const double bound = skewnessBound(S, frame.Cpf, frame.d, frame.floorFactor);
     if (bound <= atMost) return bound;
     return skewness(mesh.faces[f], mesh.points, mesh.faceCentres()[f], S, frame.Cpf, frame.d,

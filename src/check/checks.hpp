@@ -164,6 +164,16 @@ inline double nonOrthogonalityCosine(const Vec3& d, const Vec3& S)
     return dot(d, S) / (mag(d) * mag(S) + ROOTVSMALL);
 }
 
+// Whether nonOrthogonalityCosine(d, S) is surely above `atLeast`, told from squares without a
+// root: most faces are far from any threshold that matters, and need no figure. The margin
+// (1e-5) covers the squares' rounding and the guard's share of |d||S| (below 1e-6 of it).
+inline bool cosineSurelyAbove(const Vec3& d, const Vec3& S, double atLeast)
+{
+    const double c = dot(d, S);
+    const double dS = magSqr(d) * magSqr(S);
+    return c > 0 && dS > 1e-288 && c * c > atLeast * atLeast * dS * (1 + 1e-5);
+}
+
 // Non-orthogonality of internal faces (polyMesh::checkFaceOrthogonality).
 NonOrthogonalityReport checkNonOrthogonality(const PolyMesh& mesh, double severeDegrees = 70);
 
@@ -187,13 +197,28 @@ struct SkewnessReport
 SkewnessReport checkSkewness(const PolyMesh& mesh, double threshold = 4);
 // The skewness of one face (the mesh's geometry must be built: not thread-safe otherwise).
 double faceSkewness(const PolyMesh& mesh, label f);
-// faceSkewness where it may be above `atMost`; elsewhere its skewnessBound, no higher than
-// `atMost`: for a maximum over faces, or a test against a limit, that needs no walk.
+// faceSkewness where it may be above `atMost`; elsewhere a value between it and `atMost` (its
+// skewnessBound, or `atMost` where the squares show the bound below it): for a maximum over
+// faces, or a test against a limit, that needs no walk.
 double faceSkewnessAbove(const PolyMesh& mesh, label f, double atMost);
 // skewness's first steps: |sv| over the normalisation's floor, a bound on the figure that its
 // walk round the face's points can only lower (the normaliser only grows, the division is
 // monotonic), bit for bit what skewness divides.
 double skewnessBound(const Vec3& S, const Vec3& Cpf, const Vec3& d, double floorFactor);
+// What skewnessBound takes the length of: the face centre's offset from the line between the
+// cells' centres, where that line meets the face's plane.
+inline Vec3 skewnessVector(const Vec3& S, const Vec3& Cpf, const Vec3& d)
+{
+    return Cpf - (dot(S, Cpf) / (dot(S, d) + ROOTVSMALL)) * d;
+}
+// Whether skewnessBound (its skewnessVector `sv`) is surely below `atMost`, from squares (the
+// normaliser's guard only lowers the bound; the margin covers the rounding).
+inline bool skewnessBoundSurelyBelow(const Vec3& sv, const Vec3& d, double floorFactor,
+                                     double atMost)
+{
+    const double most = atMost * floorFactor;
+    return atMost > 0 && magSqr(sv) * (1 + 1e-5) < most * most * magSqr(d);
+}
 // primitiveMeshTools::faceSkewness of the face (vertex loop, centre xf, area vector S) given
 // Cpf (owner centre to face centre), d (owner to neighbour centre, or on the boundary to the
 // owner's mirror image) and the normalisation floor (0.2 |d| inside, 0.4 |d| on the boundary).

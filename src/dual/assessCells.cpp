@@ -49,12 +49,16 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
             if (!(pyrNei > 1e-10 * std::abs(V[nei]))) bad = true;
             nPyr += bad ? 1 : 0;
             const Vec3 d = C[nei] - C[own];
-            const double cosine = check::nonOrthogonalityCosine(d, S[f]);
-            minCos = std::min(minCos, cosine);
-            if (cosine < cosLimit)
+            // The figure only where it may lower the thread's worst or fail the limit.
+            if (!check::cosineSurelyAbove(d, S[f], std::max(minCos, cosLimit)))
             {
-                bad = true;
-                ++nOrtho;
+                const double cosine = check::nonOrthogonalityCosine(d, S[f]);
+                minCos = std::min(minCos, cosine);
+                if (cosine < cosLimit)
+                {
+                    bad = true;
+                    ++nOrtho;
+                }
             }
             skew = check::faceSkewnessAbove(m, f, std::min(maxSkew, limits.maxSkewness));
         }

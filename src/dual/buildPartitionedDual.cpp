@@ -11,9 +11,7 @@
 
 #include "core/Mask.hpp"
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -965,8 +963,9 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     PD_PROFILE("quality");
     const QualityLimits target = qualityStageLimits(options);
     // The faces that may be the worst after the stage: those above its margin (10 below the
-    // target), and the skewness of those above three quarters of the mesh's worst or of the
-    // target's, the lower. The stage lowers the faces above the target and lifts none above it.
+    // target), and for skewness those whose bound is above three quarters of the mesh's worst
+    // or of the target's, the lower. The stage lowers the faces above the target and lifts
+    // none above it.
     FaceWatch watch(options.limits, options.qualityTarget - 10,
                     0.75 * std::min(report.maxSkewness, target.maxSkewness));
     const RelaxRun run{.relaxTo = target,
@@ -980,12 +979,8 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     report.qualityMovedPoints = moved.movedPoints;
     // Nothing moved: the figures, assessed on this mesh by the repair, stand.
     if (moved.movedPoints == 0) return;
-    auto T0 = std::chrono::steady_clock::now();
     const std::optional<CellQuality> after =
         run.watch ? assessAfterMoves(out.mesh, watch) : std::nullopt;
-    fprintf(
-        stderr, "TT after %.2f\n",
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - T0).count());
     if (after)
         report.setFigures(*after);
     else

@@ -65,10 +65,15 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
         const Vec3& Cn = g.cellCentres[nei];
         if (!(dot(S, Cn - xf) / 3 > 1e-10 * std::abs(g.cellVolumes[nei]))) pyramidsPositive = false;
         d = Cn - g.cellCentres[own];
-        cosine = check::nonOrthogonalityCosine(d, S);
-        if (!(cosine > floor.cosine))
-            score =
-                std::max(score, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
+        // The figure only where it may score above the floor or be watched.
+        if (!check::cosineSurelyAbove(
+                d, S, watch ? std::max(floor.cosine, watch->cosineBelow) : floor.cosine))
+        {
+            cosine = check::nonOrthogonalityCosine(d, S);
+            if (!(cosine > floor.cosine))
+                score = std::max(score,
+                                 std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
+        }
     }
     else
     {
@@ -81,6 +86,15 @@ double faceScore(const PolyMesh& mesh, const LocalGeometry& g, const QualityLimi
     const double floorFactor = internal ? 0.2 : 0.4;
     const auto scaled = [&](double skew)
     { return skew / limits.maxSkewness * limits.maxNonOrthogonality; };
+    // The bound only where it may score above the score so far or be watched.
+    const double scoreAsSkewness = score / limits.maxNonOrthogonality * limits.maxSkewness;
+    if (check::skewnessBoundSurelyBelow(check::skewnessVector(S, Cpf, d), d, floorFactor,
+                                        watch ? std::min(scoreAsSkewness, watch->skewnessAbove)
+                                              : scoreAsSkewness))
+    {
+        if (watch) watch->note(f, pyramidsPositive, cosine, 0);
+        return score;
+    }
     const double bound = check::skewnessBound(S, Cpf, d, floorFactor);
     if (watch) watch->note(f, pyramidsPositive, cosine, bound);
     if (scaled(bound) <= score) return score;

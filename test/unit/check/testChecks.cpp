@@ -350,3 +350,42 @@ TEST(Checks, faceSkewnessAboveBoundsTheFigureOrGivesIt)
         }
     }
 }
+
+// The root-free screens: where they claim a figure is beyond a threshold it is (and on the
+// right side by more than their margin they claim it), on vectors of every direction and size.
+TEST(Checks, rootFreeScreensNeverClaimWrongly)
+{
+    label claimedCosines = 0, claimedBounds = 0;
+    for (int i = 0; i < 20000; ++i)
+    {
+        const double scale = std::pow(10.0, (i % 13) - 6);
+        const Vec3 d{std::sin(1.1 * i), std::cos(0.7 * i), std::sin(0.3 * i + 1)};
+        const Vec3 S = scale * Vec3{std::sin(1.3 * i + 2), std::cos(0.9 * i), 0.5};
+        const Vec3 Cpf = 0.5 * d + 0.1 * Vec3{std::cos(2.1 * i), std::sin(1.7 * i), 0.2};
+        const double cosine = nonOrthogonalityCosine(d, S);
+        const double bound = skewnessBound(S, Cpf, d, 0.2);
+        for (double threshold : {-0.5, 0.0, 0.2, 0.5, 0.9, 0.999, 1.0, 2.0})
+        {
+            if (cosineSurelyAbove(d, S, threshold))
+            {
+                EXPECT_GT(cosine, threshold) << i;
+                ++claimedCosines;
+            }
+            else if (threshold > 0)
+            {
+                EXPECT_LE(cosine, threshold * (1 + 1e-4)) << i;
+            }
+            if (skewnessBoundSurelyBelow(skewnessVector(S, Cpf, d), d, 0.2, threshold))
+            {
+                EXPECT_LT(bound, threshold) << i;
+                ++claimedBounds;
+            }
+            else if (threshold > 0)
+            {
+                EXPECT_GE(bound, threshold * (1 - 1e-4)) << i;
+            }
+        }
+    }
+    EXPECT_GT(claimedCosines, 10000);
+    EXPECT_GT(claimedBounds, 10000);
+}
