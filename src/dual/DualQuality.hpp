@@ -104,7 +104,8 @@ struct FaceWatch
     FaceWatch(const QualityLimits& repairLimits, double angleFrom, double skewnessFrom);
     // A part for one thread: the same thresholds, nothing seen yet.
     FaceWatch part() const;
-    // Face f's figures, as assessCells has them (cosine 1 on the boundary).
+    // Face f's figures, as assessCells has them: its cosine (1 on the boundary, or where the
+    // caller knows it above cosineBelow) and skewness bound (0 where known below skewnessAbove).
     void note(label f, bool pyramidsPositive, double cosine, double skewnessBound);
     // Cell c's volume.
     void noteCell(label c, double volume);
