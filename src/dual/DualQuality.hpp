@@ -36,6 +36,35 @@ struct CellQuality
 // Assesses every cell of `mesh` (geometry from its cached OpenFOAM-formula centres/areas).
 CellQuality assessCells(const PolyMesh& mesh, const QualityLimits& limits);
 
+// The limits one face fails, as assessCells judges it.
+struct FaceFailures
+{
+    bool pyramid = false, nonOrthogonal = false, skew = false;
+    bool any() const { return pyramid || nonOrthogonal || skew; }
+};
+// A mesh's cached geometry, its getters called once (they build the caches: not from threads,
+// and not per face on a hot path).
+struct CachedGeometry
+{
+    const std::vector<Vec3>& faceCentres;
+    const std::vector<Vec3>& faceAreas;
+    const std::vector<Vec3>& cellCentres;
+    const std::vector<double>& cellVolumes;
+    explicit CachedGeometry(const PolyMesh& mesh)
+        : faceCentres(mesh.faceCentres()), faceAreas(mesh.faceAreas()),
+          cellCentres(mesh.cellCentres()), cellVolumes(mesh.cellVolumes())
+    {
+    }
+};
+// Face f of `mesh` (its geometry `g`) against `limits` (`cosLimit`: the cosine of its angle),
+// its figures taken into the running worst `minCos` and `maxSkew`. A face's cosine and
+// skewness are worked out only where they may change those or fail a limit, so the worst comes
+// out the same in any order of the faces (assessCells' threads, assessAfterMoves' changed
+// faces).
+FaceFailures assessFace(const PolyMesh& mesh, const CachedGeometry& g, label f,
+                        const QualityLimits& limits, double cosLimit, double& minCos,
+                        double& maxSkew);
+
 struct RelaxReport
 {
     label movedPoints = 0;        // of which
@@ -107,8 +136,8 @@ struct FaceWatch
     // Face f's figures, as assessCells has them: its cosine (1 on the boundary, or where the
     // caller knows it above cosineBelow) and skewness bound (0 where known below skewnessAbove).
     void note(label f, bool pyramidsPositive, double cosine, double skewnessBound);
-    // Cell c's volume.
-    void noteCell(label c, double volume);
+    // A cell's volume.
+    void noteCell(double volume);
     // Another part's notes, in any order.
     void merge(const FaceWatch& part);
 };

@@ -50,7 +50,7 @@ void FaceWatch::note(label f, bool pyramidsPositive, double cosine, double skewn
     if (skewnessBound > skewnessAbove) bounds.emplace_back(skewnessBound, f);
 }
 
-void FaceWatch::noteCell(label, double volume)
+void FaceWatch::noteCell(double volume)
 {
     if (!(volume > 0)) allPassed = false;
 }
@@ -70,40 +70,17 @@ namespace
 void assessChangedFaces(const PolyMesh& m, const FaceWatch& watch, CellQuality& q, double& minCos,
                         double& maxSkew)
 {
-    const label nInternal = m.nInternalFaces();
-    const auto& S = m.faceAreas();
-    const auto& xf = m.faceCentres();
-    const auto& C = m.cellCentres();
-    const auto& V = m.cellVolumes();
+    const CachedGeometry g(m);
     const double cosLimit = cosineOf(watch.limits.maxNonOrthogonality);
     for (label f : watch.changedFaces)
     {
-        const label own = m.owner[f];
-        bool bad = !(dot(S[f], xf[f] - C[own]) / 3.0 > 1e-10 * std::abs(V[own]));
-        const label nei = f < nInternal ? m.neighbour[f] : NO_INDEX;
-        if (nei != NO_INDEX)
-        {
-            if (!(dot(S[f], C[nei] - xf[f]) / 3.0 > 1e-10 * std::abs(V[nei]))) bad = true;
-            q.nNegativePyramids += bad ? 1 : 0;
-            const double cosine = check::nonOrthogonalityCosine(C[nei] - C[own], S[f]);
-            minCos = std::min(minCos, cosine);
-            if (cosine < cosLimit)
-            {
-                bad = true;
-                ++q.nNonOrthogonal;
-            }
-        }
-        else
-            q.nNegativePyramids += bad ? 1 : 0;
-        const double skew = check::faceSkewness(m, f);
-        maxSkew = std::max(maxSkew, skew);
-        if (skew > watch.limits.maxSkewness)
-        {
-            bad = true;
-            ++q.nSkew;
-        }
-        if (!(V[own] > 0) || bad) q.bad[own] = true;
-        if (nei != NO_INDEX && (!(V[nei] > 0) || bad)) q.bad[nei] = true;
+        const FaceFailures fails = assessFace(m, g, f, watch.limits, cosLimit, minCos, maxSkew);
+        q.nNegativePyramids += fails.pyramid ? 1 : 0;
+        q.nNonOrthogonal += fails.nonOrthogonal ? 1 : 0;
+        q.nSkew += fails.skew ? 1 : 0;
+        const label cells[2] = {m.owner[f], f < m.nInternalFaces() ? m.neighbour[f] : NO_INDEX};
+        for (label c : cells)
+            if (c != NO_INDEX && (fails.any() || !(g.cellVolumes[c] > 0))) q.bad[c] = true;
     }
 }
 

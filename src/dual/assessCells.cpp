@@ -12,16 +12,47 @@
 namespace pd
 {
 
+FaceFailures assessFace(const PolyMesh& m, const CachedGeometry& g, label f,
+                        const QualityLimits& limits, double cosLimit, double& minCos,
+                        double& maxSkew)
+{
+    const auto& S = g.faceAreas;
+    const auto& xf = g.faceCentres;
+    const auto& C = g.cellCentres;
+    const auto& V = g.cellVolumes;
+    FaceFailures fails;
+    const label own = m.owner[f];
+    // Pyramids must be positive with a margin relative to the cell, not just above checkMesh's
+    // absolute -1e-15 (meaningless for millimetre cells).
+    fails.pyramid = !(dot(S[f], xf[f] - C[own]) / 3.0 > 1e-10 * std::abs(V[own]));
+    if (f < m.nInternalFaces())
+    {
+        const label nei = m.neighbour[f];
+        if (!(dot(S[f], C[nei] - xf[f]) / 3.0 > 1e-10 * std::abs(V[nei]))) fails.pyramid = true;
+        const Vec3 d = C[nei] - C[own];
+        // The figure only where it may lower the worst so far or fail the limit.
+        if (!check::cosineSurelyAbove(d, S[f], std::max(minCos, cosLimit)))
+        {
+            const double cosine = check::nonOrthogonalityCosine(d, S[f]);
+            minCos = std::min(minCos, cosine);
+            fails.nonOrthogonal = cosine < cosLimit;
+        }
+    }
+    // The walk round the face only where its bound is above the worst so far or the limit.
+    const double skew = check::faceSkewnessAbove(m, f, std::min(maxSkew, limits.maxSkewness));
+    maxSkew = std::max(maxSkew, skew);
+    fails.skew = skew > limits.maxSkewness;
+    return fails;
+}
+
 CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
 {
     CellQuality q;
     const label nCells = m.nCells();
     const label nFaces = m.nFaces();
     const label nInternal = m.nInternalFaces();
-    const auto& S = m.faceAreas();
-    const auto& xf = m.faceCentres();
-    const auto& C = m.cellCentres();
-    const auto& V = m.cellVolumes();
+    const CachedGeometry g(m);
+    const auto& V = g.cellVolumes;
     q.bad.assign(nCells, false);
     for (label c = 0; c < nCells; ++c)
         if (!(V[c] > 0)) q.bad[c] = true;
@@ -36,44 +67,11 @@ CellQuality assessCells(const PolyMesh& m, const QualityLimits& limits)
 #pragma omp parallel for schedule(static) reduction(min : minCos) reduction(max : maxSkew) reduction(+ : nPyr, nOrtho, nSkew) if (pd::worthThreads(nFaces))
     for (label f = 0; f < nFaces; ++f)
     {
-        const label own = m.owner[f];
-        // Pyramids must be positive with a margin relative to the cell, not just above
-        // checkMesh's absolute -1e-15 (meaningless for millimetre cells).
-        const double pyrOwn = dot(S[f], xf[f] - C[own]) / 3.0;
-        bool bad = !(pyrOwn > 1e-10 * std::abs(V[own]));
-        double skew;
-        if (f < nInternal)
-        {
-            const label nei = m.neighbour[f];
-            const double pyrNei = dot(S[f], C[nei] - xf[f]) / 3.0;
-            if (!(pyrNei > 1e-10 * std::abs(V[nei]))) bad = true;
-            nPyr += bad ? 1 : 0;
-            const Vec3 d = C[nei] - C[own];
-            // The figure only where it may lower the thread's worst or fail the limit.
-            if (!check::cosineSurelyAbove(d, S[f], std::max(minCos, cosLimit)))
-            {
-                const double cosine = check::nonOrthogonalityCosine(d, S[f]);
-                minCos = std::min(minCos, cosine);
-                if (cosine < cosLimit)
-                {
-                    bad = true;
-                    ++nOrtho;
-                }
-            }
-            skew = check::faceSkewnessAbove(m, f, std::min(maxSkew, limits.maxSkewness));
-        }
-        else
-        {
-            nPyr += bad ? 1 : 0;
-            skew = check::faceSkewnessAbove(m, f, std::min(maxSkew, limits.maxSkewness));
-        }
-        maxSkew = std::max(maxSkew, skew);
-        if (skew > limits.maxSkewness)
-        {
-            bad = true;
-            ++nSkew;
-        }
-        faceBad[f] = bad;
+        const FaceFailures fails = assessFace(m, g, f, limits, cosLimit, minCos, maxSkew);
+        nPyr += fails.pyramid ? 1 : 0;
+        nOrtho += fails.nonOrthogonal ? 1 : 0;
+        nSkew += fails.skew ? 1 : 0;
+        faceBad[f] = fails.any();
     }
     for (label f = 0; f < nFaces; ++f)
         if (faceBad[f])

@@ -731,7 +731,7 @@ void findFailingFaces(const PolyMesh& mesh, const LocalGeometry& g, const Qualit
         if (watch)
         {
 #pragma omp for schedule(static) nowait
-            for (label c = 0; c < nCells; ++c) part->noteCell(c, g.cellVolumes[c]);
+            for (label c = 0; c < nCells; ++c) part->noteCell(g.cellVolumes[c]);
 #pragma omp critical(pdFaceWatchMerge)
             watch->merge(*part);
         }

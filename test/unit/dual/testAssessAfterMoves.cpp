@@ -59,7 +59,7 @@ TEST(assessAfterMoves, nothingWhereACellFailedBefore)
 {
     PolyMesh m = blockWithPushedCentre();
     FaceWatch watch = relaxWatched(m, 0, 0);
-    watch.noteCell(0, -1);
+    watch.noteCell(-1);
     EXPECT_FALSE(watch.allPassed);
     EXPECT_FALSE(assessAfterMoves(m, watch).has_value());
 }
