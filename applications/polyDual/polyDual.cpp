@@ -1,5 +1,6 @@
 // polyDual: converts a tetrahedral (or mixed, or polyhedral) mesh into its polyhedral dual,
 // one polyhedron around every primal vertex, and writes it as an OpenFOAM polyMesh.
+#include "check/checks.hpp"
 #include "check/meshCheckReport.hpp"
 #include "common/help.hpp"
 #include "common/startUp.hpp"
@@ -481,6 +482,40 @@ void writeDecomposition(const RunResult& result, const Settings& s)
     }
 }
 
+// Where the quality stage stopped short of its target: the worst face of the meshes written,
+// and when it is one of several faces between the same two cells (a crease of an interface or
+// internal surface), the least its angle can be, which no placement of the points lowers.
+void printTargetMissed(const RunResult& result, const Settings& s)
+{
+    const DualReport& dualReport = result.dualReport;
+    const bool targetOn = s.qualityTarget > 0 && s.qualityTarget < s.limits.maxNonOrthogonality;
+    if (!targetOn || s.noRelax || s.qualitySweeps < 1 || dualReport.badCellsAfterRepair > 0 ||
+        !(dualReport.maxNonOrthogonality > s.qualityTarget))
+        return;
+    const PolyMesh* worstMesh = &result.mesh;
+    std::string region;
+    check::WorstFace worst = check::worstNonOrthogonalFace(result.mesh);
+    for (std::size_t r = 0; r < result.regionMeshes.size(); ++r)
+    {
+        const check::WorstFace w = check::worstNonOrthogonalFace(result.regionMeshes[r]);
+        if (r == 0 || w.degrees > worst.degrees)
+            worst = w, worstMesh = &result.regionMeshes[r], region = result.regionMeshNames[r];
+    }
+    if (worst.face == NO_INDEX) return;
+    const Vec3& at = worstMesh->faceCentres()[worst.face];
+    fmt::print("  quality target {:g} deg not reached: worst face {}{}{} ({:.2f} deg) at ({:.6g} "
+               "{:.6g} {:.6g})\n",
+               s.qualityTarget, worst.face, region.empty() ? "" : " of region ", region,
+               worst.degrees, at.x, at.y, at.z);
+    const check::SharedFacesBound bound = check::sharedFacesBound(*worstMesh, worst.face);
+    if (bound.faces.size() > 1 && bound.degrees > s.qualityTarget)
+        fmt::print("    one of {} faces between cells {} and {}, on a crease of an interface or "
+                   "internal surface: wherever the cells' centres, the worst of them is at "
+                   "least {:.2f} deg\n",
+                   bound.faces.size(), worstMesh->owner[worst.face],
+                   worstMesh->neighbour[worst.face], bound.degrees);
+}
+
 // The dual's summary lines: its counts (table 5.1 of the reference thesis, G. Balafas,
 // Polyhedral Mesh Generation for CFD-Analysis of Complex Structures, 2014), features, repairs
 // and quality.
@@ -583,6 +618,7 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
                    dualReport.qualityMovedPoints, s.qualityTarget,
                    dualReport.maxNonOrthogonalityBeforeQuality, dualReport.maxNonOrthogonality,
                    dualReport.maxSkewnessBeforeQuality, dualReport.maxSkewness);
+    printTargetMissed(result, s);
     fmt::print("  max non-orthogonality {:.2f} deg, max skewness {:.3f}\n",
                dualReport.maxNonOrthogonality, dualReport.maxSkewness);
 }

@@ -177,6 +177,27 @@ inline bool cosineSurelyAbove(const Vec3& d, const Vec3& S, double atLeast)
 // Non-orthogonality of internal faces (polyMesh::checkFaceOrthogonality).
 NonOrthogonalityReport checkNonOrthogonality(const PolyMesh& mesh, double severeDegrees = 70);
 
+struct WorstFace
+{
+    label face = NO_INDEX; // the internal face of highest non-orthogonality (lowest id of equals)
+    double degrees = 0;
+};
+// The worst internal face by non-orthogonality (NO_INDEX without internal faces).
+WorstFace worstNonOrthogonalFace(const PolyMesh& mesh);
+
+struct SharedFacesBound
+{
+    std::vector<label> faces; // (ascending) the faces between the two cells, the one asked too
+    double degrees = 0;       // the least worst non-orthogonality they can have
+};
+// The faces between internal face f's owner and neighbour, and the least non-orthogonality the
+// worst of them can have wherever the two cells' centres are: the angular radius of the
+// smallest cone round their area vectors (0 for one face, half their angle for two). Two
+// pieces of one point's dual cell on either side of a crease of an interface meet on two or
+// three planes; at a right-angled corner of three the bound is 54.74 deg, which no placement
+// of the dual's points lowers.
+SharedFacesBound sharedFacesBound(const PolyMesh& mesh, label f);
+
 struct FacePyramidsReport
 {
     bool failed = false;

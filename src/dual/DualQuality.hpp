@@ -70,6 +70,7 @@ struct RelaxReport
     label movedPoints = 0;        // of which
     label movedSurfacePoints = 0; // on the boundary or a faceZone, within its surface
     int sweeps = 0;
+    std::vector<label> moved; // (movedPoints, ascending) the points, from relaxFailingCells
 };
 
 // How a point may move and leave the boundary and the faceZones' surfaces (interfaces,

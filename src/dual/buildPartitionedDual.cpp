@@ -12,6 +12,7 @@
 #include "core/Mask.hpp"
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -583,7 +584,9 @@ RelaxedPoints relaxPoints(PartitionedDual& out, const RelaxRun& run)
         relaxed.moved.movedPoints += moved.movedPoints;
         relaxed.moved.movedSurfacePoints += moved.movedSurfacePoints;
     };
-    add(relaxMesh(out.mesh, out.keptCells, run, relaxed.finishedMesh));
+    RelaxReport finished = relaxMesh(out.mesh, out.keptCells, run, relaxed.finishedMesh);
+    add(finished);
+    relaxed.moved.moved = std::move(finished.moved);
     // The regions take the mesh's moves first: their own relaxation holds the interfaces'
     // points, which the mesh's may move within the interface (sliced_9_s3's mesh mended by
     // moving 77 boundary and interface points; one region left at 131 deg on its own).
@@ -935,13 +938,46 @@ PartitionedDual buildValidPartitionedDual(const PolyMesh& primal, const DualOpti
     return out;
 }
 
+// Below the default target, the quality stage moves the points toward the default first, then
+// toward the target: the search never lifts the worst face of a point's cells, so the worst
+// face then ends no higher than the default leaves it. Aimed at the lower target from the
+// start, the search trades the faces above it among themselves and may leave the worst higher
+// (seed 23's fillet_chamfer_2_s0: 58.98 deg at the default, 64.05 at -qualityTarget 40, 58.09
+// so). The points moved (ascending; those of the finished mesh).
+std::vector<label> towardDefaultTarget(PartitionedDual& out, const DualOptions& options,
+                                       const DualReport& report)
+{
+    DualOptions atDefault = options;
+    atDefault.qualityTarget = DualOptions{}.qualityTarget;
+    if (!(options.qualityTarget < atDefault.qualityTarget) ||
+        !(report.maxNonOrthogonality > atDefault.qualityTarget))
+        return {};
+    const QualityLimits target = qualityStageLimits(atDefault);
+    const RelaxRun run{.relaxTo = target,
+                       .maxSweeps = options.qualitySweeps,
+                       .surfacePointsToo = false,
+                       .regionMeshesToo = false,
+                       .keepFacesSound = true,
+                       .bestWhereCellsStillFail = false};
+    return relaxPoints(out, run).moved.moved;
+}
+
+// The number of labels in either of two ascending lists.
+label countUnion(const std::vector<label>& a, const std::vector<label>& b)
+{
+    std::vector<label> both;
+    std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
+    return static_cast<label>(both.size());
+}
+
 // The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,
 // toward orthogonal faces (orthogonalise): surface points too, within their plane or line,
 // which pointFreedoms gives only where the surface faces through the point lie in it, so a
 // boundary face's centre that leaves its primal triangle stays on the primal's flat surface.
 // Then the points of the cells with a face above the target, moved as the repair's relaxation
 // moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
-// pyramid), with the target as its limit. Valid cells stay valid. There only the points inside
+// pyramid), with the target as its limit; below the default target, toward the default first
+// (towardDefaultTarget). Valid cells stay valid. There only the points inside
 // the volume move: the boundary's (central points of its faces, kept inside their triangles,
 // which the tests check) and the interfaces' stay. With -regions split the stage moves the
 // finished mesh and the regions' meshes, which are what is written, follow it
@@ -975,10 +1011,12 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
                        .keepFacesSound = true,
                        .bestWhereCellsStillFail = false,
                        .watch = out.regionMeshes.empty() ? &watch : nullptr};
+    const std::vector<label> movedFirst = towardDefaultTarget(out, options, report);
     const RelaxReport moved = relaxPoints(out, run).moved;
-    report.qualityMovedPoints = moved.movedPoints;
+    // Both moved the finished mesh's points (the regions' follow it).
+    report.qualityMovedPoints = countUnion(movedFirst, moved.moved);
     // Nothing moved: the figures, assessed on this mesh by the repair, stand.
-    if (moved.movedPoints == 0) return;
+    if (report.qualityMovedPoints == 0) return;
     const std::optional<CellQuality> after =
         run.watch ? assessAfterMoves(out.mesh, watch) : std::nullopt;
     if (after)

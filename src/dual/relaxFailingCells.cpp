@@ -822,6 +822,9 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
     }
     countMoved(moved, freedom, report);
+    report.moved.reserve(static_cast<std::size_t>(report.movedPoints));
+    for (label p = 0; p < mesh.nPoints(); ++p)
+        if (moved[p]) report.moved.push_back(p);
     // The geometry is up to date with the points (each search refreshes what it left stale),
     // the same figures a computation from scratch gives: the caller's assessment needs no
     // second one (0.16 s on the 2.2M-tet cube at -qualityTarget 35).

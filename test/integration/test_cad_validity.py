@@ -197,8 +197,9 @@ class QualityStage(unittest.TestCase):
     same faces, point for point, and patches), which peaks above 65, so the figure is the
     stage's doing."""
 
-    def run_case(self, mesh_id, name, *options):
-        rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
+    def run_case(self, mesh_id, name, *options, seed=None):
+        rec = (sweep.mesh_records([mesh_id], "validity-cases")[mesh_id] if seed is None else
+               sweep.mesh_records([mesh_id], "validity-cases-seed%d" % seed, seed=seed)[mesh_id])
         case = sweep.fresh(os.path.join(sweep.CASES, mesh_id, name))
         p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case] + list(options),
                            capture_output=True, text=True, timeout=600)
@@ -221,6 +222,62 @@ class QualityStage(unittest.TestCase):
         self.assertAlmostEqual(float(m.group(2)), off_res["maxNonOrth"], delta=0.05)
         self.assertNotIn("quality:", off)
         self.assert_same_topology(mesh, off_mesh)
+
+    def test_lower_target_never_worse_than_the_default(self):
+        """Below the default target the stage moves the points toward the default first, then
+        toward the target, so the worst face ends no higher than at the default. On
+        fillet_chamfer_2_s0 of a fresh draw (base seed 23), whose dual peaks at 67.45 deg before
+        the stage, the default leaves 58.98 deg; aimed at 40 from the start the search left
+        64.05 (it traded the faces above 40 among themselves and the worst stayed)."""
+        mesh_id = "fillet_chamfer_2_s0"
+        out, res, _ = self.run_case(mesh_id, "default", seed=23)
+        for target in ("40", "35"):
+            low_out, low, _ = self.run_case(mesh_id, "target" + target, "-qualityTarget", target,
+                                            seed=23)
+            self.assertLessEqual(low["maxNonOrth"], res["maxNonOrth"] + 1e-6, target)
+            m = re.search(r"quality: \d+ dual points moved toward non-orthogonality %s deg: max "
+                          r"non-orthogonality ([\d.]+) -> ([\d.]+) deg" % target, low_out)
+            self.assertIsNotNone(m, low_out)
+            self.assertGreater(float(m.group(1)), 65)
+            self.assertAlmostEqual(float(m.group(2)), low["maxNonOrth"], delta=0.006)
+
+    def test_missed_target_names_the_crease(self):
+        """Where the stage stops short of the target, the summary names the worst face and, on
+        a crease of an interface, the least its angle can be. fragments_4_s3 (a block with a
+        sphere through its corner, three bodies) at -qualityTarget 35: the block's corner lies
+        inside the sphere, where three interface planes meet at right angles, and the two pieces
+        of the corner point's dual cell (inside the block and outside it) share a face on each
+        plane. The line between their centres cannot be within acos(1/sqrt 3) = 54.74 deg of
+        all three normals; checkMesh's worst face is that one, as the summary says. With
+        -regions split the interfaces are patches, and no crease is named."""
+        out, res, mesh = self.run_case("fragments_4_s3", "quality_missed", "-qualityTarget", "35")
+        m = re.search(r"quality target 35 deg not reached: worst face (\d+) \(([\d.]+) deg\) at "
+                      r"\(([-\d.e]+) ([-\d.e]+) ([-\d.e]+)\)\n    one of (\d+) faces between cells "
+                      r"(\d+) and (\d+), on a crease .* at least ([\d.]+) deg", out)
+        self.assertIsNotNone(m, out)
+        face, degrees = int(m.group(1)), float(m.group(2))
+        self.assertAlmostEqual(degrees, res["maxNonOrth"], delta=0.006)
+        bound = np.degrees(np.arccos(1 / np.sqrt(3)))
+        self.assertAlmostEqual(float(m.group(9)), bound, delta=0.006)
+        # The written mesh: three faces between the face's cells, at right angles to each other,
+        # and the corner of the block, where the face lies.
+        a, b = int(m.group(7)), int(m.group(8))
+        self.assertEqual((mesh.owner[face], mesh.neighbour[face]), (a, b))
+        shared = np.flatnonzero((mesh.owner[:len(mesh.neighbour)] == a) & (mesh.neighbour == b))
+        self.assertEqual(len(shared), int(m.group(6)))
+        self.assertEqual(len(shared), 3)
+        S, C = mesh.face_geometry()
+        n = S[shared] / np.linalg.norm(S[shared], axis=1)[:, None]
+        self.assertLess(np.abs(n @ n.T - np.eye(3)).max(), 0.02)
+        self.assertLess(np.linalg.norm(C[face] - [float(m.group(i)) for i in (3, 4, 5)]), 1e-5)
+        rec = sweep.mesh_records(["fragments_4_s3"], "validity-cases")["fragments_4_s3"]
+        split = sweep.fresh(os.path.join(sweep.CASES, "fragments_4_s3", "quality_missed_split"))
+        p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", split,
+                            "-qualityTarget", "35", "-regions", "split"],
+                           capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stderr[-500:])
+        self.assertRegex(p.stdout, r"quality target 35 deg not reached: worst face \d+ of region ")
+        self.assertNotIn("on a crease", p.stdout)
 
     def assert_same_topology(self, mesh, other):
         """The same cells, faces (point for point), points and patches: only points moved."""
