@@ -34,7 +34,9 @@ WORK = os.path.join(os.environ.get("POLYDUAL_TEST_WORK", os.path.join(ROOT, "bui
 MESH_DIR = os.path.join(WORK, "meshes")
 MANIFEST = os.path.join(WORK, "manifest.json")
 PYTHON = "/usr/bin/python3"
-WORKER_TIMEOUT = 1200
+# A part's four meshes take at most 6 s here (seed 23's slowest part: 5.4 s); Gmsh hung on
+# seeds 22's and 23's thin_wall_5 at its first attempt, which cost 20 min a draw at 1200 s.
+WORKER_TIMEOUT = 300
 
 # Gmsh options of every mesh (the rest are Gmsh 4.8 defaults: Frontal-Delaunay 2D, mesh
 # optimisation on, no curvature-based sizes, point sizes from Mesh.MeshSizeMax).
