@@ -618,6 +618,10 @@ void printDualSummary(const RunResult& result, const Settings& s, const Counts& 
                    dualReport.qualityMovedPoints, s.qualityTarget,
                    dualReport.maxNonOrthogonalityBeforeQuality, dualReport.maxNonOrthogonality,
                    dualReport.maxSkewnessBeforeQuality, dualReport.maxSkewness);
+    if (dualReport.qualityMovedSurfacePoints > 0)
+        fmt::print("    {} of them on the boundary or an interface, within it: the points "
+                   "inside alone left {:.2f} deg\n",
+                   dualReport.qualityMovedSurfacePoints, dualReport.maxNonOrthogonalityInsideOnly);
     printTargetMissed(result, s);
     fmt::print("  max non-orthogonality {:.2f} deg, max skewness {:.3f}\n",
                dualReport.maxNonOrthogonality, dualReport.maxSkewness);

@@ -125,8 +125,10 @@ struct DualReport
     }
     double maxNonOrthogonalityBeforeQuality = 0; // ... before the quality stage
     double maxSkewnessBeforeQuality = 0;
-    label qualityMovedPoints = 0;                    // points the quality stage moved
-    label orthogonalisedPoints = 0;                  // points its orthogonalisation moved
+    label qualityMovedPoints = 0;             // points the quality stage moved
+    label qualityMovedSurfacePoints = 0;      // of which on the boundary or an interface, within it
+    double maxNonOrthogonalityInsideOnly = 0; // where the points inside alone left it
+    label orthogonalisedPoints = 0;           // points its orthogonalisation moved
     double averageNonOrthogonalityBeforeQuality = 0; // with orthogonalSweeps only
     double averageNonOrthogonality = 0;              // likewise, after the quality stage
     std::vector<DualPointOrigin> pointOrigins;       // (dual nPoints) when recordPointOrigins

@@ -962,12 +962,77 @@ std::vector<label> towardDefaultTarget(PartitionedDual& out, const DualOptions& 
     return relaxPoints(out, run).moved.moved;
 }
 
-// The number of labels in either of two ascending lists.
-label countUnion(const std::vector<label>& a, const std::vector<label>& b)
+// The labels in either of two ascending lists, ascending.
+std::vector<label> unionOf(const std::vector<label>& a, const std::vector<label>& b)
 {
     std::vector<label> both;
     std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
-    return static_cast<label>(both.size());
+    return both;
+}
+
+// One pass of the quality stage toward its target: the points of the cells with a face above
+// it moved, those inside the volume only, or with surfacePointsToo the boundary's and the
+// interfaces' as well, within their surfaces (pointFreedoms; a move that folds a surface face
+// is refused, so the boundary and the volume stay exact). The report's figures made those of
+// the mesh as the pass leaves it, where it or an earlier pass (movedBefore) moved points; else
+// the repair's stand. The points moved (ascending; the finished mesh's).
+std::vector<label> passTowardTarget(PartitionedDual& out, const std::vector<PolyMesh*>& written,
+                                    const DualOptions& options, DualReport& report,
+                                    bool surfacePointsToo, bool movedBefore)
+{
+    const QualityLimits target = qualityStageLimits(options);
+    // The faces that may be the worst after the pass: those above its margin (10 below the
+    // target), and for skewness those whose bound is above three quarters of the mesh's worst
+    // or of the target's, the lower. The pass lowers the faces above the target and lifts
+    // none above it.
+    FaceWatch watch(options.limits, options.qualityTarget - 10,
+                    0.75 * std::min(report.maxSkewness, target.maxSkewness));
+    const RelaxRun run{.relaxTo = target,
+                       .maxSweeps = options.qualitySweeps,
+                       .surfacePointsToo = surfacePointsToo,
+                       .regionMeshesToo = false,
+                       .keepFacesSound = true,
+                       .bestWhereCellsStillFail = false,
+                       .watch = out.regionMeshes.empty() ? &watch : nullptr};
+    RelaxReport moved = relaxPoints(out, run).moved;
+    report.qualityMovedSurfacePoints += moved.movedSurfacePoints;
+    if (moved.moved.empty() && !movedBefore) return {};
+    const std::optional<CellQuality> after =
+        run.watch ? assessAfterMoves(out.mesh, watch) : std::nullopt;
+    if (after)
+        report.setFigures(*after);
+    else
+        assessInto(written, options.limits, report);
+    return std::move(moved.moved);
+}
+
+// The pass of the quality stage that moves the surfaces' points too (passTowardTarget). With
+// -regions split the regions see the interfaces' faces, which the pass judges as faces between
+// two cells, as boundary faces of each side: where their figures come out worse for it (a
+// worse face, or a cell failing the limits), the pass is taken back. The points moved.
+std::vector<label> passOnSurfacesToo(PartitionedDual& out, const std::vector<PolyMesh*>& written,
+                                     const DualOptions& options, DualReport& report,
+                                     bool movedBefore)
+{
+    const bool split = !out.regionMeshes.empty();
+    const std::vector<Vec3> before = split ? out.mesh.points : std::vector<Vec3>{};
+    const label badBefore = report.badCellsAfterRepair;
+    const double maxNonOrthogonalityBefore = report.maxNonOrthogonality;
+    const double maxSkewnessBefore = report.maxSkewness;
+    const label surfacePointsBefore = report.qualityMovedSurfacePoints;
+    std::vector<label> moved = passTowardTarget(out, written, options, report, true, movedBefore);
+    if (!split || (report.badCellsAfterRepair <= badBefore &&
+                   report.maxNonOrthogonality <= maxNonOrthogonalityBefore &&
+                   report.maxSkewness <= maxSkewnessBefore))
+        return moved;
+    out.mesh.points = before;
+    out.mesh.clearDerived();
+    followFinishedMesh(out);
+    report.badCellsAfterRepair = badBefore;
+    report.maxNonOrthogonality = maxNonOrthogonalityBefore;
+    report.maxSkewness = maxSkewnessBefore;
+    report.qualityMovedSurfacePoints = surfacePointsBefore;
+    return {};
 }
 
 // The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,
@@ -977,9 +1042,9 @@ label countUnion(const std::vector<label>& a, const std::vector<label>& b)
 // Then the points of the cells with a face above the target, moved as the repair's relaxation
 // moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
 // pyramid), with the target as its limit; below the default target, toward the default first
-// (towardDefaultTarget). Valid cells stay valid. There only the points inside
-// the volume move: the boundary's (central points of its faces, kept inside their triangles,
-// which the tests check) and the interfaces' stay. With -regions split the stage moves the
+// (towardDefaultTarget). Valid cells stay valid. Only the points inside the volume move, unless
+// they leave a face above the target: then the boundary's and the interfaces' too, within their
+// surfaces (passTowardTarget). With -regions split the stage moves the
 // finished mesh and the regions' meshes, which are what is written, follow it
 // (followFinishedMesh); the report's figures are then theirs: the worst over the regions, the
 // average over all their internal faces.
@@ -997,33 +1062,20 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
         !(report.maxNonOrthogonality > options.qualityTarget))
         return;
     PD_PROFILE("quality");
-    const QualityLimits target = qualityStageLimits(options);
-    // The faces that may be the worst after the stage: those above its margin (10 below the
-    // target), and for skewness those whose bound is above three quarters of the mesh's worst
-    // or of the target's, the lower. The stage lowers the faces above the target and lifts
-    // none above it.
-    FaceWatch watch(options.limits, options.qualityTarget - 10,
-                    0.75 * std::min(report.maxSkewness, target.maxSkewness));
-    const RelaxRun run{.relaxTo = target,
-                       .maxSweeps = options.qualitySweeps,
-                       .surfacePointsToo = false,
-                       .regionMeshesToo = false,
-                       .keepFacesSound = true,
-                       .bestWhereCellsStillFail = false,
-                       .watch = out.regionMeshes.empty() ? &watch : nullptr};
-    const std::vector<label> movedFirst = towardDefaultTarget(out, options, report);
-    const RelaxReport moved = relaxPoints(out, run).moved;
+    const std::vector<label> towardDefault = towardDefaultTarget(out, options, report);
+    std::vector<label> moved =
+        unionOf(towardDefault,
+                passTowardTarget(out, written, options, report, false, !towardDefault.empty()));
+    // Where the points inside the volume leave a face above the target, the boundary's and
+    // the interfaces' move too, within their surfaces.
+    if (report.maxNonOrthogonality > options.qualityTarget)
+    {
+        report.maxNonOrthogonalityInsideOnly = report.maxNonOrthogonality;
+        moved = unionOf(moved, passOnSurfacesToo(out, written, options, report, !moved.empty()));
+    }
     // Both moved the finished mesh's points (the regions' follow it).
-    report.qualityMovedPoints = countUnion(movedFirst, moved.moved);
-    // Nothing moved: the figures, assessed on this mesh by the repair, stand.
-    if (report.qualityMovedPoints == 0) return;
-    const std::optional<CellQuality> after =
-        run.watch ? assessAfterMoves(out.mesh, watch) : std::nullopt;
-    if (after)
-        report.setFigures(*after);
-    else
-        assessInto(written, options.limits, report);
-    if (options.orthogonalSweeps > 0)
+    report.qualityMovedPoints = static_cast<label>(moved.size());
+    if (!moved.empty() && options.orthogonalSweeps > 0)
         report.averageNonOrthogonality = averageNonOrthogonality(written);
 }
 

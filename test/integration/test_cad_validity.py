@@ -241,6 +241,48 @@ class QualityStage(unittest.TestCase):
             self.assertGreater(float(m.group(1)), 65)
             self.assertAlmostEqual(float(m.group(2)), low["maxNonOrth"], delta=0.006)
 
+    def test_surface_points_where_the_inside_is_not_enough(self):
+        """Where the points inside the volume leave a face above the target, the boundary's move
+        too, within the plane of their faces or along their feature line. On fillet_chamfer_2_s1
+        of a fresh draw (base seed 23) at -qualityTarget 40 the points inside alone leave 54.24
+        deg; with 31 boundary points moved checkMesh finds 38.98. The mesh is still OK with the
+        volume exact, and the boundary still the primal's: every point of a dual boundary face
+        lies in a primal boundary triangle, and the two boundaries have the same area."""
+        mesh_id = "fillet_chamfer_2_s1"
+        out, res, mesh = self.run_case(mesh_id, "surface40", "-qualityTarget", "40", seed=23)
+        m = re.search(r"\n    (\d+) of them on the boundary or an interface, within it: the "
+                      r"points inside alone left ([\d.]+) deg", out)
+        self.assertIsNotNone(m, out)
+        self.assertGreater(int(m.group(1)), 0)
+        inside_only = float(m.group(2))
+        self.assertGreater(inside_only, 40)
+        self.assertLess(res["maxNonOrth"], inside_only - 5)
+        rec = sweep.mesh_records([mesh_id], "validity-cases-seed23", seed=23)[mesh_id]
+        tags, xyz, tets = sweep.read_msh22(rec["msh"])
+        index = np.full(int(tags.max()) + 1, -1, dtype=np.int64)
+        index[tags] = np.arange(len(tags))
+        faces = np.sort(index[tets][:, [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]]].reshape(-1, 3), axis=1)
+        unique, counts = np.unique(faces, axis=0, return_counts=True)
+        tri = xyz[unique[counts == 1]]  # (nBoundaryTriangles, 3 corners, 3)
+        nI = len(mesh.neighbour)
+        points = mesh.points[np.unique(mesh.values[mesh.offsets[nI]:])]
+        a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+        n = np.cross(b - a, c - a)
+        scale = np.abs(xyz).max()
+        nn = np.einsum("ij,ij->i", n, n)
+        for chunk in np.array_split(points, max(1, len(points) // 256)):
+            # each point's distance to every triangle's plane and its barycentric coordinates
+            x = chunk[:, None, :]
+            d = np.einsum("pij,ij->pi", x - a, n) / np.sqrt(nn)
+            u = np.einsum("pij,ij->pi", np.cross(c - b, x - b), n)
+            v = np.einsum("pij,ij->pi", np.cross(a - c, x - c), n)
+            w = np.einsum("pij,ij->pi", np.cross(b - a, x - a), n)
+            inside = (np.abs(d) < 1e-9 * scale) & (np.minimum(np.minimum(u, v), w) > -1e-9 * nn)
+            self.assertTrue(inside.any(axis=1).all(), "dual boundary points in no primal triangle: %s"
+                            % chunk[~inside.any(axis=1)][:3])
+        S, _ = mesh.face_geometry()
+        self.assertAlmostEqual(np.linalg.norm(S[nI:], axis=1).sum() / (0.5 * np.linalg.norm(n, axis=1).sum()), 1, delta=1e-12)
+
     def test_missed_target_names_the_crease(self):
         """Where the stage stops short of the target, the summary names the worst face and, on
         a crease of an interface, the least its angle can be. fragments_4_s3 (a block with a
