@@ -662,6 +662,31 @@ void geometry(const PolyMesh& mesh, const MeshCheckOptions& options, Report& out
     reportVolumeRatio(mesh, out);
 }
 
+// Where the worst non-orthogonal face is, and, when it is one of several faces between the same
+// two cells (a crease of an interface or internal surface), the least the worst of them can be
+// wherever the cells' centres are: a figure no placement of the points lowers.
+void reportWorstFace(const PolyMesh& mesh, Report& out)
+{
+    const WorstFace worst = worstNonOrthogonalFace(mesh);
+    if (worst.face == NO_INDEX) return;
+    const Vec3& at = mesh.faceCentres()[worst.face];
+    const SharedFacesBound bound = sharedFacesBound(mesh, worst.face);
+    const std::string where = fmt::format("    Worst non-orthogonal face {} ({} deg) at ({} {} {})",
+                                          worst.face, g(worst.degrees), g(at.x), g(at.y), g(at.z));
+    if (bound.faces.size() > 1)
+        out.line(fmt::format("{}: one of {} faces between cells {} and {}, at least {} deg "
+                             "wherever their centres (a crease).",
+                             where, bound.faces.size(), mesh.owner[worst.face],
+                             mesh.neighbour[worst.face], g(bound.degrees)));
+    else
+        out.line(where + ".");
+    out.add("worstNonOrthogonalFace", false, false, "faces", bound.faces,
+            {{"face", double(worst.face)},
+             {"degrees", worst.degrees},
+             {"sharedFaces", double(bound.faces.size())},
+             {"boundDegrees", bound.degrees}});
+}
+
 void polyhedral(const PolyMesh& mesh, Report& out)
 {
     out.line("");
@@ -705,6 +730,7 @@ void polyhedral(const PolyMesh& mesh, Report& out)
                 {{"minQuality", r.minQuality}, {"averageQuality", r.averageQuality}},
                 "cells of low orthogonal quality");
     }
+    reportWorstFace(mesh, out);
 }
 
 std::string jsonNumber(double x)

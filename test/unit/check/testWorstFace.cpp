@@ -3,6 +3,7 @@
 // side of a bent interface.
 #include "../meshes.hpp"
 #include "check/checks.hpp"
+#include "check/meshCheckReport.hpp"
 #include "mesh/orderFaces.hpp"
 
 #include <gtest/gtest.h>
@@ -94,4 +95,15 @@ TEST(WorstFace, boundaryFaceHasNoBound)
 {
     const PolyMesh m = test::hexBlock(2);
     EXPECT_TRUE(sharedFacesBound(m, m.nFaces() - 1).faces.empty());
+}
+
+TEST(WorstFace, checkPolyMeshNamesTheCrease)
+{
+    const MeshCheckResult r = runMeshChecks(creased(true), {});
+    EXPECT_NE(r.text.find("Worst non-orthogonal face"), std::string::npos) << r.text;
+    EXPECT_NE(r.text.find("one of 3 faces between cells 0 and 1, at least 54.73"),
+              std::string::npos)
+        << r.text;
+    // Informative only: the crease fails no check.
+    EXPECT_EQ(r.nFailedChecks, 0);
 }
