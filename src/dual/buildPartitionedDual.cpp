@@ -938,6 +938,9 @@ PartitionedDual buildValidPartitionedDual(const PolyMesh& primal, const DualOpti
     return out;
 }
 
+namespace
+{
+
 // Below the default target, the quality stage moves the points toward the default first, then
 // toward the target: the search never lifts the worst face of a point's cells, so the worst
 // face then ends no higher than the default leaves it. Aimed at the lower target from the
@@ -1034,6 +1037,8 @@ std::vector<label> passOnSurfacesToo(PartitionedDual& out, const std::vector<Pol
     report.qualityMovedSurfacePoints = surfacePointsBefore;
     return {};
 }
+
+} // namespace
 
 // The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,
 // toward orthogonal faces (orthogonalise): surface points too, within their plane or line,
