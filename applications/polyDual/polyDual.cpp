@@ -487,11 +487,7 @@ void writeDecomposition(const RunResult& result, const Settings& s)
 // internal surface), the least its angle can be, which no placement of the points lowers.
 void printTargetMissed(const RunResult& result, const Settings& s)
 {
-    const DualReport& dualReport = result.dualReport;
-    const bool targetOn = s.qualityTarget > 0 && s.qualityTarget < s.limits.maxNonOrthogonality;
-    if (!targetOn || s.noRelax || s.qualitySweeps < 1 || dualReport.badCellsAfterRepair > 0 ||
-        !(dualReport.maxNonOrthogonality > s.qualityTarget))
-        return;
+    if (!result.dualReport.qualityTargetMissed) return;
     const PolyMesh* worstMesh = &result.mesh;
     std::string region;
     check::WorstFace worst = check::worstNonOrthogonalFace(result.mesh);

@@ -128,6 +128,7 @@ struct DualReport
     label qualityMovedPoints = 0;             // points the quality stage moved
     label qualityMovedSurfacePoints = 0;      // of which on the boundary or an interface, within it
     double maxNonOrthogonalityInsideOnly = 0; // where the points inside alone left it
+    bool qualityTargetMissed = false;         // the stage ran and left a face above its target
     label orthogonalisedPoints = 0;           // points its orthogonalisation moved
     double averageNonOrthogonalityBeforeQuality = 0; // with orthogonalSweeps only
     double averageNonOrthogonality = 0;              // likewise, after the quality stage

@@ -941,30 +941,6 @@ PartitionedDual buildValidPartitionedDual(const PolyMesh& primal, const DualOpti
 namespace
 {
 
-// Below the default target, the quality stage moves the points toward the default first, then
-// toward the target: the search never lifts the worst face of a point's cells, so the worst
-// face then ends no higher than the default leaves it. Aimed at the lower target from the
-// start, the search trades the faces above it among themselves and may leave the worst higher
-// (seed 23's fillet_chamfer_2_s0: 58.98 deg at the default, 64.05 at -qualityTarget 40, 58.09
-// so). The points moved (ascending; those of the finished mesh).
-std::vector<label> towardDefaultTarget(PartitionedDual& out, const DualOptions& options,
-                                       const DualReport& report)
-{
-    DualOptions atDefault = options;
-    atDefault.qualityTarget = DualOptions{}.qualityTarget;
-    if (!(options.qualityTarget < atDefault.qualityTarget) ||
-        !(report.maxNonOrthogonality > atDefault.qualityTarget))
-        return {};
-    const QualityLimits target = qualityStageLimits(atDefault);
-    const RelaxRun run{.relaxTo = target,
-                       .maxSweeps = options.qualitySweeps,
-                       .surfacePointsToo = false,
-                       .regionMeshesToo = false,
-                       .keepFacesSound = true,
-                       .bestWhereCellsStillFail = false};
-    return relaxPoints(out, run).moved.moved;
-}
-
 // The labels in either of two ascending lists, ascending.
 std::vector<label> unionOf(const std::vector<label>& a, const std::vector<label>& b)
 {
@@ -1007,6 +983,23 @@ std::vector<label> passTowardTarget(PartitionedDual& out, const std::vector<Poly
     else
         assessInto(written, options.limits, report);
     return std::move(moved.moved);
+}
+
+// Below the default target, the quality stage moves the points toward the default first, then
+// toward the target: the search never lifts the worst face of a point's cells, so the worst
+// face then ends no higher than the default leaves it. Aimed at the lower target from the
+// start, the search trades the faces above it among themselves and may leave the worst higher
+// (seed 23's fillet_chamfer_2_s0: 58.98 deg at the default, 64.05 at -qualityTarget 40, 58.09
+// so). The points moved (ascending; those of the finished mesh).
+std::vector<label> towardDefaultTarget(PartitionedDual& out, const std::vector<PolyMesh*>& written,
+                                       const DualOptions& options, DualReport& report)
+{
+    DualOptions atDefault = options;
+    atDefault.qualityTarget = DualOptions{}.qualityTarget;
+    if (!(options.qualityTarget < atDefault.qualityTarget) ||
+        !(report.maxNonOrthogonality > atDefault.qualityTarget))
+        return {};
+    return passTowardTarget(out, written, atDefault, report, false, false);
 }
 
 // The pass of the quality stage that moves the surfaces' points too (passTowardTarget). With
@@ -1067,7 +1060,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
         !(report.maxNonOrthogonality > options.qualityTarget))
         return;
     PD_PROFILE("quality");
-    const std::vector<label> towardDefault = towardDefaultTarget(out, options, report);
+    const std::vector<label> towardDefault = towardDefaultTarget(out, written, options, report);
     std::vector<label> moved =
         unionOf(towardDefault,
                 passTowardTarget(out, written, options, report, false, !towardDefault.empty()));
@@ -1078,6 +1071,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
         report.maxNonOrthogonalityInsideOnly = report.maxNonOrthogonality;
         moved = unionOf(moved, passOnSurfacesToo(out, written, options, report, !moved.empty()));
     }
+    report.qualityTargetMissed = report.maxNonOrthogonality > options.qualityTarget;
     // Both moved the finished mesh's points (the regions' follow it).
     report.qualityMovedPoints = static_cast<label>(moved.size());
     if (!moved.empty() && options.orthogonalSweeps > 0)
