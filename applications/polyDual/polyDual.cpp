@@ -90,6 +90,7 @@ struct Settings
     bool noRelax = false;
     double qualityTarget = DualOptions{}.qualityTarget;
     int qualitySweeps = DualOptions{}.qualitySweeps;
+    double qualityShrink = DualOptions{}.qualityShrink;
     int orthogonalSweeps = DualOptions{}.orthogonalSweeps;
     std::string dolfynName, vtkFile;
     bool dolfynBinary = false;
@@ -183,6 +184,14 @@ po::options_description visibleOptions(Settings& s)
         "are moved to lower it, never lifting a face above the worst around it, folding or "
         "warping a face or turning a cell invalid; the boundary, interfaces and volume stay "
         "exact (0: off; 35: lower maxima, about 1.6x the time on test/cad)")(
+        "qualityShrink",
+        po::value(&s.qualityShrink)
+            ->default_value(DualOptions{}.qualityShrink, "0.05")
+            ->value_name("fraction"),
+        "the quality stage's bound on shortening a cell: no move shortens a cell through any "
+        "direction (13 of them) by more than this fraction of its length before the stage, so "
+        "no cell's Courant number at a given flow rises by more than 1 / (1 - fraction) and a "
+        "transient run keeps its time step (1: no bound)")(
         "qualitySweeps",
         po::value(&s.qualitySweeps)->default_value(DualOptions{}.qualitySweeps)->value_name("N"),
         "the quality stage's bound on its work: at most N sweeps over the faces above the "
@@ -264,6 +273,8 @@ void validateSettings(const Settings& s)
     if (!(s.limits.maxNonOrthogonality > 0 && s.limits.maxNonOrthogonality < 90))
         throw UsageError("-maxNonOrthogonality must be in (0, 90)");
     if (!(s.limits.maxSkewness > 0)) throw UsageError("-maxSkewness must be positive");
+    if (!(s.qualityShrink >= 0 && s.qualityShrink <= 1))
+        throw UsageError("-qualityShrink must be in [0, 1]");
     if (s.decompose < 0 && (s.noSerial || !s.method.empty()))
         throw UsageError("-noSerial and -method go with -decompose");
 }
@@ -378,6 +389,7 @@ RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
     dualOptions.relax = !s.noRelax;
     dualOptions.qualityTarget = s.qualityTarget;
     dualOptions.qualitySweeps = s.qualitySweeps;
+    dualOptions.qualityShrink = s.qualityShrink;
     dualOptions.orthogonalSweeps = s.orthogonalSweeps;
     PartitionOptions partition;
     partition.regions = s.regionsMode != "ignore";

@@ -26,10 +26,16 @@ struct DualOptions
     bool relax = true; // ... then moving the points of cells that still fail (buildPartitionedDual)
     QualityLimits limits;
     // The quality stage (buildPartitionedDual): the points of cells with a face above this
-    // non-orthogonality (degrees) moved to lower it; off at 0 or at the limit and above. 60:
-    // every mesh of test/cad but sliced_9_s3 at or below it, for about a tenth more time on
-    // that corpus (bench/QUALITY.md).
-    double qualityTarget = 60;
+    // non-orthogonality (degrees) moved to lower it; off at 0 or at the limit and above. 40:
+    // none of test/cad's corpus above polyDualMesh's worst face but 6 of 360 (at 60: 108),
+    // for about 1.5x the time there; the tets' cubes' worst face lowered by 10 deg or more
+    // (bench/QUALITY.md).
+    double qualityTarget = 40;
+    // ... shortening no cell through any direction by more than this fraction of its length
+    // (CellShrinkGuard), so that no cell's Courant number rises by more than 1 / (1 - it) at
+    // a given flow: at 0.05 the cylinder tutorial keeps the time step of a target of 60 (it
+    // lost a quarter of it unbounded). 1: no bound.
+    double qualityShrink = 0.05;
     int qualitySweeps = 4; // its bound: sweeps over the faces above the target
     // Sweeps of the quality stage's orthogonalisation (orthogonalisePoints), before the target's:
     // every point that may move, toward orthogonal faces, for a lower average non-orthogonality.

@@ -6,6 +6,7 @@
 #include "mesh/PolyMesh.hpp"
 
 #include "core/Mask.hpp"
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -178,13 +179,46 @@ enum class CompassStep : std::uint8_t
     best,
     firstBetter
 };
+// A cell's lengths through 13 directions (cellLengthDirections: the axes, and the face and
+// body diagonals of a cube), as their inverses: through direction u, the area the cell shows
+// along u (half the sum of |u . S| over its faces, for a convex cell) over its volume. A flow
+// at speed U along u crosses a cell in length / U: its Courant number is U dt / length.
+inline constexpr int cellLengthDirections = 13;
+using CellInverseLengths = std::array<double, cellLengthDirections>;
+CellInverseLengths cellInverseLengths(std::span<const label> cellFaces,
+                                      const std::vector<Vec3>& faceAreas, double volume);
+
+// The bound on how much the quality stage may shorten a cell (DualOptions::qualityShrink): a
+// cell's lengths as the stage first finds them, recorded as its search reaches the cell, and
+// a move allowed only where it shortens no cell through any direction by more than `shrink`
+// (a fraction) of that. So the stage raises no cell's Courant number at a given flow by more
+// than 1 / (1 - shrink): unbounded, it took the cylinder tutorial's time step down by a
+// quarter at -qualityTarget 40, the cells at the slab's faces beside the cylinder shortened
+// along the flow (bench/QUALITY_SOLVERS.md). Storage: a label a cell, 13 doubles a cell
+// reached.
+class CellShrinkGuard
+{
+  public:
+    CellShrinkGuard(label nCells, double shrink);
+    bool knows(label c) const { return rowOfCell_[c] != NO_INDEX; }
+    // Cell c's lengths before any move of the stage changed it (once a cell).
+    void record(label c, const CellInverseLengths& before);
+    // Whether cell c (recorded) with its lengths `now` is within the bound.
+    bool allows(label c, const CellInverseLengths& now) const;
+
+  private:
+    double maxGrowth_;             // of an inverse length: 1 / (1 - shrink)
+    std::vector<label> rowOfCell_; // (nCells) NO_INDEX: not recorded
+    std::vector<CellInverseLengths> before_;
+};
+
 // With `watch`, its first look at the faces is kept there (FaceWatch), and the faces its moves
-// changed.
+// changed. With `shrinkGuard`, no move shortens a cell beyond its bound.
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps = 8,
                               bool keepFacesSound = false,
                               CompassStep compassStep = CompassStep::best,
-                              FaceWatch* watch = nullptr);
+                              FaceWatch* watch = nullptr, CellShrinkGuard* shrinkGuard = nullptr);
 
 // The points `moved` (nPoints) counted into the report, those on a surface apart.
 void countMoved(const Mask& moved, const PointFreedoms& freedom, RelaxReport& report);

@@ -505,6 +505,8 @@ struct RelaxRun
     // The finished mesh's first look at the faces kept there, and the faces the moves changed
     // (relaxFailingCells), for the assessment after them (without bestWhereCellsStillFail).
     FaceWatch* watch = nullptr;
+    // The quality stage's bound on shortening cells, for the finished mesh's (its cells).
+    CellShrinkGuard* shrinkGuard = nullptr;
 };
 
 // What relaxPoints did: the points moved in the finished mesh and the regions' meshes, and,
@@ -527,16 +529,17 @@ RelaxReport relaxMesh(PolyMesh& mesh, const std::vector<label>& keptCells, const
     for (label c : keptCells)
         for (label p : mesh.cellPoints()[c]) freedom.fix(p);
     std::vector<Vec3> start = run.bestWhereCellsStillFail ? mesh.points : std::vector<Vec3>{};
-    const RelaxReport first = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
-                                                run.keepFacesSound, CompassStep::firstBetter,
-                                                run.bestWhereCellsStillFail ? nullptr : run.watch);
+    const RelaxReport first = relaxFailingCells(
+        mesh, freedom, run.relaxTo, run.maxSweeps, run.keepFacesSound, CompassStep::firstBetter,
+        run.bestWhereCellsStillFail ? nullptr : run.watch, run.shrinkGuard);
     if (!run.bestWhereCellsStillFail) return first;
     after = assessCells(mesh, run.relaxTo);
     if (after->nBad == 0) return first;
     std::swap(mesh.points, start); // start: where the first search left them
     mesh.clearDerived();
-    const RelaxReport best = relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps,
-                                               run.keepFacesSound, CompassStep::best);
+    const RelaxReport best =
+        relaxFailingCells(mesh, freedom, run.relaxTo, run.maxSweeps, run.keepFacesSound,
+                          CompassStep::best, nullptr, run.shrinkGuard);
     CellQuality afterBest = assessCells(mesh, run.relaxTo);
     if (afterBest.nBad <= after->nBad)
     {
@@ -594,6 +597,7 @@ RelaxedPoints relaxPoints(PartitionedDual& out, const RelaxRun& run)
     // The regions' own meshes are those of -regions split, which ignores -keep: no kept cells
     // to hold there.
     PD_ASSERT(out.regionMeshes.empty() || out.keptCells.empty());
+    PD_ASSERT(!run.regionMeshesToo || !run.shrinkGuard); // the guard knows the mesh's cells
     if (run.regionMeshesToo)
         for (PolyMesh& region : out.regionMeshes)
             if (assessCells(region, run.relaxTo).nBad > 0)
@@ -949,16 +953,36 @@ std::vector<label> unionOf(const std::vector<label>& a, const std::vector<label>
     return both;
 }
 
+// What the quality stage's passes share: the dual they move, the meshes written (the finished
+// one, or the regions' that follow it), the report they bring up to date, and the bound on how
+// much the passes below firstQualityTarget may shorten a cell, over all of them (the cells'
+// lengths as the first of them found them; none with -qualityShrink 1).
+struct QualityStage
+{
+    PartitionedDual& out;
+    const std::vector<PolyMesh*>& written;
+    DualReport& report;
+    CellShrinkGuard* shrinkGuard;
+};
+
+// Where the quality stage aims first when its target is lower (towardFirstTarget). Up to it
+// the stage moves points whatever they do to the cells' lengths: faces above 60 deg cost a
+// solver more (non-orthogonal correctors, bounded schemes, stability) than a Courant number a
+// few per cent higher. Below it, a move must not shorten a cell by more than qualityShrink
+// (CellShrinkGuard): bounded from the start, 7 of test/cad's 360 meshes ended above 60 where
+// none did, fragments_5_s3 at 66.7 deg (-qualityShrink 0.02).
+constexpr double firstQualityTarget = 60;
+
 // One pass of the quality stage toward its target: the points of the cells with a face above
 // it moved, those inside the volume only, or with surfacePointsToo the boundary's and the
 // interfaces' as well, within their surfaces (pointFreedoms; a move that folds a surface face
 // is refused, so the boundary and the volume stay exact). The report's figures made those of
 // the mesh as the pass leaves it, where it or an earlier pass (movedBefore) moved points; else
 // the repair's stand. The points moved (ascending; the finished mesh's).
-std::vector<label> passTowardTarget(PartitionedDual& out, const std::vector<PolyMesh*>& written,
-                                    const DualOptions& options, DualReport& report,
+std::vector<label> passTowardTarget(QualityStage& stage, const DualOptions& options,
                                     bool surfacePointsToo, bool movedBefore)
 {
+    DualReport& report = stage.report;
     const QualityLimits target = qualityStageLimits(options);
     // The faces that may be the worst after the pass: those above its margin (10 below the
     // target), and for skewness those whose bound is above three quarters of the mesh's worst
@@ -972,51 +996,53 @@ std::vector<label> passTowardTarget(PartitionedDual& out, const std::vector<Poly
                        .regionMeshesToo = false,
                        .keepFacesSound = true,
                        .bestWhereCellsStillFail = false,
-                       .watch = out.regionMeshes.empty() ? &watch : nullptr};
-    RelaxReport moved = relaxPoints(out, run).moved;
+                       .watch = stage.out.regionMeshes.empty() ? &watch : nullptr,
+                       .shrinkGuard = options.qualityTarget < firstQualityTarget ? stage.shrinkGuard
+                                                                                 : nullptr};
+    RelaxReport moved = relaxPoints(stage.out, run).moved;
     report.qualityMovedSurfacePoints += moved.movedSurfacePoints;
     if (moved.moved.empty() && !movedBefore) return {};
     const std::optional<CellQuality> after =
-        run.watch ? assessAfterMoves(out.mesh, watch) : std::nullopt;
+        run.watch ? assessAfterMoves(stage.out.mesh, watch) : std::nullopt;
     if (after)
         report.setFigures(*after);
     else
-        assessInto(written, options.limits, report);
+        assessInto(stage.written, options.limits, report);
     return std::move(moved.moved);
 }
 
-// Below the default target, the quality stage moves the points toward the default first, then
-// toward the target: the search never lifts the worst face of a point's cells, so the worst
-// face then ends no higher than the default leaves it. Aimed at the lower target from the
-// start, the search trades the faces above it among themselves and may leave the worst higher
-// (seed 23's fillet_chamfer_2_s0: 58.98 deg at the default, 64.05 at -qualityTarget 40, 58.09
-// so). The points moved (ascending; those of the finished mesh).
-std::vector<label> towardDefaultTarget(PartitionedDual& out, const std::vector<PolyMesh*>& written,
-                                       const DualOptions& options, DualReport& report)
+// Below firstQualityTarget, the quality stage moves the points toward it first, then toward
+// the target: the search never lifts the worst face of a point's cells, so the worst face then
+// ends no higher than a target of 60 leaves it. Aimed at the lower target from the start, the
+// search trades the faces above it among themselves and may leave the worst higher (seed 23's
+// fillet_chamfer_2_s0: 58.98 deg at a target of 60, 64.05 at 40, 58.09 so). The points moved
+// (ascending; those of the finished mesh).
+std::vector<label> towardFirstTarget(QualityStage& stage, const DualOptions& options)
 {
-    DualOptions atDefault = options;
-    atDefault.qualityTarget = DualOptions{}.qualityTarget;
-    if (!(options.qualityTarget < atDefault.qualityTarget) ||
-        !(report.maxNonOrthogonality > atDefault.qualityTarget))
+    DualOptions first = options;
+    first.qualityTarget = firstQualityTarget;
+    if (!(options.qualityTarget < first.qualityTarget) ||
+        !(stage.report.maxNonOrthogonality > first.qualityTarget))
         return {};
-    return passTowardTarget(out, written, atDefault, report, false, false);
+    return passTowardTarget(stage, first, false, false);
 }
 
 // The pass of the quality stage that moves the surfaces' points too (passTowardTarget). With
 // -regions split the regions see the interfaces' faces, which the pass judges as faces between
 // two cells, as boundary faces of each side: where their figures come out worse for it (a
 // worse face, or a cell failing the limits), the pass is taken back. The points moved.
-std::vector<label> passOnSurfacesToo(PartitionedDual& out, const std::vector<PolyMesh*>& written,
-                                     const DualOptions& options, DualReport& report,
+std::vector<label> passOnSurfacesToo(QualityStage& stage, const DualOptions& options,
                                      bool movedBefore)
 {
+    PartitionedDual& out = stage.out;
+    DualReport& report = stage.report;
     const bool split = !out.regionMeshes.empty();
     const std::vector<Vec3> before = split ? out.mesh.points : std::vector<Vec3>{};
     const label badBefore = report.badCellsAfterRepair;
     const double maxNonOrthogonalityBefore = report.maxNonOrthogonality;
     const double maxSkewnessBefore = report.maxSkewness;
     const label surfacePointsBefore = report.qualityMovedSurfacePoints;
-    std::vector<label> moved = passTowardTarget(out, written, options, report, true, movedBefore);
+    std::vector<label> moved = passTowardTarget(stage, options, true, movedBefore);
     if (!split || (report.badCellsAfterRepair <= badBefore &&
                    report.maxNonOrthogonality <= maxNonOrthogonalityBefore &&
                    report.maxSkewness <= maxSkewnessBefore))
@@ -1039,13 +1065,13 @@ std::vector<label> passOnSurfacesToo(PartitionedDual& out, const std::vector<Pol
 // boundary face's centre that leaves its primal triangle stays on the primal's flat surface.
 // Then the points of the cells with a face above the target, moved as the repair's relaxation
 // moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
-// pyramid), with the target as its limit; below the default target, toward the default first
-// (towardDefaultTarget). Valid cells stay valid. Only the points inside the volume move, unless
-// they leave a face above the target: then the boundary's and the interfaces' too, within their
-// surfaces (passTowardTarget). With -regions split the stage moves the
-// finished mesh and the regions' meshes, which are what is written, follow it
-// (followFinishedMesh); the report's figures are then theirs: the worst over the regions, the
-// average over all their internal faces.
+// pyramid), with the target as its limit; below 60, toward 60 first (towardFirstTarget), then
+// shortening no cell through any direction by more than qualityShrink (CellShrinkGuard). Valid
+// cells stay valid. Only the points inside the volume move, unless they leave a face above the
+// target: then the boundary's and the interfaces' too, within their surfaces
+// (passTowardTarget). With -regions split the stage moves the finished mesh and the regions'
+// meshes, which are what is written, follow it (followFinishedMesh); the report's figures are
+// then theirs: the worst over the regions, the average over all their internal faces.
 void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport& report)
 {
     const std::vector<PolyMesh*> written = writtenMeshes(out);
@@ -1060,16 +1086,18 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
         !(report.maxNonOrthogonality > options.qualityTarget))
         return;
     PD_PROFILE("quality");
-    const std::vector<label> towardDefault = towardDefaultTarget(out, written, options, report);
+    std::optional<CellShrinkGuard> guard;
+    if (options.qualityShrink < 1) guard.emplace(out.mesh.nCells(), options.qualityShrink);
+    QualityStage stage{out, written, report, guard ? &*guard : nullptr};
+    const std::vector<label> towardFirst = towardFirstTarget(stage, options);
     std::vector<label> moved =
-        unionOf(towardDefault,
-                passTowardTarget(out, written, options, report, false, !towardDefault.empty()));
+        unionOf(towardFirst, passTowardTarget(stage, options, false, !towardFirst.empty()));
     // Where the points inside the volume leave a face above the target, the boundary's and
     // the interfaces' move too, within their surfaces.
     if (report.maxNonOrthogonality > options.qualityTarget)
     {
         report.maxNonOrthogonalityInsideOnly = report.maxNonOrthogonality;
-        moved = unionOf(moved, passOnSurfacesToo(out, written, options, report, !moved.empty()));
+        moved = unionOf(moved, passOnSurfacesToo(stage, options, !moved.empty()));
     }
     report.qualityTargetMissed = report.maxNonOrthogonality > options.qualityTarget;
     // Both moved the finished mesh's points (the regions' follow it).

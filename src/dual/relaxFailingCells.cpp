@@ -125,11 +125,12 @@ class PointMover
 {
   public:
     PointMover(PolyMesh& mesh, LocalGeometry& g, const QualityLimits& limits, bool keepFacesSound,
-               bool firstImprovement)
+               bool firstImprovement, CellShrinkGuard* shrinkGuard)
         : mesh_(mesh), g_(g), limits_(limits), keepFacesSound_(keepFacesSound),
-          firstImprovement_(firstImprovement), surfaceFace_(surfaceFaces(mesh)),
-          mayBeNearLimit_(mesh.nFaces(), 1), faceStale_(mesh.nFaces(), 0),
-          cellStale_(mesh.nCells(), 0), shared_(std::make_shared<SharedRecord>())
+          firstImprovement_(firstImprovement), shrinkGuard_(shrinkGuard),
+          surfaceFace_(surfaceFaces(mesh)), mayBeNearLimit_(mesh.nFaces(), 1),
+          faceStale_(mesh.nFaces(), 0), cellStale_(mesh.nCells(), 0),
+          shared_(std::make_shared<SharedRecord>())
     {
         shared_->rowOfPoint.assign(static_cast<std::size_t>(mesh.nPoints()), NO_INDEX);
     }
@@ -200,6 +201,7 @@ class PointMover
         const double smallest = step / 64;
         PatchScore current = sortWorstFacesFirst();
         if (keepFacesSound_) recordSoundness();
+        if (shrinkGuard_) recordLengths();
         const Vec3 start = mesh_.points[p];
         std::size_t lastDirection = 0;
         // Done once every face it moves is below the limit with a degree to spare: a move never
@@ -299,7 +301,8 @@ class PointMover
             moveTo(p, here + step * directions[d]);
             if (foldsSurface(p)) continue;
             const std::optional<PatchScore> trial = score(current);
-            if (trial && trial->betterThan(current) && (!keepFacesSound_ || facesStaySound()))
+            if (trial && trial->betterThan(current) && cellsWithinShrinkGuard() &&
+                (!keepFacesSound_ || facesStaySound()))
             {
                 current = *trial;
                 lastDirection = d;
@@ -322,7 +325,8 @@ class PointMover
             moveTo(p, here + move);
             if (foldsSurface(p)) continue;
             const std::optional<PatchScore> trial = score(best);
-            if (trial && trial->betterThan(best) && (!keepFacesSound_ || facesStaySound()))
+            if (trial && trial->betterThan(best) && cellsWithinShrinkGuard() &&
+                (!keepFacesSound_ || facesStaySound()))
                 best = *trial, bestMove = move;
         }
         if (!best.betterThan(current)) return false;
@@ -509,6 +513,28 @@ class PointMover
         return true;
     }
 
+    CellInverseLengths inverseLengthsOf(label c)
+    {
+        refreshCell(c);
+        return cellInverseLengths(mesh_.cellFaces()[c], g_.faceAreas, g_.cellVolumes[c]);
+    }
+
+    // The patch's cells' lengths before the stage's first move of them (shrinkGuard_).
+    void recordLengths()
+    {
+        for (label c : cells_)
+            if (!shrinkGuard_->knows(c)) shrinkGuard_->record(c, inverseLengthsOf(c));
+    }
+
+    // Whether the trial shortens no cell of the patch beyond the guard's bound (before the
+    // faces' soundness, which costs more: a fifth of the search's time where the bound binds).
+    bool cellsWithinShrinkGuard()
+    {
+        if (!shrinkGuard_) return true;
+        return std::all_of(cells_.begin(), cells_.end(),
+                           [&](label c) { return shrinkGuard_->allows(c, inverseLengthsOf(c)); });
+    }
+
     double shortestEdgeAt(label p) const
     {
         double shortest = 1e300;
@@ -613,7 +639,8 @@ class PointMover
     LocalGeometry& g_;
     const QualityLimits& limits_;
     const bool keepFacesSound_;
-    const bool firstImprovement_; // else the best of all directions, at each step
+    const bool firstImprovement_;        // else the best of all directions, at each step
+    CellShrinkGuard* const shrinkGuard_; // or nullptr: no bound
     const ScoreFloor margin_{limits_.maxNonOrthogonality - 10};
     Mask surfaceFace_;
     Mask mayBeNearLimit_;
@@ -677,6 +704,58 @@ std::vector<label> facesOfCellsAt(const PolyMesh& mesh, const PointMover& mover,
     faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
     return faces;
 }
+
+// Which searches of the quality stage's points would find what they found before. A move of a
+// point changes its faces and its cells (those using it); a point's search reads the faces of
+// its cells and both cells of each of those faces. So a point whose search found no move
+// finds none again until a move changes one of those cells: the moves are counted, each cell
+// stamped with the count of the last move that changed it, and each point with the count at
+// its search in vain.
+class SearchesInVain
+{
+  public:
+    SearchesInVain(label nPoints, label nCells) : searchedAt_(nPoints, 0), cellMovedAt_(nCells, 0)
+    {
+    }
+
+    void searchedInVain(label p) { searchedAt_[p] = moves_; }
+
+    // Point q moved (its faces: `facesOfQ`).
+    void moved(const PolyMesh& mesh, std::span<const label> facesOfQ)
+    {
+        ++moves_;
+        for (label f : facesOfQ)
+        {
+            cellMovedAt_[mesh.owner[f]] = moves_;
+            if (f < mesh.nInternalFaces()) cellMovedAt_[mesh.neighbour[f]] = moves_;
+        }
+    }
+
+    // Whether p's search would find no move again (its faces: `facesOfP`).
+    bool wouldFindNothing(const PolyMesh& mesh, label p, std::span<const label> facesOfP) const
+    {
+        const std::uint32_t at = searchedAt_[p];
+        if (at == 0) return false;
+        const auto& cellFaces = mesh.cellFaces();
+        const auto changedSince = [&](label f)
+        {
+            return cellMovedAt_[mesh.owner[f]] > at ||
+                   (f < mesh.nInternalFaces() && cellMovedAt_[mesh.neighbour[f]] > at);
+        };
+        for (label pf : facesOfP)
+            for (label c :
+                 {mesh.owner[pf], pf < mesh.nInternalFaces() ? mesh.neighbour[pf] : NO_INDEX})
+                if (c != NO_INDEX)
+                    for (label f : cellFaces[c])
+                        if (changedSince(f)) return false;
+        return true;
+    }
+
+  private:
+    std::vector<std::uint32_t> searchedAt_;  // (nPoints) 0: not searched in vain
+    std::vector<std::uint32_t> cellMovedAt_; // (nCells)
+    std::uint32_t moves_ = 1;
+};
 
 } // namespace
 
@@ -742,16 +821,19 @@ void findFailingFaces(const PolyMesh& mesh, const LocalGeometry& g, const Qualit
 
 RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
                               const QualityLimits& limits, int maxSweeps, bool keepFacesSound,
-                              CompassStep compassStep, FaceWatch* watch)
+                              CompassStep compassStep, FaceWatch* watch,
+                              CellShrinkGuard* shrinkGuard)
 {
     RelaxReport report;
     LocalGeometry g = mesh.takeGeometry();
     const label nFaces = mesh.nFaces();
     Mask moved(mesh.nPoints(), false);
-    PointMover mover(mesh, g, limits, keepFacesSound, compassStep == CompassStep::firstBetter);
+    PointMover mover(mesh, g, limits, keepFacesSound, compassStep == CompassStep::firstBetter,
+                     shrinkGuard);
     const ScoreFloor atLimit(limits.maxNonOrthogonality);
     Mask onFailingFace(mesh.nPoints(), 0);
     Mask failing(nFaces, 0);
+    SearchesInVain searches(mesh.nPoints(), mesh.nCells());
     // After the first sweep only the faces of the cells round the points the last one moved
     // can have changed: their scores alone are taken again.
     std::vector<label> rescore;
@@ -804,11 +886,16 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         prepare(mover, mesh, freedom, candidates);
         std::vector<label> movedNow;
         for (label p : mover.preparedPoints())
-            if (mover.relax(p, freedom[p]))
+            if (searches.wouldFindNothing(mesh, p, mover.facesAt(p)))
+                continue;
+            else if (mover.relax(p, freedom[p]))
             {
                 moved[p] = 1;
                 movedNow.push_back(p);
+                searches.moved(mesh, mover.facesAt(p));
             }
+            else
+                searches.searchedInVain(p);
         ++report.sweeps;
         if (movedNow.empty()) break;
         rescore = facesOfCellsAt(mesh, mover, movedNow);

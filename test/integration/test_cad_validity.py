@@ -190,9 +190,9 @@ class RepairToTheEnd(unittest.TestCase):
 
 
 class QualityStage(unittest.TestCase):
-    """The quality stage (default -qualityTarget 60) moves the dual points inside the volume of
-    the cells with a face above the target: on fragments_5_s0 (bodies sharing faces), whose valid
-    dual peaks at 69.9 deg without it, checkMesh then finds no face above 60, still Mesh OK with
+    """The quality stage (-qualityTarget 60: the default's first pass) moves the dual points inside
+    the volume of the cells with a face above the target: on fragments_5_s0 (bodies sharing
+    faces), whose valid dual peaks at 69.9 deg without it, checkMesh then finds no face above 60, still Mesh OK with
     the volume exact; the topology is that of the run without the stage (-qualityTarget 0: the
     same faces, point for point, and patches), which peaks above 65, so the figure is the
     stage's doing."""
@@ -211,7 +211,7 @@ class QualityStage(unittest.TestCase):
         return p.stdout, res, t.PolyMeshData(case)
 
     def test_fragments_below_the_target(self):
-        out, res, mesh = self.run_case("fragments_5_s0", "quality")
+        out, res, mesh = self.run_case("fragments_5_s0", "quality", "-qualityTarget", "60")
         off, off_res, off_mesh = self.run_case("fragments_5_s0", "quality_off", "-qualityTarget", "0")
         self.assertGreater(off_res["maxNonOrth"], 65)
         self.assertLessEqual(res["maxNonOrth"], 60.01)
@@ -223,14 +223,14 @@ class QualityStage(unittest.TestCase):
         self.assertNotIn("quality:", off)
         self.assert_same_topology(mesh, off_mesh)
 
-    def test_lower_target_never_worse_than_the_default(self):
-        """Below the default target the stage moves the points toward the default first, then
-        toward the target, so the worst face ends no higher than at the default. On
-        fillet_chamfer_2_s0 of a fresh draw (base seed 23), whose dual peaks at 67.45 deg before
-        the stage, the default leaves 58.98 deg; aimed at 40 from the start the search left
-        64.05 (it traded the faces above 40 among themselves and the worst stayed)."""
+    def test_lower_target_never_worse_than_60(self):
+        """Below 60 the stage moves the points toward 60 first, then toward the target, so the
+        worst face ends no higher than at a target of 60. On fillet_chamfer_2_s0 of a fresh draw
+        (base seed 23), whose dual peaks at 67.45 deg before the stage, a target of 60 leaves
+        58.98 deg; aimed at 40 from the start the search left 64.05 (it traded the faces above 40
+        among themselves and the worst stayed)."""
         mesh_id = "fillet_chamfer_2_s0"
-        out, res, _ = self.run_case(mesh_id, "default", seed=23)
+        out, res, _ = self.run_case(mesh_id, "target60", "-qualityTarget", "60", seed=23)
         for target in ("40", "35"):
             low_out, low, _ = self.run_case(mesh_id, "target" + target, "-qualityTarget", target,
                                             seed=23)
@@ -247,9 +247,12 @@ class QualityStage(unittest.TestCase):
         of a fresh draw (base seed 23) at -qualityTarget 40 the points inside alone leave 54.24
         deg; with 31 boundary points moved checkMesh finds 38.98. The mesh is still OK with the
         volume exact, and the boundary still the primal's: every point of a dual boundary face
-        lies in a primal boundary triangle, and the two boundaries have the same area."""
+        lies in a primal boundary triangle, and the two boundaries have the same area. Unbounded
+        (-qualityShrink 1): at the default 5 % the moves that would mend the faces shorten the
+        boundary cells, and the stage stops at 54.6 deg."""
         mesh_id = "fillet_chamfer_2_s1"
-        out, res, mesh = self.run_case(mesh_id, "surface40", "-qualityTarget", "40", seed=23)
+        out, res, mesh = self.run_case(mesh_id, "surface40", "-qualityTarget", "40",
+                                       "-qualityShrink", "1", seed=23)
         m = re.search(r"\n    (\d+) of them on the boundary or an interface, within it: the "
                       r"points inside alone left ([\d.]+) deg", out)
         self.assertIsNotNone(m, out)
