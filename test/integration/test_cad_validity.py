@@ -129,17 +129,22 @@ class RelaxationAlone(unittest.TestCase):
         mesh, interface points within the interface too (followFinishedMesh): every region
         passes checkMesh, and each region's points are the joined dual's (the same run with
         -regions zones). On their own, with their interface points held, piece1's cells stayed
-        at 131 deg (Failed 2 mesh checks) while the summary said 0 cells still fail."""
+        at 131 deg (Failed 2 mesh checks) while the summary said 0 cells still fail. Without
+        the quality stage (-qualityTarget 0), whose pass on the surfaces' points the split
+        takes back where the regions' figures come out worse, so that there the two runs
+        differ."""
         mesh_id = "sliced_9_s3"
         rec = sweep.mesh_records([mesh_id], "validity-cases")[mesh_id]
         case = sweep.fresh(os.path.join(sweep.CASES, mesh_id, "relaxed_split"))
         p = subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", case,
-                            "-regions", "split"], capture_output=True, text=True, timeout=600)
+                            "-regions", "split", "-qualityTarget", "0"], capture_output=True,
+                           text=True, timeout=600)
         self.assertEqual(p.returncode, 0, p.stdout[-800:] + p.stderr[-500:])
         self.assertRegex(p.stdout, r"relaxed: [1-9]\d* dual points")
         joined_case = sweep.fresh(os.path.join(sweep.CASES, mesh_id, "relaxed_zones"))
-        subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", joined_case],
-                       capture_output=True, text=True, timeout=600, check=True)
+        subprocess.run([os.path.join(t.BIN, "polyDual"), rec["msh"], "-case", joined_case,
+                        "-qualityTarget", "0"], capture_output=True, text=True, timeout=600,
+                       check=True)
         joined = {tuple(x) for x in np.round(t.PolyMeshData(joined_case).points, 12)}
         regions = sorted(r for r in os.listdir(os.path.join(case, "constant"))
                          if os.path.isdir(os.path.join(case, "constant", r, "polyMesh")))

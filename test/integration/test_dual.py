@@ -43,9 +43,11 @@ class Dual(unittest.TestCase):
         dual = os.path.join(self.work, tag + "_dual")
         t.polyDual("-noDual", primal_mesh(name, level), "-case", primal, "-format", "ascii")
         # The full dual of every cell (-keep none: the layered meshes' prisms and hexes too; the
-        # layers kept are test_layers.py's).
+        # layers kept are test_layers.py's), with the quality stage's first pass only: below 60
+        # deg a missed target lets the boundary's points move within their surfaces, off their
+        # own triangles and edges' midpoints (test_cad_validity.py's QualityStage).
         out = t.polyDual(primal_mesh(name, level), "-case", dual, "-format", "ascii", "-keep", "none",
-                         *options).stdout
+                         "-qualityTarget", "60", *options).stdout
         return t.PolyMeshData(primal), t.PolyMeshData(dual), dual, out
 
     def test_checkMesh_and_invariants(self):
