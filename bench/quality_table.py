@@ -34,7 +34,7 @@ def main():
           f"runs of the 360-mesh CAD corpus (before: {before_doc['date']}, `{before_doc['bin']}`; "
           f"after: {after_doc['date']}, `{after_doc['bin']}`). Figures are OpenFOAM `checkMesh`'s "
           "(plain, v1912). Before = polyDual valid but without the quality stage; after = the default "
-          "(`-qualityTarget 60 -qualitySweeps 4`); pDM30 = `gmshToFoam` + `polyDualMesh 30` on the same "
+          "(`-qualityTarget 40 -qualityShrink 0.05 -qualitySweeps 4` since session 20; 60 before); pDM30 = `gmshToFoam` + `polyDualMesh 30` on the same "
           "mesh, over the meshes where it passes checkMesh (it fails or loses volume on others).\n")
     print("Each cell: worst / median over the class's meshes.\n")
     print("| class | meshes | max non-orth before | after | pDM30 | avg non-orth before | after | max skewness before | after |")
