@@ -669,6 +669,14 @@ double averageNonOrthogonality(const std::vector<PolyMesh*>& meshes)
            std::numbers::pi;
 }
 
+// Where the quality stage aims first when its target is lower (towardFirstTarget). Up to it
+// the stage moves points whatever they do to the cells' lengths: faces above 60 deg cost a
+// solver more (non-orthogonal correctors, bounded schemes, stability) than a Courant number a
+// few per cent higher. Below it, a move must not shorten a cell by more than qualityShrink
+// (CellShrinkGuard): bounded from the start, 7 of test/cad's 360 meshes ended above 60 where
+// none did, fragments_5_s3 at 66.7 deg (-qualityShrink 0.02).
+constexpr double firstQualityTarget = 60;
+
 // The limits the quality stage works to: the target, and skewness scaled as the repair scales
 // it (its limit worth the angle limit), not to the target: the search lets a face rise to the
 // worst score around it, which would otherwise let skewness rise past its limit beside a face
@@ -712,7 +720,13 @@ void orthogonalise(PartitionedDual& out, const std::vector<PolyMesh*>& written,
                    const DualOptions& options, DualReport& report)
 {
     PD_PROFILE("orthogonalise");
-    const QualityLimits target = qualityStageLimits(options);
+    // Its moves judged as at a target of 60 at least: what it takes back is a face above the
+    // larger of half the limit and its own angle (plus 3 deg), and at the default's 40 half
+    // the limit took back the moves the average needs (the corpus's median 5.14 -> 5.82 deg).
+    DualOptions judgedAt = options;
+    if (qualityTargetOn(options))
+        judgedAt.qualityTarget = std::max(options.qualityTarget, firstQualityTarget);
+    const QualityLimits target = qualityStageLimits(judgedAt);
     report.averageNonOrthogonalityBeforeQuality = averageNonOrthogonality(written);
     report.orthogonalisedPoints =
         orthogonaliseMesh(out.mesh, out.keptCells, target, options.orthogonalSweeps);
@@ -964,14 +978,6 @@ struct QualityStage
     DualReport& report;
     CellShrinkGuard* shrinkGuard;
 };
-
-// Where the quality stage aims first when its target is lower (towardFirstTarget). Up to it
-// the stage moves points whatever they do to the cells' lengths: faces above 60 deg cost a
-// solver more (non-orthogonal correctors, bounded schemes, stability) than a Courant number a
-// few per cent higher. Below it, a move must not shorten a cell by more than qualityShrink
-// (CellShrinkGuard): bounded from the start, 7 of test/cad's 360 meshes ended above 60 where
-// none did, fragments_5_s3 at 66.7 deg (-qualityShrink 0.02).
-constexpr double firstQualityTarget = 60;
 
 // One pass of the quality stage toward its target: the points of the cells with a face above
 // it moved, those inside the volume only, or with surfacePointsToo the boundary's and the
