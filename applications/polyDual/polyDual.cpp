@@ -183,13 +183,13 @@ po::options_description visibleOptions(Settings& s)
         "the quality stage: the dual points of cells with a face above this non-orthogonality "
         "are moved to lower it, never lifting a face above the worst around it, folding or "
         "warping a face or turning a cell invalid; the boundary, interfaces and volume stay "
-        "exact (0: off; 35: lower maxima, about 1.6x the time on test/cad)")(
+        "exact; below 60 toward 60 first (0: off; 60: the default until session 20)")(
         "qualityShrink",
         po::value(&s.qualityShrink)
             ->default_value(DualOptions{}.qualityShrink, "0.05")
             ->value_name("fraction"),
-        "the quality stage's bound on shortening a cell: no move shortens a cell through any "
-        "direction (13 of them) by more than this fraction of its length before the stage, so "
+        "the quality stage's bound on shortening a cell: below 60 deg no move shortens a cell "
+        "through any direction (13 of them) by more than this fraction of its length before, so "
         "no cell's Courant number at a given flow rises by more than 1 / (1 - fraction) and a "
         "transient run keeps its time step (1: no bound)")(
         "qualitySweeps",

@@ -27,14 +27,14 @@ struct DualOptions
     QualityLimits limits;
     // The quality stage (buildPartitionedDual): the points of cells with a face above this
     // non-orthogonality (degrees) moved to lower it; off at 0 or at the limit and above. 40:
-    // none of test/cad's corpus above polyDualMesh's worst face but 6 of 360 (at 60: 108),
-    // for about 1.5x the time there; the tets' cubes' worst face lowered by 10 deg or more
-    // (bench/QUALITY.md).
+    // 342 of test/cad's 360 meshes at or below it, 6 with a worst face above polyDualMesh's
+    // (108 at 60), for 1.6x the corpus's time and 1.05-1.12x the cubes' (bench/QUALITY.md,
+    // "Session 20"). 35 leaves 2 above polyDualMesh but costs the 2.2M-tet cube 0.3 s more.
     double qualityTarget = 40;
     // ... shortening no cell through any direction by more than this fraction of its length
-    // (CellShrinkGuard), so that no cell's Courant number rises by more than 1 / (1 - it) at
-    // a given flow: at 0.05 the cylinder tutorial keeps the time step of a target of 60 (it
-    // lost a quarter of it unbounded). 1: no bound.
+    // (CellShrinkGuard; below 60 only), so that no cell's Courant number rises by more than
+    // 1 / (1 - it) at a given flow: at 0.05 the cylinder tutorial takes 4 % more time steps
+    // than at a target of 60, where unbounded 40 took 28 % more. 1: no bound.
     double qualityShrink = 0.05;
     int qualitySweeps = 4; // its bound: sweeps over the faces above the target
     // Sweeps of the quality stage's orthogonalisation (orthogonalisePoints), before the target's:

@@ -107,6 +107,10 @@ class BadInput(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         p = t.polyDual("-noSuchOption", check=False)
         self.assertEqual(p.returncode, 2)
+        for shrink in ("-0.1", "1.5"):
+            p = t.polyDual("-qualityShrink", shrink, "x.msh", check=False)
+            self.assertEqual(p.returncode, 2, shrink)
+            self.assertIn("-qualityShrink must be in [0, 1]", p.stderr)
 
     def test_help_documents_options(self):
         out = t.polyDual("--help").stdout
