@@ -1017,22 +1017,6 @@ std::vector<label> passTowardTarget(QualityStage& stage, const DualOptions& opti
     return std::move(moved.moved);
 }
 
-// Below firstQualityTarget, the quality stage moves the points toward it first, then toward
-// the target: the search never lifts the worst face of a point's cells, so the worst face then
-// ends no higher than a target of 60 leaves it. Aimed at the lower target from the start, the
-// search trades the faces above it among themselves and may leave the worst higher (seed 23's
-// fillet_chamfer_2_s0: 58.98 deg at a target of 60, 64.05 at 40, 58.09 so). The points moved
-// (ascending; those of the finished mesh).
-std::vector<label> towardFirstTarget(QualityStage& stage, const DualOptions& options)
-{
-    DualOptions first = options;
-    first.qualityTarget = firstQualityTarget;
-    if (!(options.qualityTarget < first.qualityTarget) ||
-        !(stage.report.maxNonOrthogonality > first.qualityTarget))
-        return {};
-    return passTowardTarget(stage, first, false, false);
-}
-
 // The pass of the quality stage that moves the surfaces' points too (passTowardTarget). With
 // -regions split the regions see the interfaces' faces, which the pass judges as faces between
 // two cells, as boundary faces of each side: where their figures come out worse for it (a
@@ -1061,6 +1045,28 @@ std::vector<label> passOnSurfacesToo(QualityStage& stage, const DualOptions& opt
     report.maxSkewness = maxSkewnessBefore;
     report.qualityMovedSurfacePoints = surfacePointsBefore;
     return {};
+}
+
+// Below firstQualityTarget, the quality stage moves the points toward it first, then toward
+// the target: the search never lifts the worst face of a point's cells, so the worst face then
+// ends no higher than a target of 60 leaves it. Aimed at the lower target from the start, the
+// search trades the faces above it among themselves and may leave the worst higher (seed 23's
+// fillet_chamfer_2_s0: 58.98 deg at a target of 60, 64.05 at 40, 58.09 so). The points moved
+// (ascending; those of the finished mesh).
+std::vector<label> towardFirstTarget(QualityStage& stage, const DualOptions& options)
+{
+    DualOptions first = options;
+    first.qualityTarget = firstQualityTarget;
+    if (!(options.qualityTarget < first.qualityTarget) ||
+        !(stage.report.maxNonOrthogonality > first.qualityTarget))
+        return {};
+    std::vector<label> moved = passTowardTarget(stage, first, false, false);
+    // Where the points inside leave a face above 60, the surfaces' move too, as at a target of
+    // 60 (unbounded): left to the bounded passes, the hex-layer sphere of test-work ended at
+    // 66.90 deg against 66.49, in 10.0 s against 4.2.
+    if (stage.report.maxNonOrthogonality > first.qualityTarget)
+        moved = unionOf(moved, passOnSurfacesToo(stage, first, !moved.empty()));
+    return moved;
 }
 
 } // namespace
@@ -1095,12 +1101,17 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     std::optional<CellShrinkGuard> guard;
     if (options.qualityShrink < 1) guard.emplace(out.mesh.nCells(), options.qualityShrink);
     QualityStage stage{out, written, report, guard ? &*guard : nullptr};
-    const std::vector<label> towardFirst = towardFirstTarget(stage, options);
-    std::vector<label> moved =
-        unionOf(towardFirst, passTowardTarget(stage, options, false, !towardFirst.empty()));
+    std::vector<label> moved = towardFirstTarget(stage, options);
+    // A mesh the stage cannot take to 60 is not searched further: its worst face stays where
+    // it is, and the searches below 60 polish the faces beside it for several times the time
+    // (test-work's hex-layer sphere: 3 s more).
+    const bool firstMissed = options.qualityTarget < firstQualityTarget &&
+                             report.maxNonOrthogonality > firstQualityTarget;
+    if (!firstMissed)
+        moved = unionOf(moved, passTowardTarget(stage, options, false, !moved.empty()));
     // Where the points inside the volume leave a face above the target, the boundary's and
     // the interfaces' move too, within their surfaces.
-    if (report.maxNonOrthogonality > options.qualityTarget)
+    if (!firstMissed && report.maxNonOrthogonality > options.qualityTarget)
     {
         report.maxNonOrthogonalityInsideOnly = report.maxNonOrthogonality;
         moved = unionOf(moved, passOnSurfacesToo(stage, options, !moved.empty()));

@@ -705,6 +705,15 @@ std::vector<label> facesOfCellsAt(const PolyMesh& mesh, const PointMover& mover,
     return faces;
 }
 
+// Whether no point of cell c may move.
+bool immovable(const PolyMesh& mesh, const PointFreedoms& freedom, label c)
+{
+    for (label f : mesh.cellFaces()[c])
+        for (label p : mesh.faces[f])
+            if (freedom.kind(p) != PointFreedom::fixed) return false;
+    return true;
+}
+
 // Which searches of the quality stage's points would find what they found before. A move of a
 // point changes its faces and its cells (those using it); a point's search reads the faces of
 // its cells and both cells of each of those faces. So a point whose search found no move
@@ -869,6 +878,14 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         for (label f = 0; f < nFaces; ++f)
         {
             if (!failing[f]) continue;
+            // Bounded, the faces of a cell none of whose points may move (a cell kept as it is,
+            // -keep) are left: those of a prism layer's top held the search for 1-2 s on
+            // test-work's layer meshes of 2-4k cells (against 0.05-0.1 s at a target of 60) and
+            // gained it 2-5 deg.
+            if (shrinkGuard &&
+                (immovable(mesh, freedom, mesh.owner[f]) ||
+                 (f < mesh.nInternalFaces() && immovable(mesh, freedom, mesh.neighbour[f]))))
+                continue;
             for (label p : mesh.faces[f]) onFailingFace[p] = 1;
             const label cells[2] = {mesh.owner[f],
                                     f < mesh.nInternalFaces() ? mesh.neighbour[f] : NO_INDEX};
