@@ -1032,6 +1032,9 @@ std::vector<label> passOnSurfacesToo(QualityStage& stage, const DualOptions& opt
     const double maxNonOrthogonalityBefore = report.maxNonOrthogonality;
     const double maxSkewnessBefore = report.maxSkewness;
     const label surfacePointsBefore = report.qualityMovedSurfacePoints;
+    // What the points inside alone left, for the summary: before the first surface pass that
+    // moves any (below 60 the pass to 60 may have one already).
+    if (surfacePointsBefore == 0) report.maxNonOrthogonalityInsideOnly = maxNonOrthogonalityBefore;
     std::vector<label> moved = passTowardTarget(stage, options, true, movedBefore);
     if (!split || (report.badCellsAfterRepair <= badBefore &&
                    report.maxNonOrthogonality <= maxNonOrthogonalityBefore &&
@@ -1112,10 +1115,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     // Where the points inside the volume leave a face above the target, the boundary's and
     // the interfaces' move too, within their surfaces.
     if (!firstMissed && report.maxNonOrthogonality > options.qualityTarget)
-    {
-        report.maxNonOrthogonalityInsideOnly = report.maxNonOrthogonality;
         moved = unionOf(moved, passOnSurfacesToo(stage, options, !moved.empty()));
-    }
     report.qualityTargetMissed = report.maxNonOrthogonality > options.qualityTarget;
     // Both moved the finished mesh's points (the regions' follow it).
     report.qualityMovedPoints = static_cast<label>(moved.size());

@@ -843,7 +843,7 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
     Mask onFailingFace(mesh.nPoints(), 0);
     Mask failing(nFaces, 0);
     SearchesInVain searches(mesh.nPoints(), mesh.nCells());
-    label failingBefore = 0; // faces failing before the last sweep
+    label failingBefore = 0; // bounded: faces failing before the last sweep
     // After the first sweep only the faces of the cells round the points the last one moved
     // can have changed: their scores alone are taken again.
     std::vector<label> rescore;
@@ -872,9 +872,12 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
         // faces failing before it ends the search: there the bound, or cells kept as they are
         // beside the faces, hold most of them where they are (a NETGEN prism-layer sphere: 2449
         // faces above 40 deg, 2276 after eight sweeps, 3.4 s against 0.05 s at a target of 60).
-        const label nFailing = static_cast<label>(std::count(failing.begin(), failing.end(), 1));
-        if (shrinkGuard && sweep > 0 && 20 * (failingBefore - nFailing) < failingBefore) break;
-        failingBefore = nFailing;
+        if (shrinkGuard)
+        {
+            const auto nFailing = static_cast<label>(std::count(failing.begin(), failing.end(), 1));
+            if (sweep > 0 && 20 * (failingBefore - nFailing) < failingBefore) break;
+            failingBefore = nFailing;
+        }
         for (label f = 0; f < nFaces; ++f)
         {
             if (!failing[f]) continue;

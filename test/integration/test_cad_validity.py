@@ -291,6 +291,19 @@ class QualityStage(unittest.TestCase):
         S, _ = mesh.face_geometry()
         self.assertAlmostEqual(np.linalg.norm(S[nI:], axis=1).sum() / (0.5 * np.linalg.norm(n, axis=1).sum()), 1, delta=1e-12)
 
+    def test_summary_where_60_is_out_of_reach(self):
+        """sliced_9_s3, which the stage cannot take to 60: below 60 its pass to 60 moves the
+        surfaces' points too, and the summary's figure for the points inside alone is the worst
+        face they left before that pass (68.60 deg), not 0 (the pass once set it only for the
+        target's own surface pass, which does not run there)."""
+        out, res, _ = self.run_case("sliced_9_s3", "quality_out_of_reach")
+        m = re.search(r"\n    (\d+) of them on the boundary or an interface, within it: the "
+                      r"points inside alone left ([\d.]+) deg", out)
+        self.assertIsNotNone(m, out)
+        self.assertGreater(int(m.group(1)), 0)
+        self.assertGreater(float(m.group(2)), 60)
+        self.assertGreaterEqual(float(m.group(2)), res["maxNonOrth"] - 0.006)
+
     def test_missed_target_names_the_crease(self):
         """Where the stage stops short of the target, the summary names the worst face and, on
         a crease of an interface, the least its angle can be. fragments_4_s3 (a block with a
