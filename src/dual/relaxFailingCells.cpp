@@ -210,15 +210,20 @@ class PointMover
              ++iteration)
         {
             const Vec3 here = mesh_.points[p];
+            refusedByGuard_ = false;
             const bool improved =
                 firstImprovement_
                     ? stepToFirstBetter(p, here, step, directions, lastDirection, current)
                     : stepToBest(p, here, step, directions, current);
-            if (!improved)
-            {
-                moveTo(p, here);
-                step /= 2;
-            }
+            if (improved) continue;
+            moveTo(p, here);
+            // Where the only better moves shorten a cell past its bound, the point is against
+            // it, and the search stops there: shorter steps crept along the bound a sliver of a
+            // degree a step (the cylinder's slab of 91k cells: 78 % of the trials, 22 s against
+            // 6.5; worst faces and the CAD corpus's figures the same, each mesh's within the
+            // search's noise).
+            if (refusedByGuard_) break;
+            step /= 2;
         }
         refreshStale();
         if (mesh_.points[p] == start) return false;
@@ -301,7 +306,7 @@ class PointMover
             moveTo(p, here + step * directions[d]);
             if (foldsSurface(p)) continue;
             const std::optional<PatchScore> trial = score(current);
-            if (trial && trial->betterThan(current) && cellsWithinShrinkGuard() &&
+            if (trial && trial->betterThan(current) && withinShrinkGuard() &&
                 (!keepFacesSound_ || facesStaySound()))
             {
                 current = *trial;
@@ -325,7 +330,7 @@ class PointMover
             moveTo(p, here + move);
             if (foldsSurface(p)) continue;
             const std::optional<PatchScore> trial = score(best);
-            if (trial && trial->betterThan(best) && cellsWithinShrinkGuard() &&
+            if (trial && trial->betterThan(best) && withinShrinkGuard() &&
                 (!keepFacesSound_ || facesStaySound()))
                 best = *trial, bestMove = move;
         }
@@ -535,6 +540,14 @@ class PointMover
                            [&](label c) { return shrinkGuard_->allows(c, inverseLengthsOf(c)); });
     }
 
+    // cellsWithinShrinkGuard for a better trial, noting where the guard refuses it.
+    bool withinShrinkGuard()
+    {
+        if (cellsWithinShrinkGuard()) return true;
+        refusedByGuard_ = true;
+        return false;
+    }
+
     double shortestEdgeAt(label p) const
     {
         double shortest = 1e300;
@@ -641,6 +654,7 @@ class PointMover
     const bool keepFacesSound_;
     const bool firstImprovement_;        // else the best of all directions, at each step
     CellShrinkGuard* const shrinkGuard_; // or nullptr: no bound
+    bool refusedByGuard_ = false;        // a better move, in the compass step under way
     const ScoreFloor margin_{limits_.maxNonOrthogonality - 10};
     Mask surfaceFace_;
     Mask mayBeNearLimit_;
