@@ -1072,6 +1072,42 @@ std::vector<label> towardFirstTarget(QualityStage& stage, const DualOptions& opt
     return moved;
 }
 
+// The targets the quality stage aims at in turn below firstQualityTarget, ending at the
+// target: every qualityRungStep degrees (40: 50, 40; 35: 50, 40, 35). Aimed at 40 from 60, the
+// search traded the faces above 40 among themselves and crept along the cells' bound: the
+// cylinder's slab of 91k cells took 6.1 s to 56.3 deg, where by 50 it takes 1.4 s to 56.0, and
+// seed 17's corpus had 16 meshes above 50 deg, 7 so (its other figures the same). Rungs of 5
+// deg were as good, for twice the passes (the 2.2M-tet cube's stage 0.32 s against 0.18).
+constexpr double qualityRungStep = 10;
+std::vector<double> qualityRungs(double target)
+{
+    std::vector<double> rungs;
+    for (double rung = firstQualityTarget - qualityRungStep; rung > target; rung -= qualityRungStep)
+        rungs.push_back(rung);
+    rungs.push_back(target);
+    return rungs;
+}
+
+// The passes toward the target from a mesh at the first target or below, one rung at a time
+// (qualityRungs): at each, the points inside the volume, then, where they leave a face above
+// it, the boundary's and the interfaces' too, within their surfaces; the first rung missed ends
+// the stage, as the first target missed does. The points moved (ascending).
+std::vector<label> downTheRungs(QualityStage& stage, const DualOptions& options, bool movedBefore)
+{
+    std::vector<label> moved;
+    for (double rung : qualityRungs(options.qualityTarget))
+    {
+        if (!(stage.report.maxNonOrthogonality > rung)) continue;
+        DualOptions at = options;
+        at.qualityTarget = rung;
+        moved = unionOf(moved, passTowardTarget(stage, at, false, movedBefore || !moved.empty()));
+        if (stage.report.maxNonOrthogonality > rung)
+            moved = unionOf(moved, passOnSurfacesToo(stage, at, movedBefore || !moved.empty()));
+        if (stage.report.maxNonOrthogonality > rung) break;
+    }
+    return moved;
+}
+
 } // namespace
 
 // The quality stage, on a valid dual. With orthogonalSweeps, first every point that may move,
@@ -1081,7 +1117,8 @@ std::vector<label> towardFirstTarget(QualityStage& stage, const DualOptions& opt
 // Then the points of the cells with a face above the target, moved as the repair's relaxation
 // moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
 // pyramid), with the target as its limit; below 60, toward 60 first (towardFirstTarget), then
-// shortening no cell through any direction by more than qualityShrink (CellShrinkGuard). Valid
+// 10 deg at a time (downTheRungs), shortening no cell through any direction by more than
+// qualityShrink (CellShrinkGuard). Valid
 // cells stay valid. Only the points inside the volume move, unless they leave a face above the
 // target: then the boundary's and the interfaces' too, within their surfaces
 // (passTowardTarget). With -regions split the stage moves the finished mesh and the regions'
@@ -1110,12 +1147,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     // (test-work's hex-layer sphere: 3 s more).
     const bool firstMissed = options.qualityTarget < firstQualityTarget &&
                              report.maxNonOrthogonality > firstQualityTarget;
-    if (!firstMissed)
-        moved = unionOf(moved, passTowardTarget(stage, options, false, !moved.empty()));
-    // Where the points inside the volume leave a face above the target, the boundary's and
-    // the interfaces' move too, within their surfaces.
-    if (!firstMissed && report.maxNonOrthogonality > options.qualityTarget)
-        moved = unionOf(moved, passOnSurfacesToo(stage, options, !moved.empty()));
+    if (!firstMissed) moved = unionOf(moved, downTheRungs(stage, options, !moved.empty()));
     report.qualityTargetMissed = report.maxNonOrthogonality > options.qualityTarget;
     // Both moved the finished mesh's points (the regions' follow it).
     report.qualityMovedPoints = static_cast<label>(moved.size());
