@@ -4,9 +4,9 @@ from the lift signal's dominant frequency after the start-up transient and the m
 OpenFOAM's forceCoeffs output; plots with gnuplot; the velocity magnitude at the last time,
 sampled with VTK (no OpenGL needed) and drawn with gnuplot; results.md.
 
-Usage: analyse.py [-o DIR] CASE [CASE ...]    (cases named poly<N>k, layers<N>k, layersdual<N>k or
-                                              hex<N>k)
-Prints one line per case:  RESULT <poly|layers|layersdual|hex> cells=<n> St=<x> Cd=<x>
+Usage: analyse.py [-o DIR] CASE [CASE ...]    (cases named poly<N>k, layers<N>k, layersdual<N>k,
+                                              prismdual<N>k or hex<N>k)
+Prints one line per case:  RESULT <poly|layers|layersdual|prismdual|hex> cells=<n> St=<x> Cd=<x>
 Needs Debian's python3 with numpy and python3-vtk9 (vtk only for the velocity picture)."""
 import glob
 import math
@@ -23,7 +23,7 @@ L, H = 0.1, 0.05         # channel (m)
 XC, YC = 0.025, 0.025    # cylinder centre
 ST_UNCONFINED = 0.196    # Re = 195, unconfined (Williamson 1996 fit)
 ST_RANGE = (0.196, 0.235)  # unconfined .. 16 % blockage upper estimate (see README.md)
-KINDS = ("poly", "layers", "layersdual", "hex")  # mesh kinds by name prefix, in table order
+KINDS = ("poly", "layers", "layersdual", "prismdual", "hex")  # mesh kinds by name prefix, in table order
 
 
 def read_coefficients(case):
@@ -231,6 +231,7 @@ def plot_study(rows, out, log):
     style = {"poly": "with linespoints pt 7 lw 2 title 'poly (polyDual)'",
              "layers": "with linespoints pt 9 ps 1.5 lw 2 title 'layers (prisms kept, core dualled)'",
              "layersdual": "with points pt 11 ps 1.5 title 'layersdual (the same, prisms dualled)'",
+             "prismdual": "with points pt 13 ps 1.5 title 'prismdual (poly15k unsplit, dualled)'",
              "hex": "with points pt 5 ps 1.8 title 'hex (extruded quads)'"}
     present = [k for k in KINDS if any(r["kind"] == k and r["cells"] for r in rows)]
     series = lambda col: ", \\\n     ".join("'%s' using ($1/1000):($%d) %s" % (dat[k], col, style[k])

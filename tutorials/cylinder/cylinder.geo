@@ -5,6 +5,7 @@
 //   t      slab thickness (1 mm as the thesis' reference study)
 //   layers 0: unstructured 3D tetrahedra (Gmsh's Delaunay mesher on the slab);
 //          n > 0: the 2D triangle mesh extruded in n layers, each prism split into 3 tets
+//   prisms 1 (with layers = n > 0): the extruded prisms kept whole (Recombine), not split
 //   hex    1: quadrilaterals (recombined) extruded in one layer of hexahedra: the reference
 //   bl     1: prism layers on the cylinder (the boundary layer) and the tet core of layers = 1
 //          round them: the core's circle is at r + the layers' total thickness, its wall there
@@ -12,7 +13,7 @@
 //          graded layers (first height blH1 at the cylinder, ratio blQ) down to r, with
 //          Recombine: prisms whose outer triangles are the tets' (a conforming interface)
 // Patches: inlet (x = 0), outlet (x = 0.1), sides (y = 0, 0.05), frontBack (z = 0, t), cylinder.
-DefineConstant[ h = 1e-3, t = 1e-3, layers = 1, hex = 0,
+DefineConstant[ h = 1e-3, t = 1e-3, layers = 1, hex = 0, prisms = 0,
                 bl = 0, blN = 6, blH1 = 0.06e-3, blQ = 1.2 ];
 
 L = 0.1; H = 0.05; xc = 0.025; yc = 0.025; r = 0.004;
@@ -58,6 +59,9 @@ ElseIf (hex)
     Mesh.RecombinationAlgorithm = 1;  // Blossom
     Mesh.Algorithm = 6;               // (8, frontal-Delaunay for quads, crashes Gmsh 4.8 here)
     out[] = Extrude {0, 0, t} { Surface{1}; Layers{1}; Recombine; };
+ElseIf (layers > 0 && prisms)
+    Mesh.Algorithm = 6;
+    out[] = Extrude {0, 0, t} { Surface{1}; Layers{layers}; Recombine; };
 ElseIf (layers > 0)
     Mesh.Algorithm = 6;               // frontal-Delaunay triangles
     out[] = Extrude {0, 0, t} { Surface{1}; Layers{layers}; };
