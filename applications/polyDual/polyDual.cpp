@@ -183,7 +183,7 @@ po::options_description visibleOptions(Settings& s)
         "the quality stage: the dual points of cells with a face above this non-orthogonality "
         "are moved to lower it, never lifting a face above the worst around it, folding or "
         "warping a face or turning a cell invalid; the boundary, interfaces and volume stay "
-        "exact; below 60 toward 60 first, then 10 deg at a time, stopping at the first missed "
+        "exact; toward 65, 60, then 10 deg at a time, stopping at the first missed "
         "(0: off; 60: the default until session 20)")(
         "qualityShrink",
         po::value(&s.qualityShrink)

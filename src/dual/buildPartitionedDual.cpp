@@ -669,8 +669,8 @@ double averageNonOrthogonality(const std::vector<PolyMesh*>& meshes)
            std::numbers::pi;
 }
 
-// Where the quality stage aims first when its target is lower (towardFirstTarget). Up to it
-// the stage moves points whatever they do to the cells' lengths: faces above 60 deg cost a
+// Where the quality stage's bound on shortening cells starts (qualityRungs). Down to it the
+// stage moves points whatever they do to the cells' lengths: faces above 60 deg cost a
 // solver more (non-orthogonal correctors, bounded schemes, stability) than a Courant number a
 // few per cent higher. Below it, a move must not shorten a cell by more than qualityShrink
 // (CellShrinkGuard): bounded from the start, 7 of test/cad's 360 meshes ended above 60 where
@@ -1050,49 +1050,39 @@ std::vector<label> passOnSurfacesToo(QualityStage& stage, const DualOptions& opt
     return {};
 }
 
-// Below firstQualityTarget, the quality stage moves the points toward it first, then toward
-// the target: the search never lifts the worst face of a point's cells, so the worst face then
-// ends no higher than a target of 60 leaves it. Aimed at the lower target from the start, the
-// search trades the faces above it among themselves and may leave the worst higher (seed 23's
-// fillet_chamfer_2_s0: 58.98 deg at a target of 60, 64.05 at 40, 58.09 so). The points moved
-// (ascending; those of the finished mesh).
-std::vector<label> towardFirstTarget(QualityStage& stage, const DualOptions& options)
-{
-    DualOptions first = options;
-    first.qualityTarget = firstQualityTarget;
-    if (!(options.qualityTarget < first.qualityTarget) ||
-        !(stage.report.maxNonOrthogonality > first.qualityTarget))
-        return {};
-    std::vector<label> moved = passTowardTarget(stage, first, false, false);
-    // Where the points inside leave a face above 60, the surfaces' move too, as at a target of
-    // 60 (unbounded): left to the bounded passes, the hex-layer sphere of test-work ended at
-    // 66.90 deg against 66.49, in 10.0 s against 4.2.
-    if (stage.report.maxNonOrthogonality > first.qualityTarget)
-        moved = unionOf(moved, passOnSurfacesToo(stage, first, !moved.empty()));
-    return moved;
-}
-
-// The targets the quality stage aims at in turn below firstQualityTarget, ending at the
-// target: every qualityRungStep degrees (40: 50, 40; 35: 50, 40, 35). Aimed at 40 from 60, the
-// search traded the faces above 40 among themselves and crept along the cells' bound: the
-// cylinder's slab of 91k cells took 6.1 s to 56.3 deg, where by 50 it takes 1.4 s to 56.0, and
-// seed 17's corpus had 16 meshes above 50 deg, 7 so (its other figures the same). Rungs of 5
-// deg were as good, for twice the passes (the 2.2M-tet cube's stage 0.32 s against 0.18).
+// The targets the quality stage aims at in turn, ending at the target: 65 (halfway from the
+// repair's limit), firstQualityTarget, then every qualityRungStep degrees (40: 65, 60, 50, 40;
+// 35: 65, 60, 50, 40, 35). The search never lifts the worst face round a point, so a rung's worst
+// face ends no higher than the rung before left it. Aimed at a low target from the start, the
+// search trades the faces above it among themselves and may leave the worst higher: seed 23's
+// fillet_chamfer_2_s0 was at 58.98 deg at a target of 60 and 64.05 at 40 before the pass to 60
+// came first. Aimed at 40 from 60, it crept along the cells' bound: the cylinder's slab of 91k
+// cells took 6.1 s to 56.3 deg, by 50 it takes 1.4 s to 56.0, and seed 17's corpus had 16 meshes
+// above 50 deg, 7 so (its other figures the same). Rungs of 5 deg below 60 were as good, for
+// twice the passes (the 2.2M-tet cube's stage 0.32 s against 0.18). The rung at 65 takes the
+// tutorial's poly65k slab, whose dual comes from the repair at 70 deg, to 65.41 in 3.7 s, where
+// aimed at 60 it reached 66.15 in 8.6 s.
 constexpr double qualityRungStep = 10;
+constexpr double topQualityRung = 65;
 std::vector<double> qualityRungs(double target)
 {
     std::vector<double> rungs;
+    for (double rung : {topQualityRung, firstQualityTarget})
+        if (rung > target) rungs.push_back(rung);
     for (double rung = firstQualityTarget - qualityRungStep; rung > target; rung -= qualityRungStep)
         rungs.push_back(rung);
     rungs.push_back(target);
     return rungs;
 }
 
-// The passes toward the target from a mesh at the first target or below, one rung at a time
-// (qualityRungs): at each, the points inside the volume, then, where they leave a face above
-// it, the boundary's and the interfaces' too, within their surfaces; the first rung missed ends
-// the stage, as the first target missed does. The points moved (ascending).
-std::vector<label> downTheRungs(QualityStage& stage, const DualOptions& options, bool movedBefore)
+// The quality stage's passes, one rung at a time (qualityRungs): at each, the points inside the
+// volume, then, where they leave a face above it, the boundary's and the interfaces' too, within
+// their surfaces; the first rung missed ends the stage, and the searches below it would polish
+// the faces beside the worst for several times the time (test-work's hex-layer sphere, which
+// stays above 60: 3 s more). Where the points inside leave a face above 60, the surfaces' move
+// too: left to the bounded passes, the hex-layer sphere ended at 66.90 deg against 66.49, in
+// 10.0 s against 4.2. The points moved (ascending; those of the finished mesh).
+std::vector<label> downTheRungs(QualityStage& stage, const DualOptions& options)
 {
     std::vector<label> moved;
     for (double rung : qualityRungs(options.qualityTarget))
@@ -1100,9 +1090,9 @@ std::vector<label> downTheRungs(QualityStage& stage, const DualOptions& options,
         if (!(stage.report.maxNonOrthogonality > rung)) continue;
         DualOptions at = options;
         at.qualityTarget = rung;
-        moved = unionOf(moved, passTowardTarget(stage, at, false, movedBefore || !moved.empty()));
+        moved = unionOf(moved, passTowardTarget(stage, at, false, !moved.empty()));
         if (stage.report.maxNonOrthogonality > rung)
-            moved = unionOf(moved, passOnSurfacesToo(stage, at, movedBefore || !moved.empty()));
+            moved = unionOf(moved, passOnSurfacesToo(stage, at, !moved.empty()));
         if (stage.report.maxNonOrthogonality > rung) break;
     }
     return moved;
@@ -1116,11 +1106,10 @@ std::vector<label> downTheRungs(QualityStage& stage, const DualOptions& options,
 // boundary face's centre that leaves its primal triangle stays on the primal's flat surface.
 // Then the points of the cells with a face above the target, moved as the repair's relaxation
 // moves them (relaxFailingCells, which never lifts a face above the worst it found nor turns a
-// pyramid), with the target as its limit; below 60, toward 60 first (towardFirstTarget), then
-// 10 deg at a time (downTheRungs), shortening no cell through any direction by more than
-// qualityShrink (CellShrinkGuard). Valid
-// cells stay valid. Only the points inside the volume move, unless they leave a face above the
-// target: then the boundary's and the interfaces' too, within their surfaces
+// pyramid), with the target as its limit, one rung at a time (downTheRungs: 65, 60, then 10 deg
+// at a time), below 60 shortening no cell through any direction by more than qualityShrink
+// (CellShrinkGuard). Valid cells stay valid. Only the points inside the volume move, unless they
+// leave a face above the target: then the boundary's and the interfaces' too, within their surfaces
 // (passTowardTarget). With -regions split the stage moves the finished mesh and the regions'
 // meshes, which are what is written, follow it (followFinishedMesh); the report's figures are
 // then theirs: the worst over the regions, the average over all their internal faces.
@@ -1141,13 +1130,7 @@ void improveQuality(PartitionedDual& out, const DualOptions& options, DualReport
     std::optional<CellShrinkGuard> guard;
     if (options.qualityShrink < 1) guard.emplace(out.mesh.nCells(), options.qualityShrink);
     QualityStage stage{out, written, report, guard ? &*guard : nullptr};
-    std::vector<label> moved = towardFirstTarget(stage, options);
-    // A mesh the stage cannot take to 60 is not searched further: its worst face stays where
-    // it is, and the searches below 60 polish the faces beside it for several times the time
-    // (test-work's hex-layer sphere: 3 s more).
-    const bool firstMissed = options.qualityTarget < firstQualityTarget &&
-                             report.maxNonOrthogonality > firstQualityTarget;
-    if (!firstMissed) moved = unionOf(moved, downTheRungs(stage, options, !moved.empty()));
+    const std::vector<label> moved = downTheRungs(stage, options);
     report.qualityTargetMissed = report.maxNonOrthogonality > options.qualityTarget;
     // Both moved the finished mesh's points (the regions' follow it).
     report.qualityMovedPoints = static_cast<label>(moved.size());
