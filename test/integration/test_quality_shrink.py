@@ -6,7 +6,7 @@ at 40 deg shortens cells beside the cylinder by more than a tenth along the flow
 dual's time step fell by a quarter, bench/QUALITY_SOLVERS.md); bounded at the default 5 %, no
 cell is shorter than 0.95 of its length after the stage's first pass (-qualityTarget 60, the
 pass the bounded ones start from), the worst face is still lower than that pass leaves it, and
-checkMesh passes with the volume exact."""
+checkMesh passes with the volume exact; and the stage's rungs below 60 (40 by 50)."""
 import os
 import re
 import unittest
@@ -46,7 +46,8 @@ class QualityShrink(unittest.TestCase):
                                 "-setnumber", "t", "1e-3")
         cls.results = {}
         for name, options in (("first", ["-qualityTarget", "60"]), ("default", []),
-                              ("unbounded", ["-qualityShrink", "1"])):
+                              ("unbounded", ["-qualityShrink", "1"]),
+                              ("rung50", ["-qualityTarget", "50"])):
             case = os.path.join(cls.work, name)
             out = t.polyDual(cls.msh, "-case", case, *options).stdout
             cls.results[name] = (out, t.PolyMeshData(case), case)
@@ -76,6 +77,19 @@ class QualityShrink(unittest.TestCase):
         first = self.results["first"][1]
         self.assertAlmostEqual(mesh.total_volume() / first.total_volume(), 1, delta=1e-12)
         self.assertTrue(np.array_equal(mesh.values, first.values))
+
+    def test_a_missed_rung_ends_the_stage(self):
+        """Below 60 the stage aims at the target 10 deg at a time (40: by 50) and the first
+        target it misses ends it: this slab misses 50 (51.52 deg), so the default's dual is,
+        point for point, the dual a target of 50 gives, where aimed at 40 straight from 60 the
+        search went on polishing the faces between 40 and 50 along the cells' bound
+        (bench/QUALITY.md, "Session 21": the 91k-cell slab 6.1 s against 1.4)."""
+        out50 = self.results["rung50"][0]
+        self.assertIn("quality target 50 deg not reached", out50)
+        self.assertIn("quality target 40 deg not reached", self.results["default"][0])
+        self.assertEqual(self.worst("default"), self.worst("rung50"))
+        self.assertTrue(np.array_equal(self.results["default"][1].points,
+                                       self.results["rung50"][1].points))
 
 
 if __name__ == "__main__":
