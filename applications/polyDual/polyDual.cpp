@@ -19,6 +19,7 @@
 #include "io/writeVtk.hpp"
 #include "mesh/Addressing.hpp"
 #include "mesh/meshGeometry.hpp"
+#include "mesh/singleLayerAxis.hpp"
 
 #include <algorithm>
 #include <boost/program_options.hpp>
@@ -374,11 +375,31 @@ struct RunResult
     std::vector<std::string> partitionNotes; // what the regions' partition could not do
 };
 
+// A note where the primal is one layer of cells between two planes with tets among them (a 2-D
+// case's slab of split prisms): their dual keeps the angles of the prisms' diagonals, where the
+// prisms left whole and dualled give an extruded polygon mesh (tutorials/cylinder: prismdual15k
+// at 24.7 deg, poly15k at 52.8).
+void noteSingleLayerOfTets(const PolyMesh& primal)
+{
+    const std::optional<int> axis = singleLayerAxis(primal.points);
+    if (!axis) return;
+    const auto& cellFaces = primal.cellFaces();
+    bool tets = false;
+    for (label c = 0; c < primal.nCells() && !tets; ++c) tets = cellFaces[c].size() == 4;
+    if (!tets) return;
+    fmt::print("  note: every point lies on one of two planes normal to {}: one layer of cells, an "
+               "extruded 2-D mesh; its tets' dual keeps the split prisms' diagonals (the cylinder "
+               "tutorial's poly15k: 52.8 deg), its prisms left whole and -keep none give an "
+               "extruded polygon mesh (prismdual15k: 24.7 deg)\n",
+               "xyz"[*axis]);
+}
+
 // The dual of the primal (which it empties), by region as the settings ask. Counts the
 // primal's edges, which the dual builds anyway.
 RunResult buildDual(PolyMesh& primal, const Settings& s, Counts& primalCounts)
 {
     RunResult out;
+    if (!s.quiet) noteSingleLayerOfTets(primal);
     DualOptions dualOptions;
     dualOptions.featureAngle = s.featureAngle;
     dualOptions.limits = s.limits;

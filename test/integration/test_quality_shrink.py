@@ -78,6 +78,13 @@ class QualityShrink(unittest.TestCase):
         self.assertAlmostEqual(mesh.total_volume() / first.total_volume(), 1, delta=1e-12)
         self.assertTrue(np.array_equal(mesh.values, first.values))
 
+    def test_the_slab_is_named_as_one(self):
+        """A slab of split prisms gets a note pointing to the prisms dualled whole."""
+        out = self.results["default"][0]
+        self.assertIn("note: every point lies on one of two planes normal to z: one layer of "
+                      "cells, an extruded 2-D mesh", out)
+        self.assertIn("-keep none", out)
+
     def test_a_missed_rung_ends_the_stage(self):
         """Below 60 the stage aims at the target 10 deg at a time (40: by 50) and the first
         target it misses ends it: this slab misses 50 (51.52 deg), so the default's dual is,
