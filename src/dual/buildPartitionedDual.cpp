@@ -1033,7 +1033,7 @@ std::vector<label> passOnSurfacesToo(QualityStage& stage, const DualOptions& opt
     const double maxSkewnessBefore = report.maxSkewness;
     const label surfacePointsBefore = report.qualityMovedSurfacePoints;
     // What the points inside alone left, for the summary: before the first surface pass that
-    // moves any (below 60 the pass to 60 may have one already).
+    // moves any (a higher rung's may have moved some already).
     if (surfacePointsBefore == 0) report.maxNonOrthogonalityInsideOnly = maxNonOrthogonalityBefore;
     std::vector<label> moved = passTowardTarget(stage, options, true, movedBefore);
     if (!split || (report.badCellsAfterRepair <= badBefore &&

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -220,7 +221,7 @@ class PointMover
             // Where the only better moves shorten a cell past its bound, the point is against
             // it, and the search stops there: shorter steps crept along the bound a sliver of a
             // degree a step (the cylinder's slab of 91k cells: 78 % of the trials, 22 s against
-            // 6.5; worst faces and the CAD corpus's figures the same, each mesh's within the
+            // 6.1; worst faces and the CAD corpus's figures the same, each mesh's within the
             // search's noise).
             if (refusedByGuard_) break;
             step /= 2;
@@ -719,14 +720,37 @@ std::vector<label> facesOfCellsAt(const PolyMesh& mesh, const PointMover& mover,
     return faces;
 }
 
-// Whether no point of cell c may move.
-bool immovable(const PolyMesh& mesh, const PointFreedoms& freedom, label c)
+// Whether no point of a cell may move, each cell's answer found once: a bounded pass asks it of
+// both cells of every failing face on every sweep.
+class ImmovableCells
 {
-    for (label f : mesh.cellFaces()[c])
-        for (label p : mesh.faces[f])
-            if (freedom.kind(p) != PointFreedom::fixed) return false;
-    return true;
-}
+  public:
+    ImmovableCells(const PolyMesh& mesh, const PointFreedoms& freedom)
+        : mesh_(mesh), freedom_(freedom), known_(static_cast<std::size_t>(mesh.nCells()), unknown)
+    {
+    }
+
+    bool operator()(label c)
+    {
+        std::uint8_t& known = known_[c];
+        if (known == unknown) known = anyPointMay(c) ? movable : immovable;
+        return known == immovable;
+    }
+
+  private:
+    bool anyPointMay(label c) const
+    {
+        for (label f : mesh_.cellFaces()[c])
+            for (label p : mesh_.faces[f])
+                if (freedom_.kind(p) != PointFreedom::fixed) return true;
+        return false;
+    }
+
+    static constexpr std::uint8_t unknown = 0, movable = 1, immovable = 2;
+    const PolyMesh& mesh_;
+    const PointFreedoms& freedom_;
+    std::vector<std::uint8_t> known_; // (nCells)
+};
 
 // Which searches of the quality stage's points would find what they found before. A move of a
 // point changes its faces and its cells (those using it); a point's search reads the faces of
@@ -857,6 +881,8 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
     Mask onFailingFace(mesh.nPoints(), 0);
     Mask failing(nFaces, 0);
     SearchesInVain searches(mesh.nPoints(), mesh.nCells());
+    std::optional<ImmovableCells> immovable;
+    if (shrinkGuard) immovable.emplace(mesh, freedom);
     label failingBefore = 0; // bounded: faces failing before the last sweep
     // After the first sweep only the faces of the cells round the points the last one moved
     // can have changed: their scores alone are taken again.
@@ -899,9 +925,8 @@ RelaxReport relaxFailingCells(PolyMesh& mesh, const PointFreedoms& freedom,
             // -keep) are left: those of a prism layer's top held the search for 1-2 s on
             // test-work's layer meshes of 2-4k cells (against 0.05-0.1 s at a target of 60) and
             // gained it 2-5 deg.
-            if (shrinkGuard &&
-                (immovable(mesh, freedom, mesh.owner[f]) ||
-                 (f < mesh.nInternalFaces() && immovable(mesh, freedom, mesh.neighbour[f]))))
+            if (immovable && ((*immovable)(mesh.owner[f]) ||
+                              (f < mesh.nInternalFaces() && (*immovable)(mesh.neighbour[f]))))
                 continue;
             for (label p : mesh.faces[f]) onFailingFace[p] = 1;
             const label cells[2] = {mesh.owner[f],
